@@ -1,0 +1,147 @@
+"""The spec file's shape, as pydantic models.
+
+These models are the one definition of the format: the loader validates with them
+and ``spec/schema.json`` is generated from them (``python -m spec.schema``).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal
+
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, StringConstraints
+
+Identifier = Annotated[
+    str,
+    StringConstraints(pattern=r"^[a-z][a-z0-9_]*$", max_length=48),
+    Field(description="lower-case letters, digits and '_', starting with a letter"),
+]
+StateId = Annotated[int, Field(ge=1, le=255, description="a state number k")]
+Cube = dict[Identifier, bool]
+
+
+def _finite(value: float) -> float:
+    if not math.isfinite(value):
+        raise ValueError("must be a finite number")
+    return value
+
+
+Finite = Annotated[float, AfterValidator(_finite)]
+Positive = Annotated[float, AfterValidator(_finite), Field(gt=0)]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True, frozen=True)
+
+
+class Meta(_Strict):
+    name: Identifier = Field(description="name of the generated module, crate and files")
+    c_prefix: Identifier = Field(description="prefix of every C symbol, e.g. 'wf'")
+    title: str = Field(max_length=200)
+    source: str = Field(max_length=2000, description="citation of the rule base")
+
+
+class Sensor(_Strict):
+    name: Identifier
+    from_deg: Finite = Field(ge=-180, le=180, description="sector start, CCW from heading")
+    to_deg: Finite = Field(ge=-180, le=180, description="sector end, CCW from heading")
+
+
+class Sensing(_Strict):
+    threshold_m: Positive = Field(description="an obstacle closer than this is 'present'")
+    sensors: list[Sensor] = Field(min_length=1, max_length=7)
+
+
+class State(_Strict):
+    name: Identifier
+    when: Cube | list[Cube] = Field(description="sensor values that define the state; a list means any of them")
+
+
+class Action(_Strict):
+    code: int = Field(ge=-8, le=7, description="code as in the paper's plots")
+    v_mps: Finite = Field(description="linear velocity command, m/s")
+    omega_radps: Finite = Field(description="angular velocity command, rad/s, CCW positive")
+
+
+class Table(_Strict):
+    columns: list[StateId] = Field(description="the previous state k1 of each column")
+    rows: dict[StateId, list[Identifier]] = Field(
+        description="current state k -> action per column, or 'fx' where the counter decides"
+    )
+
+
+class TiebreakTable(_Strict):
+    columns: list[StateId]
+    rows: dict[StateId, list[Identifier | None]] = Field(
+        description="current state k -> action per column; null where Table 1 decides"
+    )
+
+
+class Tiebreak(_Strict):
+    cw: TiebreakTable = Field(description="Table 2: the counter says clockwise")
+    ccw: TiebreakTable = Field(description="Table 3: the counter says counter-clockwise")
+
+
+class Counter(_Strict):
+    width_bits: Literal[8, 16, 32]
+    saturate: bool = Field(description="clamp at the bounds instead of wrapping")
+    increment_when_k1: list[StateId]
+    decrement_when_k1: list[StateId]
+    clockwise_when_at_least: int = Field(description="counter >= this means clockwise")
+
+
+class Initial(_Strict):
+    k1: StateId
+    fx: int
+
+
+class InvalidInput(_Strict):
+    action: Identifier = Field(description="action returned for k or k1 outside the states")
+    history: Literal["keep", "reset"] = Field(
+        description="keep: an invalid k leaves k1 and the counter alone; reset: back to initial"
+    )
+
+
+class Invariant(_Strict):
+    name: Identifier
+    doc: str = Field(max_length=300)
+    when: Cube = Field(description="sensor values under which the invariant applies")
+    unless: Cube | None = Field(default=None, description="exception to 'when'")
+    forbid: list[Identifier] = Field(min_length=1, description="actions never chosen")
+
+
+class Mirror(_Strict):
+    sensors: dict[Identifier, Identifier]
+    actions: dict[Identifier, Identifier]
+
+
+class Properties(_Strict):
+    invariants: list[Invariant] = Field(default_factory=list)
+    mirror: Mirror | None = None
+
+
+class Example(_Strict):
+    ref: str = Field(max_length=200, description="where the paper narrates it")
+    k: int
+    k1: int
+    direction: Literal["cw", "ccw"] | None = None
+    action: Identifier
+    contradicts: str | None = Field(default=None, max_length=1000, description="why the tables disagree; tables win")
+
+
+class SpecDocument(_Strict):
+    """A wall-following rule base (Jiang et al. 2020 and variants)."""
+
+    model_config = ConfigDict(title="wallspec rule base")
+
+    meta: Meta
+    sensing: Sensing
+    states: dict[StateId, State] = Field(min_length=1)
+    actions: dict[Identifier, Action] = Field(min_length=1, max_length=16)
+    table: Table
+    tiebreak: Tiebreak | None = Field(default=None, description="needed when Table 1 has 'fx'")
+    counter: Counter
+    initial: Initial
+    invalid_input: InvalidInput
+    properties: Properties = Field(default_factory=Properties)
+    examples: list[Example] = Field(default_factory=list)

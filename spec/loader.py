@@ -1,0 +1,456 @@
+"""Load a spec: safe YAML -> shape validation (pydantic) -> cross-references -> Spec."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import typing
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ValidationError
+
+from . import document as doc
+from .errors import Location, Problem, SpecError
+from .model import DIRECTIONS, FX, Action, Cell, Counter, Direction, Example, Invariant, Mirror, Sensor, Spec, State
+from .reserved import clash
+from .yamlsafe import Path_, Positions, read
+
+_TYPE_WORDS = {
+    "int_type": "a whole number",
+    "int_from_float": "a whole number",
+    "float_type": "a number",
+    "bool_type": "true or false",
+    "string_type": "text in quotes or a plain word",
+    "dict_type": "a mapping (key: value)",
+    "list_type": "a list [a, b, ...]",
+    "model_type": "a mapping (key: value)",
+    "model_attributes_type": "a mapping (key: value)",
+    "none_required": "nothing (~)",
+}
+
+
+def display_path(path: Path) -> str:
+    """The path as shown in messages and generated headers: relative to cwd when inside it."""
+    rel = os.path.relpath(path.resolve(), Path.cwd())
+    return Path(rel).as_posix() if not rel.startswith("..") else path.resolve().as_posix()
+
+
+def _describe(value: Any) -> str:
+    if value is None:
+        return "nothing"
+    if isinstance(value, bool):
+        return f"'{str(value).lower()}'"
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return "a list"
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _model_at(path: Path_) -> type[BaseModel] | None:
+    """The pydantic model that validates the mapping at ``path`` (to list allowed keys)."""
+    current: Any = doc.SpecDocument
+    for part in path:
+        if isinstance(current, type) and issubclass(current, BaseModel):
+            if not isinstance(part, str) or part not in current.model_fields:
+                return None
+            current = current.model_fields[part].annotation
+        else:
+            args = [a for a in typing.get_args(current) if a is not type(None)]
+            if not args:
+                return None
+            current = args[-1]
+        while typing.get_origin(current) is typing.Union or type(current).__name__ == "UnionType":
+            options = [a for a in typing.get_args(current) if a is not type(None)]
+            current = options[0]
+    return current if isinstance(current, type) and issubclass(current, BaseModel) else None
+
+
+def _real_path(data: Any, loc: tuple[Any, ...]) -> tuple[Path_, bool]:
+    """Map a pydantic error location onto the document, skipping union labels."""
+    path: list[str | int] = []
+    node = data
+    is_key = False
+    for part in loc:
+        if part == "[key]":
+            is_key = True
+            break
+        if isinstance(node, dict):
+            key: Any = part
+            if key not in node and isinstance(part, str) and part.lstrip("-").isdigit():
+                key = int(part)
+            if key in node:
+                path.append(key)
+                node = node[key]
+                continue
+            if isinstance(part, str) and not any(c in part for c in "[]-,"):
+                path.append(part)  # a missing or unknown key
+                node = None
+            continue
+        if isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+            path.append(part)
+            node = node[part]
+    return tuple(path), is_key
+
+
+def _problem(data: Any, positions: Positions, err: Any) -> tuple[Path_, Problem]:
+    path, is_key = _real_path(data, tuple(err["loc"]))
+    kind = err["type"]
+    value = err.get("input")
+    ctx = err.get("ctx") or {}
+    name = str(path[-1]) if path else "the document"
+    where = positions.key_of(path) if (is_key or kind == "extra_forbidden") else positions.of(path)
+    if kind == "missing":
+        where = positions.of(path[:-1])
+        what, fix = f"missing key '{name}'", "add it (see spec/wall_following.yaml for an example)"
+    elif kind == "extra_forbidden":
+        model = _model_at(path[:-1])
+        allowed = ", ".join(model.model_fields) if model else ""
+        what = f"unknown key '{name}'"
+        fix = f"remove it or fix its spelling (allowed here: {allowed})" if allowed else "remove it"
+    elif kind in _TYPE_WORDS:
+        what = f"'{name}' must be {_TYPE_WORDS[kind]}, not {_describe(value)}"
+        fix = f"write {_TYPE_WORDS[kind]}"
+    elif kind == "string_pattern_mismatch":
+        what, fix = (
+            f"{_describe(value)} is not a valid name",
+            (
+                "use lower-case ASCII letters, digits and '_', starting with a letter "
+                "(names become C, Rust and Python identifiers)"
+            ),
+        )
+    elif kind in ("greater_than_equal", "less_than_equal", "greater_than", "less_than"):
+        bound = next(iter(ctx.values()), "?")
+        rel = {"greater_than_equal": ">=", "less_than_equal": "<=", "greater_than": ">", "less_than": "<"}[kind]
+        what, fix = f"'{name}' is {_describe(value)}, out of range", f"use a value {rel} {bound}"
+    elif kind == "literal_error":
+        what, fix = f"'{name}' is {_describe(value)}", f"use one of {ctx.get('expected', '?')}"
+    elif kind in ("too_short", "too_long"):
+        what = f"'{name}' has {ctx.get('actual_length', '?')} entries"
+        limit = f"at least {ctx.get('min_length')}" if kind == "too_short" else f"at most {ctx.get('max_length')}"
+        fix = f"use {limit} entries"
+    elif kind == "value_error":
+        what, fix = f"'{name}' is {_describe(value)}: {err['msg'].removeprefix('Value error, ')}", "use a finite number"
+    elif kind == "string_too_long":
+        what, fix = f"'{name}' is too long", f"keep it under {ctx.get('max_length')} characters"
+    else:
+        what, fix = f"'{name}': {err['msg']}", "see spec/schema.json for the expected shape"
+    return path, Problem(where, what, fix)
+
+
+def _shape(data: Any, positions: Positions) -> doc.SpecDocument:
+    if not isinstance(data, dict):
+        raise SpecError(
+            [
+                Problem(
+                    positions.of(()),
+                    f"the document is {_describe(data)}, not a mapping",
+                    "start from a copy of spec/wall_following.yaml",
+                )
+            ]
+        )
+    try:
+        return doc.SpecDocument.model_validate(data)
+    except ValidationError as e:
+        found = [_problem(data, positions, err) for err in e.errors()]
+        # Union types report one error per branch; keep the most specific per place.
+        found.sort(key=lambda pp: -len(pp[0]))
+        kept: list[Problem] = []
+        paths: list[Path_] = []
+        for path, problem in found:
+            if any(p[: len(path)] == path for p in paths):
+                continue
+            paths.append(path)
+            kept.append(problem)
+        raise SpecError(kept) from None
+
+
+class _Resolver:
+    """Cross-reference checks, one method per section; collects every problem before giving up."""
+
+    def __init__(self, d: doc.SpecDocument, pos: Positions) -> None:
+        self.d = d
+        self.pos = pos
+        self.problems: list[Problem] = []
+        self.n = len(d.states)
+        self.valid = set(range(1, self.n + 1))
+        self.sensor_names = {s.name for s in d.sensing.sensors}
+        self.action_names = set(d.actions)
+
+    # -- reporting helpers ----------------------------------------------------
+    def bad(self, path: Path_, what: str, fix: str, key: bool = False) -> None:
+        where = self.pos.key_of(path) if key else self.pos.of(path)
+        self.problems.append(Problem(where, what, fix))
+
+    def name_free(self, path: Path_, name: str, what: str) -> None:
+        reason = clash(name)
+        if reason:
+            self.bad(path, f"{what} '{name}' is {reason}", "choose another name")
+
+    def cube(self, path: Path_, cube: dict[str, bool]) -> tuple[tuple[str, bool], ...]:
+        for s in cube:
+            if s not in self.sensor_names:
+                self.bad(
+                    (*path, s), f"unknown sensor '{s}'", f"use one of {', '.join(sorted(self.sensor_names))}", key=True
+                )
+        return tuple((s, v) for s, v in cube.items() if s in self.sensor_names)
+
+    def action_ref(self, path: Path_, value: str, allow_fx: bool = False) -> None:
+        if value not in self.action_names and not (allow_fx and value == FX):
+            choices = ", ".join(self.d.actions) + (" or fx" if allow_fx else "")
+            self.bad(path, f"unknown action '{value}'", f"use one of {choices}")
+
+    def state_ref(self, path: Path_, value: int, what: str = "state", key: bool = False) -> bool:
+        if value not in self.valid:
+            self.bad(path, f"{what} {value} does not exist", f"use a state number 1..{self.n}", key=key)
+            return False
+        return True
+
+    # -- sections -------------------------------------------------------------
+    def sensors(self) -> tuple[Sensor, ...]:
+        seen: set[str] = set()
+        for i, s in enumerate(self.d.sensing.sensors):
+            path: Path_ = ("sensing", "sensors", i)
+            if s.name in seen:
+                self.bad((*path, "name"), f"duplicate sensor '{s.name}'", "give each sensor its own name")
+            seen.add(s.name)
+            self.name_free((*path, "name"), s.name, "sensor name")
+            if s.from_deg == s.to_deg:
+                self.bad(
+                    (*path, "to_deg"),
+                    "the sector is empty (from_deg == to_deg)",
+                    "make to_deg differ from from_deg (from > to wraps through 180)",
+                )
+        self.name_free(("meta", "name"), self.d.meta.name, "meta.name")
+        self.name_free(("meta", "c_prefix"), self.d.meta.c_prefix, "meta.c_prefix")
+        return tuple(Sensor(s.name, s.from_deg, s.to_deg, i) for i, s in enumerate(self.d.sensing.sensors))
+
+    def states(self) -> tuple[State, ...]:
+        ids = sorted(self.d.states)
+        if ids != list(range(1, self.n + 1)):
+            self.bad(("states",), f"state numbers are {ids}", f"number the states 1..{self.n} without gaps")
+        combos = 2 ** len(self.d.sensing.sensors)
+        if self.n > combos:
+            self.bad(
+                ("states",),
+                f"{self.n} states but the sensors give only {combos} combinations",
+                "remove states or add sensors",
+            )
+        states: list[State] = []
+        names: set[str] = set()
+        for k in ids:
+            st = self.d.states[k]
+            if st.name in names:
+                self.bad(("states", k, "name"), f"duplicate state name '{st.name}'", "give each state its own name")
+            names.add(st.name)
+            self.name_free(("states", k, "name"), st.name, "state name")
+            cubes: tuple[tuple[tuple[str, bool], ...], ...]
+            if isinstance(st.when, dict):
+                cubes = (self.cube(("states", k, "when"), st.when),)
+            else:
+                if not st.when:
+                    self.bad(("states", k, "when"), "empty list of conditions", "give at least one condition")
+                cubes = tuple(self.cube(("states", k, "when", i), c) for i, c in enumerate(st.when))
+            states.append(State(k, st.name, cubes, self.pos.key_of(("states", k))))
+        return tuple(states)
+
+    def actions(self) -> tuple[Action, ...]:
+        actions: list[Action] = []
+        codes: dict[int, str] = {}
+        for name, a in self.d.actions.items():
+            path: Path_ = ("actions", name)
+            if name == FX:
+                self.bad(
+                    path, "'fx' cannot name an action", "it marks counter-decided cells; rename the action", key=True
+                )
+            self.name_free(path, name, "action name")
+            if a.code in codes:
+                self.bad(
+                    (*path, "code"),
+                    f"action code {a.code} is used by '{codes[a.code]}' too",
+                    "give every action its own code",
+                )
+            codes[a.code] = name
+            actions.append(Action(name, a.code, a.v_mps, a.omega_radps, self.pos.key_of(path)))
+        return tuple(actions)
+
+    def table(self) -> dict[tuple[int, int], Cell]:
+        t = self.d.table
+        cells: dict[tuple[int, int], Cell] = {}
+        expected = list(range(1, self.n + 1))
+        if t.columns != expected:
+            self.bad(("table", "columns"), f"columns are {t.columns}", f"list every state once, in order: {expected}")
+        for k, row in sorted(t.rows.items()):
+            if not self.state_ref(("table", "rows", k), k, "row for state", key=True):
+                continue
+            if len(row) != len(t.columns):
+                self.bad(
+                    ("table", "rows", k),
+                    f"row {k} has {len(row)} cells for {len(t.columns)} columns",
+                    "give one cell per column",
+                )
+            for i, (k1, value) in enumerate(zip(t.columns, row, strict=False)):
+                self.action_ref(("table", "rows", k, i), value, allow_fx=True)
+                cells[(k, k1)] = Cell(value, self.pos.of(("table", "rows", k, i)))
+        for k in sorted(self.valid - set(t.rows)):
+            self.bad(("table", "rows"), f"Table 1 has no row for state {k}", f"add a row '{k}: [...]'")
+        return cells
+
+    def tiebreak(self) -> tuple[dict[Direction, dict[tuple[int, int], Cell]], dict[Direction, dict[int, Location]]]:
+        cells: dict[Direction, dict[tuple[int, int], Cell]] = {"cw": {}, "ccw": {}}
+        rows: dict[Direction, dict[int, Location]] = {"cw": {}, "ccw": {}}
+        if self.d.tiebreak is None:
+            return cells, rows
+        for way in DIRECTIONS:
+            tb: doc.TiebreakTable = getattr(self.d.tiebreak, way)
+            base: Path_ = ("tiebreak", way)
+            if len(set(tb.columns)) != len(tb.columns):
+                self.bad((*base, "columns"), "a column is listed twice", "list each state once")
+            for i, k1 in enumerate(tb.columns):
+                self.state_ref((*base, "columns", i), k1, "column state")
+            for k, row in sorted(tb.rows.items()):
+                if not self.state_ref((*base, "rows", k), k, "row for state", key=True):
+                    continue
+                rows[way][k] = self.pos.key_of((*base, "rows", k))
+                if len(row) != len(tb.columns):
+                    self.bad(
+                        (*base, "rows", k),
+                        f"row {k} has {len(row)} cells for {len(tb.columns)} columns",
+                        "give one cell per column, ~ for a blank",
+                    )
+                for i, (k1, value) in enumerate(zip(tb.columns, row, strict=False)):
+                    if value is None or k1 not in self.valid:
+                        continue
+                    self.action_ref((*base, "rows", k, i), value)
+                    cells[way][(k, k1)] = Cell(value, self.pos.of((*base, "rows", k, i)))
+        return cells, rows
+
+    def counter(self) -> Counter:
+        c = self.d.counter
+        counter = Counter(
+            c.width_bits,
+            c.saturate,
+            frozenset(c.increment_when_k1),
+            frozenset(c.decrement_when_k1),
+            c.clockwise_when_at_least,
+            self.pos.key_of(("counter",)),
+        )
+        for field_name in ("increment_when_k1", "decrement_when_k1"):
+            for i, k1 in enumerate(getattr(c, field_name)):
+                self.state_ref(("counter", field_name, i), k1)
+        both = counter.increment_when_k1 & counter.decrement_when_k1
+        if both:
+            self.bad(
+                ("counter", "decrement_when_k1"),
+                f"state(s) {sorted(both)} both increment and decrement",
+                "list each state in one of the two",
+            )
+        bounded: tuple[tuple[Path_, int], ...] = (
+            (("counter", "clockwise_when_at_least"), c.clockwise_when_at_least),
+            (("initial", "fx"), self.d.initial.fx),
+        )
+        for path, value in bounded:
+            if not counter.min <= value <= counter.max:
+                self.bad(
+                    path,
+                    f"{value} does not fit a {c.width_bits}-bit counter",
+                    f"use a value in {counter.min}..{counter.max}",
+                )
+        self.state_ref(("initial", "k1"), self.d.initial.k1)
+        self.action_ref(("invalid_input", "action"), self.d.invalid_input.action)
+        return counter
+
+    def invariants(self) -> tuple[Invariant, ...]:
+        invariants: list[Invariant] = []
+        names: set[str] = set()
+        for i, inv in enumerate(self.d.properties.invariants):
+            path: Path_ = ("properties", "invariants", i)
+            if inv.name in names:
+                self.bad((*path, "name"), f"duplicate invariant '{inv.name}'", "give each invariant its own name")
+            names.add(inv.name)
+            for j, forbidden in enumerate(inv.forbid):
+                self.action_ref((*path, "forbid", j), forbidden)
+            unless = self.cube((*path, "unless"), inv.unless) if inv.unless is not None else None
+            invariants.append(
+                Invariant(
+                    inv.name,
+                    inv.doc,
+                    self.cube((*path, "when"), inv.when),
+                    unless,
+                    frozenset(inv.forbid),
+                    self.pos.of(path),
+                )
+            )
+        return tuple(invariants)
+
+    def mirror(self) -> Mirror | None:
+        m = self.d.properties.mirror
+        if m is None:
+            return None
+        maps = {"sensors": (m.sensors, self.sensor_names), "actions": (m.actions, self.action_names)}
+        for label, (mapping, universe) in maps.items():
+            if set(mapping) != universe or set(mapping.values()) != universe:
+                self.bad(
+                    ("properties", "mirror", label),
+                    f"the mirror map of {label} is not one-to-one over all {label}",
+                    f"map each of {', '.join(sorted(universe))} to exactly one, each used once",
+                )
+        return Mirror(dict(m.sensors), dict(m.actions), self.pos.of(("properties", "mirror")))
+
+    def examples(self) -> tuple[Example, ...]:
+        examples: list[Example] = []
+        for i, ex in enumerate(self.d.examples):
+            path: Path_ = ("examples", i)
+            ok = self.state_ref((*path, "k"), ex.k, "k =") & self.state_ref((*path, "k1"), ex.k1, "k1 =")
+            self.action_ref((*path, "action"), ex.action)
+            if ok:
+                examples.append(
+                    Example(ex.ref, ex.k, ex.k1, ex.direction, ex.action, ex.contradicts, self.pos.of(path))
+                )
+        return tuple(examples)
+
+    def resolve(self, file: str, raw: bytes) -> Spec:
+        d = self.d
+        sensors, states, actions = self.sensors(), self.states(), self.actions()
+        table = self.table()
+        tiebreak, tiebreak_rows = self.tiebreak()
+        counter = self.counter()
+        invariants, mirror, examples = self.invariants(), self.mirror(), self.examples()
+        if self.problems:
+            raise SpecError(self.problems)
+        return Spec(
+            path=file,
+            sha256=hashlib.sha256(raw).hexdigest(),
+            name=d.meta.name,
+            c_prefix=d.meta.c_prefix,
+            title=d.meta.title,
+            source=d.meta.source,
+            threshold_m=d.sensing.threshold_m,
+            sensors=sensors,
+            states=states,
+            actions=actions,
+            table=table,
+            tiebreak=tiebreak,
+            table_rows={k: self.pos.key_of(("table", "rows", k)) for k in d.table.rows if k in self.valid},
+            tiebreak_rows=tiebreak_rows,
+            counter=counter,
+            initial_k1=d.initial.k1,
+            initial_fx=d.initial.fx,
+            invalid_action=d.invalid_input.action,
+            invalid_history=d.invalid_input.history,
+            invariants=invariants,
+            mirror=mirror,
+            examples=examples,
+            locations={section: self.pos.key_of((section,)) for section in d.model_fields_set},
+        )
+
+
+def load(path: str | Path) -> Spec:
+    """Load and cross-reference a spec file; raises SpecError listing every problem."""
+    p = Path(path)
+    file = display_path(p)
+    document = read(p, file)
+    d = _shape(document.data, document.positions)
+    return _Resolver(d, document.positions).resolve(file, document.raw)

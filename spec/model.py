@@ -1,0 +1,140 @@
+"""The resolved rule base: what every check, emitter and the reference semantics read.
+
+Every table entry keeps the file position it came from, so proofs can point at the
+cells involved and generated code can name its origin.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+from .errors import Location
+
+Direction = Literal["cw", "ccw"]
+DIRECTIONS: tuple[Direction, Direction] = ("cw", "ccw")
+FX = "fx"  # the Table 1 marker for "the counter decides"
+
+
+@dataclass(frozen=True)
+class Sensor:
+    name: str
+    from_deg: float
+    to_deg: float
+    index: int  # position in the sensor tuple, also its bit in classify's index
+
+
+@dataclass(frozen=True)
+class State:
+    id: int
+    name: str
+    cubes: tuple[tuple[tuple[str, bool], ...], ...]  # any-of, each a conjunction
+    location: Location
+
+    def holds(self, flags: dict[str, bool]) -> bool:
+        return any(all(flags[s] == v for s, v in cube) for cube in self.cubes)
+
+
+@dataclass(frozen=True)
+class Action:
+    name: str
+    code: int
+    v_mps: float
+    omega_radps: float
+    location: Location
+
+
+@dataclass(frozen=True)
+class Cell:
+    """One table entry: an action name, or FX in Table 1."""
+
+    value: str
+    location: Location
+
+
+@dataclass(frozen=True)
+class Counter:
+    width_bits: int
+    saturate: bool
+    increment_when_k1: frozenset[int]
+    decrement_when_k1: frozenset[int]
+    clockwise_when_at_least: int
+    location: Location
+
+    @property
+    def min(self) -> int:
+        return -(1 << (self.width_bits - 1))
+
+    @property
+    def max(self) -> int:
+        return (1 << (self.width_bits - 1)) - 1
+
+
+@dataclass(frozen=True)
+class Invariant:
+    name: str
+    doc: str
+    when: tuple[tuple[str, bool], ...]
+    unless: tuple[tuple[str, bool], ...] | None
+    forbid: frozenset[str]
+    location: Location
+
+
+@dataclass(frozen=True)
+class Mirror:
+    sensors: dict[str, str]
+    actions: dict[str, str]
+    location: Location
+
+
+@dataclass(frozen=True)
+class Example:
+    ref: str
+    k: int
+    k1: int
+    direction: Direction | None
+    action: str
+    contradicts: str | None
+    location: Location
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A loaded, cross-referenced spec. Tables may still have holes: checks find them."""
+
+    path: str
+    sha256: str
+    name: str
+    c_prefix: str
+    title: str
+    source: str
+    threshold_m: float
+    sensors: tuple[Sensor, ...]
+    states: tuple[State, ...]
+    actions: tuple[Action, ...]
+    table: dict[tuple[int, int], Cell]  # (k, k1) -> action name or FX
+    tiebreak: dict[Direction, dict[tuple[int, int], Cell]]  # only non-blank cells
+    table_rows: dict[int, Location]  # Table 1 row k -> where it is written
+    tiebreak_rows: dict[Direction, dict[int, Location]]
+    counter: Counter
+    initial_k1: int
+    initial_fx: int
+    invalid_action: str
+    invalid_history: Literal["keep", "reset"]
+    invariants: tuple[Invariant, ...]
+    mirror: Mirror | None
+    examples: tuple[Example, ...]
+    locations: dict[str, Location] = field(default_factory=dict)  # section -> position
+
+    @property
+    def state_ids(self) -> range:
+        return range(1, len(self.states) + 1)
+
+    def action(self, name: str) -> Action:
+        return next(a for a in self.actions if a.name == name)
+
+    def code(self, name: str) -> int:
+        return self.action(name).code
+
+    def state(self, k: int) -> State:
+        return self.states[k - 1]

@@ -1,0 +1,369 @@
+"""The z3 checks. Each returns proved or failed with a concrete counterexample and the
+spec locations of the entries involved; an unexpected solver problem is an error,
+never a crash.
+
+Well-formedness checks (completeness, disjointness, encoding) make the spec invalid
+when they fail: its tables would not define a function. The others are properties.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import z3
+
+from spec.errors import Location
+from spec.model import DIRECTIONS, Direction, Spec
+from spec.semantics import direction
+
+from .encoding import HOLE, Encoding
+
+Status = Literal["proved", "failed", "error"]
+SOLVER_TIMEOUT_MS = 60_000
+
+
+@dataclass
+class CheckResult:
+    name: str
+    title: str
+    status: Status
+    wellformedness: bool
+    counterexample: dict[str, Any] | None = None
+    location: list[str] = field(default_factory=list)
+    message: str = ""
+    notes: list[str] = field(default_factory=list)
+    seconds: float = 0.0
+
+    def as_json(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "title": self.title,
+            "status": self.status,
+            "wellformedness": self.wellformedness,
+            "counterexample": self.counterexample,
+            "location": self.location,
+            "message": self.message,
+            "notes": self.notes,
+            "seconds": round(self.seconds, 4),
+        }
+
+
+class _Failed(Exception):
+    def __init__(self, message: str, counterexample: dict[str, Any], location: list[str]) -> None:
+        super().__init__(message)
+        self.counterexample = counterexample
+        self.location = location
+
+
+def _solve(*constraints: z3.BoolRef) -> z3.ModelRef | None:
+    """A model of the constraints (a counterexample), or None when unsatisfiable."""
+    solver = z3.Solver()
+    solver.set("timeout", SOLVER_TIMEOUT_MS)
+    solver.add(*constraints)
+    verdict = solver.check()
+    if verdict == z3.unknown:
+        raise RuntimeError(f"z3 gave up: {solver.reason_unknown()}")
+    return solver.model() if verdict == z3.sat else None
+
+
+def _int(model: z3.ModelRef, term: z3.ExprRef) -> int:
+    value = model.eval(term, model_completion=True)
+    if isinstance(value, z3.BitVecNumRef):
+        return int(value.as_signed_long())
+    return int(value.as_long())
+
+
+class Checker:
+    def __init__(self, spec: Spec) -> None:
+        self.spec = spec
+        self.enc = Encoding(spec)
+        self.k, self.k1 = z3.Int("k"), z3.Int("k1")
+        self.cw = z3.Bool("cw")
+
+    # -- helpers --------------------------------------------------------------
+    def _name(self, code: int) -> str:
+        if code == HOLE:
+            return "(none)"
+        return next((a.name for a in self.spec.actions if a.code == code), str(code))
+
+    def _way(self, model: z3.ModelRef, cw: z3.BoolRef) -> Direction:
+        return "cw" if z3.is_true(model.eval(cw, model_completion=True)) else "ccw"
+
+    def _cells(self, k: int, k1: int, ways: tuple[Direction, ...] = DIRECTIONS) -> list[str]:
+        out = []
+        if (k, k1) in self.spec.table:
+            out.append(str(self.spec.table[(k, k1)].location))
+        for way in ways:
+            if (k, k1) in self.spec.tiebreak[way]:
+                out.append(str(self.spec.tiebreak[way][(k, k1)].location))
+        return out
+
+    def _tiebreak_place(self, way: Direction, k: int) -> Location:
+        """Where a missing tie-break entry belongs: its row, else the tie-break section."""
+        return (
+            self.spec.tiebreak_rows[way].get(k) or self.spec.locations.get("tiebreak") or self.spec.locations["table"]
+        )
+
+    def _cell_pair(self) -> z3.BoolRef:
+        return z3.And(self.enc.valid(self.k), self.enc.valid(self.k1))
+
+    # -- well-formedness ------------------------------------------------------
+    def completeness(self) -> None:
+        enc, k, k1, cw = self.enc, self.k, self.k1, self.cw
+        m = _solve(self._cell_pair(), enc.action(k, k1, cw) == HOLE)
+        if m is not None:
+            ki, k1i, way = _int(m, k), _int(m, k1), self._way(m, cw)
+            table = "Table 2 (cw)" if way == "cw" else "Table 3 (ccw)"
+            raise _Failed(
+                f"(k={ki}, k1={k1i}, {way}) resolves to no action: Table 1 says fx but {table} has no entry",
+                {"k": ki, "k1": k1i, "direction": way},
+                [*self._cells(ki, k1i), str(self._tiebreak_place(way, ki))],
+            )
+
+    def disjointness(self) -> None:
+        enc, k, k1 = self.enc, self.k, self.k1
+        for way in DIRECTIONS:
+            m = _solve(self._cell_pair(), z3.Not(enc.is_fx(k, k1)), enc.has_tiebreak(way, k, k1))
+            if m is not None:
+                ki, k1i = _int(m, k), _int(m, k1)
+                raise _Failed(
+                    f"(k={ki}, k1={k1i}) is defined twice: Table 1 says "
+                    f"'{self.spec.table[(ki, k1i)].value}' and the {way} tie-break says "
+                    f"'{self.spec.tiebreak[way][(ki, k1i)].value}' (a dead rule)",
+                    {"k": ki, "k1": k1i, "direction": way},
+                    self._cells(ki, k1i, (way,)),
+                )
+
+    def encoding(self) -> None:
+        enc = self.enc
+        s = enc.sensor_vars("")
+
+        def flags(m: z3.ModelRef, vars_: dict[str, z3.BoolRef]) -> dict[str, bool]:
+            return {name: z3.is_true(m.eval(v, model_completion=True)) for name, v in vars_.items()}
+
+        m = _solve(*[z3.Not(enc.predicate(k, s)) for k in self.spec.state_ids])
+        if m is not None:
+            raise _Failed(
+                f"sensor values {flags(m, s)} match no state",
+                {"sensors": flags(m, s)},
+                [str(self.spec.locations["states"])],
+            )
+        for a in self.spec.state_ids:
+            for b in self.spec.state_ids:
+                if a < b:
+                    m = _solve(enc.predicate(a, s), enc.predicate(b, s))
+                    if m is not None:
+                        raise _Failed(
+                            f"sensor values {flags(m, s)} match both state {a} and state {b}",
+                            {"sensors": flags(m, s), "states": [a, b]},
+                            [str(self.spec.state(a).location), str(self.spec.state(b).location)],
+                        )
+
+    # -- properties -----------------------------------------------------------
+    def update_order(self) -> None:
+        enc, k, k1 = self.enc, self.k, self.k1
+        fx = enc.counter_var("fx")
+        after, _ = enc.update(fx, k1)
+        m = _solve(self._cell_pair(), enc.decide(k, k1, fx) != enc.decide(k, k1, after))
+        if m is not None:
+            ki, k1i, fxi = _int(m, k), _int(m, k1), _int(m, fx)
+            raise _Failed(
+                f"(k={ki}, k1={k1i}, fx={fxi}): deciding after the counter update gives "
+                f"'{self._name(_int(m, enc.decide(k, k1, after)))}' instead of "
+                f"'{self._name(_int(m, enc.decide(k, k1, fx)))}'",
+                {
+                    "k": ki,
+                    "k1": k1i,
+                    "fx": fxi,
+                    "before": self._name(_int(m, enc.decide(k, k1, fx))),
+                    "after": self._name(_int(m, enc.decide(k, k1, after))),
+                },
+                [*self._cells(ki, k1i), str(self.spec.counter.location)],
+            )
+
+    def invariants(self) -> None:
+        enc, k, k1 = self.enc, self.k, self.k1
+        s = enc.sensor_vars("")
+        fx = enc.counter_var("fx")
+        for inv in self.spec.invariants:
+            condition = [enc.cube(inv.when, s)]
+            if inv.unless is not None:
+                condition.append(z3.Not(enc.cube(inv.unless, s)))
+            act = enc.decide(k, k1, fx)
+            forbidden = z3.Or(*[act == self.spec.code(a) for a in sorted(inv.forbid)])
+            m = _solve(enc.in_state(k, s), enc.valid(k1), *condition, forbidden)
+            if m is not None:
+                ki, k1i, fxi = _int(m, k), _int(m, k1), _int(m, fx)
+                sensors = {n: z3.is_true(m.eval(v, model_completion=True)) for n, v in s.items()}
+                way = direction(self.spec, fxi)
+                raise _Failed(
+                    f"invariant '{inv.name}' broken: with sensors {sensors} (k={ki}), k1={k1i}, "
+                    f"fx={fxi} ({way}) the action is '{self._name(_int(m, act))}'",
+                    {
+                        "invariant": inv.name,
+                        "sensors": sensors,
+                        "k": ki,
+                        "k1": k1i,
+                        "fx": fxi,
+                        "direction": way,
+                        "action": self._name(_int(m, act)),
+                    },
+                    [str(inv.location), *self._cells(ki, k1i, (way,))],
+                )
+
+    def mirror(self) -> None:
+        mir = self.spec.mirror
+        if mir is None:
+            raise _Failed("no mirror map is declared", {}, [])
+        enc = self.enc
+        s, t = enc.sensor_vars("a_"), enc.sensor_vars("b_")
+        ms = {name: s[mir.sensors[name]] for name in s}  # mirrored readings of s
+        mt = {name: t[mir.sensors[name]] for name in t}
+        k, k1, mk, mk1, cw = z3.Int("k"), z3.Int("k1"), z3.Int("mk"), z3.Int("mk1"), self.cw
+        pairing = [enc.in_state(k, s), enc.in_state(mk, ms), enc.in_state(k1, t), enc.in_state(mk1, mt)]
+        act, mirrored = enc.action(k, k1, cw), enc.action(mk, mk1, z3.Not(cw))
+        expect = z3.IntVal(HOLE)
+        for a, b in mir.actions.items():
+            expect = z3.If(act == self.spec.code(a), z3.IntVal(self.spec.code(b)), expect)
+        m = _solve(*pairing, mirrored != expect)
+        if m is not None:
+            ki, k1i, mki, mk1i, way = _int(m, k), _int(m, k1), _int(m, mk), _int(m, mk1), self._way(m, cw)
+            other: Direction = "ccw" if way == "cw" else "cw"
+            raise _Failed(
+                f"(k={ki}, k1={k1i}, {way}) gives '{self._name(_int(m, act))}' but its mirror "
+                f"(k={mki}, k1={mk1i}, {other}) gives '{self._name(_int(m, mirrored))}', "
+                f"expected '{self._name(_int(m, expect))}'",
+                {
+                    "k": ki,
+                    "k1": k1i,
+                    "direction": way,
+                    "action": self._name(_int(m, act)),
+                    "mirror": {"k": mki, "k1": mk1i, "direction": other, "action": self._name(_int(m, mirrored))},
+                },
+                self._cells(ki, k1i, (way,)) + self._cells(mki, mk1i, (other,)),
+            )
+        m = _solve(enc.in_state(k, s), enc.in_state(mk, ms), enc.delta(k) != -enc.delta(mk))
+        if m is not None:
+            ki, mki = _int(m, k), _int(m, mk)
+            raise _Failed(
+                f"the counter is not mirrored: k1={ki} changes it by {_int(m, enc.delta(k))} "
+                f"but its mirror k1={mki} by {_int(m, enc.delta(mk))}",
+                {"k1": ki, "mirror_k1": mki},
+                [str(self.spec.counter.location)],
+            )
+        inv = self.spec.invalid_action
+        if mir.actions[inv] != inv:
+            raise _Failed(
+                f"the invalid-input action '{inv}' mirrors to '{mir.actions[inv]}'",
+                {"action": inv, "mirror": mir.actions[inv]},
+                [str(mir.location)],
+            )
+
+    def counter_safety(self) -> None:
+        enc, k1 = self.enc, self.k1
+        fx = enc.counter_var("fx")
+        _, overflow = enc.update(fx, k1)
+        m = _solve(enc.valid(k1), overflow)
+        if m is not None:
+            fxi, k1i = _int(m, fx), _int(m, k1)
+            c = self.spec.counter
+            raise _Failed(
+                f"fx={fxi} with k1={k1i} overflows the {c.width_bits}-bit counter "
+                f"({'saturation is off' if not c.saturate else 'the guard misses it'}): "
+                "it wraps and flips the direction",
+                {"fx": fxi, "k1": k1i, "width_bits": c.width_bits},
+                [str(c.location)],
+            )
+
+    def examples(self) -> list[str]:
+        k, k1, cw = self.k, self.k1, self.cw
+        term = self.enc.action(k, k1, cw)
+        solver = z3.Solver()
+        notes: list[str] = []
+        for ex in self.spec.examples:
+            ways: tuple[Direction, ...] = (ex.direction,) if ex.direction else DIRECTIONS
+            clash = None
+            for way in ways:
+                solver.push()
+                solver.add(k == ex.k, k1 == ex.k1, cw == (way == "cw"), term != self.spec.code(ex.action))
+                if solver.check() == z3.sat:
+                    clash = (way, self._name(_int(solver.model(), term)))
+                solver.pop()
+                if clash:
+                    break
+            where = [str(ex.location), *self._cells(ex.k, ex.k1, ways)]
+            label = f"{ex.ref} (k={ex.k}, k1={ex.k1}{', ' + ex.direction if ex.direction else ''})"
+            if clash and not ex.contradicts:
+                raise _Failed(
+                    f"{label}: the paper narrates '{ex.action}' but the tables give '{clash[1]}' ({clash[0]}); "
+                    "mark it contradicts: with the reason, or fix the table",
+                    {
+                        "ref": ex.ref,
+                        "k": ex.k,
+                        "k1": ex.k1,
+                        "direction": clash[0],
+                        "narrated": ex.action,
+                        "tables": clash[1],
+                    },
+                    where,
+                )
+            if ex.contradicts and not clash:
+                raise _Failed(
+                    f"{label} is marked contradicts but agrees with the tables; remove the mark",
+                    {"ref": ex.ref, "k": ex.k, "k1": ex.k1, "narrated": ex.action},
+                    where,
+                )
+            if clash:
+                notes.append(
+                    f"{label}: narrated '{ex.action}', tables give '{clash[1]}' — tables win. {ex.contradicts}"
+                )
+        return notes
+
+
+@dataclass(frozen=True)
+class CheckDef:
+    name: str
+    title: str
+    wellformedness: bool
+    run: Callable[[Checker], list[str] | None]
+
+
+CHECKS: tuple[CheckDef, ...] = (
+    CheckDef("encoding", "state predicates partition the sensor space", True, Checker.encoding),
+    CheckDef("completeness", "every (k, k1, direction) resolves to an action", True, Checker.completeness),
+    CheckDef("disjointness", "tie-breaks define exactly the fx cells; no cell twice", True, Checker.disjointness),
+    CheckDef(
+        "update_order", "updating fx before or after the lookup never changes an action", False, Checker.update_order
+    ),
+    CheckDef("invariants", "declared invariants hold for all inputs", False, Checker.invariants),
+    CheckDef("mirror", "swapping left/right and cw/ccw maps the rule base onto itself", False, Checker.mirror),
+    CheckDef("counter_safety", "the fx update never overflows its declared width", False, Checker.counter_safety),
+    CheckDef(
+        "examples", "the paper's narrated examples agree with the tables, except those marked", False, Checker.examples
+    ),
+)
+
+
+def run_checks(spec: Spec, only: set[str] | None = None) -> list[CheckResult]:
+    """Run every check (or those named) on a loaded spec."""
+    checker = Checker(spec)
+    results = []
+    for c in CHECKS:
+        if only is not None and c.name not in only:
+            continue
+        start = time.perf_counter()
+        result = CheckResult(c.name, c.title, "proved", c.wellformedness)
+        try:
+            result.notes = c.run(checker) or []
+            result.message = "proved"
+        except _Failed as f:
+            result.status, result.message = "failed", str(f)
+            result.counterexample, result.location = f.counterexample, f.location
+        except (z3.Z3Exception, RuntimeError, KeyError, ValueError) as e:
+            result.status, result.message = "error", f"{type(e).__name__}: {e}"
+        result.seconds = time.perf_counter() - start
+        results.append(result)
+    return results

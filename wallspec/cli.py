@@ -1,0 +1,117 @@
+"""The ``wallspec`` command. Exit codes: 0 ok, 1 a property or lap failed, 2 bad input."""
+
+from __future__ import annotations
+
+import json
+import sys
+from collections.abc import Callable
+from functools import partial
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from spec import DEFAULT_SPEC, Spec, SpecError, load
+from spec.model import DIRECTIONS
+from spec.semantics import resolve
+
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    help="Keep a wall-following rule base in one checked YAML spec; prove it, "
+    "generate C, Python and Rust from it, and simulate it.",
+)
+# Wide enough for the 8-column grids when output goes to a CI log rather than a terminal.
+out = Console(highlight=False, width=None if sys.stdout.isatty() else 160)
+err = Console(stderr=True, highlight=False, width=None if sys.stderr.isatty() else 400)
+
+SpecArg = Annotated[Path, typer.Argument(help="the spec file", show_default=True)]
+JsonOpt = Annotated[bool, typer.Option("--json", help="machine-readable output on stdout")]
+
+
+def load_or_exit(path: Path) -> Spec:
+    """Load a spec; on failure print one line per problem and exit 2."""
+    try:
+        return load(path)
+    except SpecError as e:
+        for problem in e.problems[:20]:
+            err.print(str(problem), markup=False)
+        if len(e.problems) > 20:
+            err.print(f"... and {len(e.problems) - 20} more problems", markup=False)
+        raise typer.Exit(2) from None
+
+
+def emit_json(data: Any) -> None:
+    sys.stdout.write(json.dumps(data, indent=2, ensure_ascii=False) + "\n")
+
+
+@app.command()
+def check(spec: SpecArg = Path(DEFAULT_SPEC), as_json: JsonOpt = False) -> None:
+    """Prove the spec's well-formedness and properties with z3."""
+    from verify.checks import run_checks
+    from verify.verdict import exit_code, problem_lines
+
+    model = load_or_exit(spec)
+    results = run_checks(model)
+    if as_json:
+        emit_json({"spec": model.path, "sha256": model.sha256, "checks": [r.as_json() for r in results]})
+    else:
+        grid = Table(title=f"wallspec check {model.path}  (sha256 {model.sha256[:12]})")
+        for column in ("check", "status", "seconds", "result"):
+            grid.add_column(column)
+        colours = {"proved": "green", "failed": "red", "error": "magenta"}
+        for r in results:
+            grid.add_row(r.name, f"[{colours[r.status]}]{r.status}[/]", f"{r.seconds:.3f}", r.message)
+        out.print(grid)
+        for r in results:
+            for note in r.notes:
+                out.print(f"note ({r.name}): {note}", markup=False)
+            if r.counterexample is not None:
+                out.print(f"counterexample ({r.name}): {json.dumps(r.counterexample)}", markup=False)
+    for line in problem_lines(results):
+        err.print(line, markup=False)
+    raise typer.Exit(exit_code(results))
+
+
+@app.command()
+def table(spec: SpecArg = Path(DEFAULT_SPEC), as_json: JsonOpt = False) -> None:
+    """Print the fully resolved table: Table 1 and its cw and ccw resolutions."""
+    model = load_or_exit(spec)
+    from verify.checks import run_checks
+    from verify.verdict import problem_lines
+
+    broken = problem_lines([r for r in run_checks(model, {"completeness", "disjointness"})])
+    if broken:
+        for line in broken:
+            err.print(line, markup=False)
+        raise typer.Exit(2)
+    ids = list(model.state_ids)
+    if as_json:
+        emit_json(
+            [
+                {"k": k, "k1": k1, "direction": way, "action": (a := resolve(model, k, k1, way)), "code": model.code(a)}
+                for k in ids
+                for k1 in ids
+                for way in DIRECTIONS
+            ]
+        )
+        return
+    grids: list[tuple[str, Callable[[int, int], str]]] = [
+        ("Table 1 (fx = the counter decides)", lambda k, k1: model.table[(k, k1)].value),
+        *[(f"Resolved, {way}", partial(resolve, model, way=way)) for way in DIRECTIONS],
+    ]
+    for title, cell in grids:
+        grid = Table(title=title)
+        grid.add_column("k \\ k1")
+        for k1 in ids:
+            grid.add_column(str(k1))
+        for k in ids:
+            grid.add_row(f"{k} {model.state(k).name}", *[cell(k, k1) for k1 in ids])
+        out.print(grid)
+
+
+def main() -> None:
+    app()
