@@ -113,5 +113,49 @@ def table(spec: SpecArg = Path(DEFAULT_SPEC), as_json: JsonOpt = False) -> None:
         out.print(grid)
 
 
+@app.command()
+def generate(
+    spec: SpecArg = Path(DEFAULT_SPEC),
+    out_dir: Annotated[Path, typer.Option("--out", help="output directory")] = Path("generated"),
+    check_only: Annotated[bool, typer.Option("--check", help="write nothing; exit 1 if DIR is stale")] = False,
+    allow_failed_proofs: Annotated[
+        bool, typer.Option("--allow-failed-proofs", help="generate even when a property fails")
+    ] = False,
+) -> None:
+    """Prove the spec, then render C, Python, Rust and the conformance vectors."""
+    from codegen.generate import render_all
+    from codegen.writer import stale, write_tree
+    from verify.checks import run_checks
+    from verify.verdict import exit_code, problem_lines
+
+    model = load_or_exit(spec)
+    results = run_checks(model)
+    verdict = exit_code(results)
+    for line in problem_lines(results):
+        err.print(line, markup=False)
+    if verdict == 2 or (verdict == 1 and not allow_failed_proofs):
+        err.print("nothing written" + ("" if verdict == 2 else " (--allow-failed-proofs overrides)"))
+        raise typer.Exit(verdict)
+    files = render_all(model)
+    if check_only:
+        wrong = stale(out_dir, files)
+        for path in wrong:
+            err.print(f"{out_dir / path}: stale — run `wallspec generate {model.path}`", markup=False)
+        if not wrong:
+            out.print(f"{out_dir}: up to date with {model.path} ({len(files)} files)")
+        raise typer.Exit(1 if wrong else 0)
+    try:
+        changed = write_tree(out_dir, files)
+    except OSError as e:
+        err.print(
+            f"{out_dir}: cannot write ({e.strerror}) — check the directory and its permissions; nothing was changed",
+            markup=False,
+        )
+        raise typer.Exit(2) from None
+    out.print(
+        f"{out_dir}: {len(changed)} of {len(files)} files changed" + (f": {', '.join(changed)}" if changed else "")
+    )
+
+
 def main() -> None:
     app()

@@ -1,0 +1,33 @@
+"""The C emitter: a header and a source file, C99, tables in flash on AVR."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..render import environment
+from ..view import View
+
+_ENV = environment(Path(__file__).parent)
+_FX_TYPES = {8: ("int8_t", "uint8_t"), 16: ("int16_t", "uint16_t"), 32: ("int32_t", "uint32_t")}
+
+
+def emit(view: View) -> dict[str, str]:
+    """Relative path -> text of every C file."""
+    width = view.spec.counter.width_bits
+    fx_type, ufx_type = _FX_TYPES[width]
+    context = {
+        "v": view,
+        "p": view.spec.c_prefix,
+        "P": view.spec.c_prefix.upper(),
+        "guard": f"{view.spec.name.upper()}_H",
+        "fx_type": fx_type,
+        "ufx_type": ufx_type,
+        # INT*_MIN spelled so it is an int-typed constant expression of the right width.
+        "fx_min": f"INT{width}_MIN",
+        "fx_max": f"INT{width}_MAX",
+    }
+    name = view.spec.name
+    return {
+        f"c/{name}.h": _ENV.get_template("wallfollow.h.j2").render(context),
+        f"c/{name}.c": _ENV.get_template("wallfollow.c.j2").render(context),
+    }

@@ -1,0 +1,129 @@
+"""Writing a generated tree all-or-nothing.
+
+The new tree is staged beside the output directory and swapped in with one atomic
+``renameat2(RENAME_EXCHANGE)``, so a reader (or a crash) sees either the complete
+old set or the complete new set. Files the generator does not own (build outputs,
+caches) are carried over. ``MANIFEST`` lists the owned files and their hashes.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import fcntl
+import hashlib
+import os
+import shutil
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+
+MANIFEST = "MANIFEST"
+_RENAME_EXCHANGE = 2
+_AT_FDCWD = -100
+
+
+def manifest(files: dict[str, bytes], header: str) -> bytes:
+    lines = [f"# {header}", "# sha256  path", *(f"{hashlib.sha256(files[p]).hexdigest()}  {p}" for p in sorted(files))]
+    return ("\n".join(lines) + "\n").encode()
+
+
+def _owned(out: Path) -> set[str]:
+    try:
+        text = (out / MANIFEST).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return set()
+    return {line.split("  ", 1)[1] for line in text.splitlines() if "  " in line and not line.startswith("#")}
+
+
+def stale(out: Path, files: dict[str, bytes]) -> list[str]:
+    """Owned paths whose content on disk differs from ``files`` (missing, changed or obsolete)."""
+    wrong = []
+    for rel, data in sorted(files.items()):
+        try:
+            if (out / rel).read_bytes() != data:
+                wrong.append(rel)
+        except OSError:
+            wrong.append(rel)
+    wrong += sorted(p for p in _owned(out) - set(files) if (out / p).exists())
+    return wrong
+
+
+def _exchange(a: Path, b: Path) -> None:
+    libc = ctypes.CDLL(None, use_errno=True)
+    renameat2 = getattr(libc, "renameat2", None)
+    if renameat2 is not None:
+        if renameat2(_AT_FDCWD, os.fsencode(a), _AT_FDCWD, os.fsencode(b), _RENAME_EXCHANGE) == 0:
+            return
+        errno = ctypes.get_errno()
+        if errno not in (22, 38, 95):  # EINVAL, ENOSYS, EOPNOTSUPP: no exchange here
+            raise OSError(errno, os.strerror(errno), str(b))
+    # Portable fallback: two renames; a crash between them leaves the old tree in `a`.
+    backup = a.with_name(a.name + ".old")
+    os.rename(b, backup)
+    os.rename(a, b)
+    os.rename(backup, a)
+
+
+@contextlib.contextmanager
+def _locked(directory: Path) -> Iterator[None]:
+    fd = os.open(directory, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(fd)
+
+
+def _foreign(out: Path, owned: set[str]) -> list[str]:
+    """Top-most entries under ``out`` that hold no owned file (e.g. rust/target)."""
+    ancestors = {str(Path(p).parents[i]) for p in owned for i in range(len(Path(p).parents) - 1)}
+    found: list[str] = []
+    for root, dirs, names in os.walk(out):
+        rel_root = os.path.relpath(root, out)
+        for name in [*dirs, *names]:
+            rel = name if rel_root == "." else f"{rel_root}/{name}"
+            if rel not in owned and rel not in ancestors:
+                found.append(rel)
+        dirs[:] = [d for d in dirs if (d if rel_root == "." else f"{rel_root}/{d}") in ancestors]
+    return found
+
+
+def _fsync_write(path: Path, data: bytes) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "wb") as f:
+        f.write(data)
+        f.flush()
+        os.fsync(f.fileno())
+
+
+def write_tree(out: Path, files: dict[str, bytes]) -> list[str]:
+    """Make ``out`` hold exactly ``files`` (plus foreign entries); returns the changed paths."""
+    out = out.absolute()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    prefix = f".{out.name}.staging-"
+    with _locked(out.parent):
+        for leftover in out.parent.glob(prefix + "*"):  # from a killed run; we hold the lock
+            shutil.rmtree(leftover, ignore_errors=True)
+        changed = stale(out, files) if out.exists() else sorted(files)
+        if not changed:
+            return []
+        staging = Path(tempfile.mkdtemp(prefix=prefix, dir=out.parent))
+        try:
+            for rel, data in files.items():
+                _fsync_write(staging / rel, data)
+            if out.exists():
+                for rel in _foreign(out, _owned(out) | set(files)):
+                    (staging / rel).parent.mkdir(parents=True, exist_ok=True)
+                    os.rename(out / rel, staging / rel)
+                _exchange(staging, out)
+            else:
+                os.rename(staging, out)
+            dir_fd = os.open(out.parent, os.O_RDONLY)
+            try:
+                os.fsync(dir_fd)
+            finally:
+                os.close(dir_fd)
+        finally:
+            shutil.rmtree(staging, ignore_errors=True)
+        return changed
