@@ -64,7 +64,7 @@ def _sequences(spec: Spec) -> list[dict[str, Any]]:
         ("saturate_down_then_every_state", [dec] * (spec.initial_fx - c.min + 3) + list(spec.state_ids)),
         ("full_swing", [inc] * (span // 2 + 2) + [dec] * (span + 3) + [inc] * 4 + list(spec.state_ids)),
         ("counter_sign_flips", [inc, dec] * 8 + [dec, dec, inc, inc, inc] * 4 + list(spec.state_ids) * 2),
-        ("invalid_inputs", [0, inc, 0, n + 1, dec, 255, 1, n, 200, n + 1, 0, 0, 2] + list(spec.state_ids)),
+        ("invalid_inputs", [0, inc, 0, n + 1, dec, 255, 1, n, 200, n + 1, 0, 0, 2, *spec.state_ids]),
     ]
     seqs += [(f"random_{i:02d}", [rng.randint(1, n) for _ in range(96)]) for i in range(16)]
     seqs += [

@@ -33,6 +33,7 @@ class SpecError(Exception):
     """A spec that cannot be loaded; carries every problem found, in file order."""
 
     def __init__(self, problems: list[Problem]) -> None:
-        ordered = sorted(problems, key=lambda p: (p.location.line, p.location.col))
+        unique = list(dict.fromkeys(problems))  # an alias repeats its anchor's problem
+        ordered = sorted(unique, key=lambda p: (p.location.line, p.location.col))
         self.problems = ordered
         super().__init__("\n".join(str(p) for p in ordered))

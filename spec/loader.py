@@ -45,8 +45,8 @@ def _describe(value: Any) -> str:
         return "a mapping"
     if isinstance(value, list):
         return "a list"
-    text = repr(value)
-    return text if len(text) <= 40 else text[:37] + "..."
+    text = repr(value) if not isinstance(value, str) else f"the text '{value}'"
+    return text if len(text) <= 48 else text[:45] + "..."
 
 
 def _model_at(path: Path_) -> type[BaseModel] | None:

@@ -78,9 +78,11 @@ tiebreak:
       8: [left, left, left, left]
 
 # §1.2: f_x accumulates +1 when k1 = 2 and -1 when k1 = 4; f_x >= 0 means clockwise.
-# 16 bits with saturation: the sign is all that matters, and it never wraps.
+# 8 bits with saturation: only the sign is read, it never wraps, and a saturated
+# counter still turns round within 128 cycles (12.8 s at 10 Hz) when the robot starts
+# following walls the other way. It also keeps wf_step under 60 AVR cycles.
 counter:
-  width_bits: 16
+  width_bits: 8
   saturate: true
   increment_when_k1: [2]
   decrement_when_k1: [4]

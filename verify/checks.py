@@ -36,6 +36,7 @@ class CheckResult:
     message: str = ""
     notes: list[str] = field(default_factory=list)
     seconds: float = 0.0
+    skipped: bool = False  # not run because the tables are not well-formed
 
     def as_json(self) -> dict[str, Any]:
         return {
@@ -48,6 +49,7 @@ class CheckResult:
             "message": self.message,
             "notes": self.notes,
             "seconds": round(self.seconds, 4),
+            "skipped": self.skipped,
         }
 
 
@@ -216,8 +218,7 @@ class Checker:
 
     def mirror(self) -> None:
         mir = self.spec.mirror
-        if mir is None:
-            raise _Failed("no mirror map is declared", {}, [])
+        assert mir is not None  # run_checks skips specs that declare none
         enc = self.enc
         s, t = enc.sensor_vars("a_"), enc.sensor_vars("b_")
         ms = {name: s[mir.sensors[name]] for name in s}  # mirrored readings of s
@@ -299,7 +300,7 @@ class Checker:
             if clash and not ex.contradicts:
                 raise _Failed(
                     f"{label}: the paper narrates '{ex.action}' but the tables give '{clash[1]}' ({clash[0]}); "
-                    "mark it contradicts: with the reason, or fix the table",
+                    "the tables are authoritative",
                     {
                         "ref": ex.ref,
                         "k": ex.k,
@@ -329,6 +330,8 @@ class CheckDef:
     title: str
     wellformedness: bool
     run: Callable[[Checker], list[str] | None]
+    reads_tables: bool = True
+    applies: Callable[[Spec], bool] = lambda _spec: True
 
 
 CHECKS: tuple[CheckDef, ...] = (
@@ -339,8 +342,16 @@ CHECKS: tuple[CheckDef, ...] = (
         "update_order", "updating fx before or after the lookup never changes an action", False, Checker.update_order
     ),
     CheckDef("invariants", "declared invariants hold for all inputs", False, Checker.invariants),
-    CheckDef("mirror", "swapping left/right and cw/ccw maps the rule base onto itself", False, Checker.mirror),
-    CheckDef("counter_safety", "the fx update never overflows its declared width", False, Checker.counter_safety),
+    CheckDef(
+        "mirror",
+        "swapping left/right and cw/ccw maps the rule base onto itself",
+        False,
+        Checker.mirror,
+        applies=lambda spec: spec.mirror is not None,
+    ),
+    CheckDef(
+        "counter_safety", "the fx update never overflows its declared width", False, Checker.counter_safety, False
+    ),
     CheckDef(
         "examples", "the paper's narrated examples agree with the tables, except those marked", False, Checker.examples
     ),
@@ -350,12 +361,17 @@ CHECKS: tuple[CheckDef, ...] = (
 def run_checks(spec: Spec, only: set[str] | None = None) -> list[CheckResult]:
     """Run every check (or those named) on a loaded spec."""
     checker = Checker(spec)
-    results = []
+    results: list[CheckResult] = []
     for c in CHECKS:
-        if only is not None and c.name not in only:
+        if (only is not None and c.name not in only) or not c.applies(spec):
             continue
         start = time.perf_counter()
         result = CheckResult(c.name, c.title, "proved", c.wellformedness)
+        if c.reads_tables and not c.wellformedness and any(r.wellformedness and r.status != "proved" for r in results):
+            result.status, result.skipped = "error", True
+            result.message = "not checked: the tables are not well-formed (see the failed checks above)"
+            results.append(result)
+            continue
         try:
             result.notes = c.run(checker) or []
             result.message = "proved"

@@ -29,7 +29,7 @@ def problem_lines(results: Sequence[CheckResult]) -> list[str]:
     """``file:line:col: what — fix`` for every failed or errored check."""
     lines = []
     for r in results:
-        if r.status == "proved":
+        if r.status == "proved" or r.skipped:
             continue
         where = r.location[0] if r.location else "?"
         lines.append(f"{where}: {r.name} {r.status}: {r.message} — {FIXES[r.name]}")

@@ -66,6 +66,11 @@ def check(spec: SpecArg = Path(DEFAULT_SPEC), as_json: JsonOpt = False) -> None:
         for r in results:
             grid.add_row(r.name, f"[{colours[r.status]}]{r.status}[/]", f"{r.seconds:.3f}", r.message)
         out.print(grid)
+        from verify.checks import CHECKS
+
+        for c in CHECKS:
+            if c.name not in {r.name for r in results}:
+                out.print(f"{c.name}: not declared in this spec, nothing to prove")
         for r in results:
             for note in r.notes:
                 out.print(f"note ({r.name}): {note}", markup=False)

@@ -25,6 +25,8 @@ def emit(view: View) -> dict[str, str]:
         # INT*_MIN spelled so it is an int-typed constant expression of the right width.
         "fx_min": f"INT{width}_MIN",
         "fx_max": f"INT{width}_MAX",
+        # The flat table index fits a byte up to 16 states: cheaper on an 8-bit MCU.
+        "index_type": "uint8_t" if len(view.spec.states) ** 2 <= 256 else "uint16_t",
     }
     name = view.spec.name
     return {

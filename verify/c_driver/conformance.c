@@ -1,0 +1,60 @@
+/* Native conformance driver: runs the translated vectors against the generated C,
+ * built with -fsanitize=address,undefined so hostile inputs (k, k1 in {0, 9, 255},
+ * fx at INT32_MIN/INT32_MAX) would trip any undefined behaviour. Exit 0 = conforms. */
+#include <stdint.h>
+#include <stdio.h>
+
+#include "vectors.h"
+
+#define COUNT(a) (sizeof(a) / sizeof((a)[0]))
+
+int main(void)
+{
+    unsigned long failures = 0, checked = 0;
+    size_t i;
+    for (i = 0; i < COUNT(classify_cases); i += N_SENSORS + 1) {
+        uint8_t got = classify_flags(&classify_cases[i]);
+        checked++;
+        if (got != classify_cases[i + N_SENSORS]) {
+            printf("classify case %lu: expected %u, got %u\n", (unsigned long)i, classify_cases[i + N_SENSORS], got);
+            failures++;
+        }
+    }
+    for (i = 0; i < COUNT(decide_cases); i++) {
+        const decide_case_t *c = &decide_cases[i];
+        int8_t got = DECIDE(c->k, c->k1, c->fx);
+        checked++;
+        if (got != c->action) {
+            printf("decide(%u, %u, %ld): expected %d, got %d\n", c->k, c->k1, (long)c->fx, c->action, got);
+            failures++;
+        }
+    }
+    for (i = 0; i < COUNT(sequences); i++) {
+        const sequence_t *q = &sequences[i];
+        state_t s;
+        uint32_t run = q->first_action, left_in_run = action_runs[run].repeat, r, n;
+        INIT(&s);
+        for (r = q->first_step; r < q->first_step + q->n_steps; r++) {
+            for (n = 0; n < step_runs[r].repeat; n++) {
+                int8_t got = STEP(&s, step_runs[r].value);
+                if (left_in_run == 0) {
+                    run++;
+                    left_in_run = action_runs[run].repeat;
+                }
+                left_in_run--;
+                checked++;
+                if (got != action_runs[run].value) {
+                    printf("sequence %s: expected %d, got %d\n", q->name, action_runs[run].value, got);
+                    failures++;
+                }
+            }
+        }
+        if (s.k1 != q->final_k1 || (int32_t)s.fx != q->final_fx) {
+            printf("sequence %s: final (k1, fx) expected (%u, %ld), got (%u, %ld)\n", q->name, q->final_k1,
+                   (long)q->final_fx, s.k1, (long)s.fx);
+            failures++;
+        }
+    }
+    printf("%lu checked, %lu failed\n", checked, failures);
+    return failures == 0 ? 0 : 1;
+}

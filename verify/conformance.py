@@ -1,0 +1,106 @@
+"""Conformance: run the shared vectors (generated/vectors.json) against any target,
+and translate them for native drivers (as Kaitai Struct translates its test specs)."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from codegen.vectors import expand
+
+from .targets import Target
+
+
+@dataclass(frozen=True)
+class Mismatch:
+    case: str
+    expected: Any
+    got: Any
+
+    def __str__(self) -> str:
+        return f"{self.case}: expected {self.expected}, got {self.got}"
+
+
+def read_vectors(path: Path) -> dict[str, Any]:
+    data: dict[str, Any] = json.loads(path.read_text(encoding="utf-8"))
+    return data
+
+
+def run_vectors(target: Target, vectors: dict[str, Any]) -> list[Mismatch]:
+    """Every disagreement between the target and the vectors (empty when it conforms)."""
+    bad: list[Mismatch] = []
+    for case in vectors["classify"]:
+        got = target.classify([bool(f) for f in case["flags"]])
+        if got != case["k"]:
+            bad.append(Mismatch(f"classify{tuple(case['flags'])}", case["k"], got))
+    for case in [*vectors["decide"], *vectors["examples"]]:
+        got = target.decide(case["k"], case["k1"], case["fx"])
+        if got != case["action"]:
+            bad.append(Mismatch(f"decide({case['k']}, {case['k1']}, {case['fx']})", case["action"], got))
+    for seq in vectors["sequences"]:
+        ctl = target.controller()
+        actions = [ctl.step(k) for k in expand(seq["steps"])]
+        expected = expand(seq["actions"])
+        if actions != expected:
+            at = next(i for i, (a, b) in enumerate(zip(actions, expected, strict=True)) if a != b)
+            bad.append(Mismatch(f"sequence {seq['name']} step {at}", expected[at], actions[at]))
+        final = {"k1": ctl.k1, "fx": ctl.fx}
+        if final != seq["final"]:
+            bad.append(Mismatch(f"sequence {seq['name']} final state", seq["final"], final))
+    return bad
+
+
+def _c_array(name: str, ctype: str, rows: list[str]) -> list[str]:
+    return [f"static const {ctype} {name}[] = {{", *[f"    {r}," for r in rows], "};"]
+
+
+def _int32(value: int) -> str:
+    return "INT32_MIN" if value == -(2**31) else f"{value}L"
+
+
+def c_header(vectors: dict[str, Any], name: str, prefix: str) -> str:
+    """The vectors as C arrays plus ABI aliases, for the generic driver conformance.c."""
+    n_sensors = len(vectors["sensors"])
+    flags = ", ".join(f"f[{i}]" for i in range(n_sensors))
+    lines = [
+        "/* Conformance vectors translated from generated/vectors.json. Test input, do not edit. */",
+        f'#include "{name}.h"',
+        f"typedef {prefix}_state_t state_t;",
+        f"#define INIT {prefix}_init",
+        f"#define DECIDE {prefix}_decide",
+        f"#define STEP {prefix}_step",
+        f"static uint8_t classify_flags(const uint8_t *f) {{ return {prefix}_classify({flags}); }}",
+        f"#define N_SENSORS {n_sensors}",
+        "typedef struct { uint8_t k, k1; int32_t fx; int8_t action; } decide_case_t;",
+        "typedef struct { uint8_t value; uint32_t repeat; } step_run_t;",
+        "typedef struct { int8_t value; uint32_t repeat; } action_run_t;",
+        "typedef struct { const char *name; uint32_t first_step, n_steps, first_action, n_actions;"
+        " uint8_t final_k1; int32_t final_fx; } sequence_t;",
+    ]
+    lines += _c_array(
+        "classify_cases", "uint8_t", [", ".join(map(str, c["flags"])) + f", {c['k']}" for c in vectors["classify"]]
+    )
+    lines += _c_array(
+        "decide_cases",
+        "decide_case_t",
+        [
+            f"{{{c['k']}u, {c['k1']}u, {_int32(c['fx'])}, {c['action']}}}"
+            for c in [*vectors["decide"], *vectors["examples"]]
+        ],
+    )
+    steps: list[str] = []
+    actions: list[str] = []
+    seqs: list[str] = []
+    for seq in vectors["sequences"]:
+        seqs.append(
+            f'{{"{seq["name"]}", {len(steps)}u, {len(seq["steps"])}u, {len(actions)}u, '
+            f"{len(seq['actions'])}u, {seq['final']['k1']}u, {_int32(seq['final']['fx'])}}}"
+        )
+        steps += [f"{{{v}u, {n}u}}" for v, n in seq["steps"]]
+        actions += [f"{{{v}, {n}u}}" for v, n in seq["actions"]]
+    lines += _c_array("step_runs", "step_run_t", steps)
+    lines += _c_array("action_runs", "action_run_t", actions)
+    lines += _c_array("sequences", "sequence_t", seqs)
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,220 @@
+"""The implementations of a spec, behind one interface: the reference semantics, the
+generated Python module, and the generated C and Rust libraries through one ctypes
+harness over the pinned C ABI. Native libraries are built on demand into ``build/``.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import hashlib
+import importlib.util
+import os
+import shutil
+import subprocess
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from types import ModuleType
+from typing import Any, Protocol
+
+from spec import semantics
+from spec.model import Spec
+
+IMPLEMENTATIONS = ("reference", "python", "c", "rust")
+SANITIZE = ("-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer")
+C_FLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
+
+
+class BuildError(Exception):
+    """A generated target failed to build; the message carries the compiler's output."""
+
+
+class Stepper(Protocol):
+    @property
+    def k1(self) -> int: ...
+    @property
+    def fx(self) -> int: ...
+    def step(self, k: int) -> int: ...
+
+
+class Target(Protocol):
+    @property
+    def name(self) -> str: ...
+
+    def classify(self, flags: Sequence[bool]) -> int: ...
+    def decide(self, k: int, k1: int, fx: int) -> int: ...
+    def controller(self) -> Stepper: ...
+
+
+@dataclass(frozen=True)
+class Reference:
+    spec: Spec
+    name: str = "reference"
+
+    def classify(self, flags: Sequence[bool]) -> int:
+        return semantics.classify(self.spec, flags)
+
+    def decide(self, k: int, k1: int, fx: int) -> int:
+        return semantics.decide(self.spec, k, k1, fx)
+
+    def controller(self) -> Stepper:
+        return semantics.Controller(self.spec)
+
+
+@dataclass(frozen=True)
+class PythonModule:
+    module: ModuleType
+    name: str = "python"
+
+    def classify(self, flags: Sequence[bool]) -> int:
+        return int(self.module.classify(*flags))
+
+    def decide(self, k: int, k1: int, fx: int) -> int:
+        return int(self.module.decide(k, k1, fx))
+
+    def controller(self) -> Stepper:
+        ctl: Stepper = self.module.Controller()
+        return ctl
+
+
+class _CController:
+    """A wf_state_t owned by Python, stepped through the C ABI."""
+
+    def __init__(self, lib: NativeLibrary) -> None:
+        self._lib = lib
+        self._state = lib.state_type()
+        lib.fn("init")(ctypes.byref(self._state))
+
+    @property
+    def k1(self) -> int:
+        return int(self._state.k1)
+
+    @property
+    def fx(self) -> int:
+        return int(self._state.fx)
+
+    def step(self, k: int) -> int:
+        return int(self._lib.fn("step")(ctypes.byref(self._state), k))
+
+
+class NativeLibrary:
+    """A shared library exporting the pinned C ABI with the spec's prefix."""
+
+    def __init__(self, name: str, path: Path, spec: Spec) -> None:
+        self.name = name
+        self.path = path
+        self._lib = ctypes.CDLL(str(path))
+        fx_type = {8: ctypes.c_int8, 16: ctypes.c_int16, 32: ctypes.c_int32}[spec.counter.width_bits]
+        self.state_type: type[ctypes.Structure] = type(
+            "State", (ctypes.Structure,), {"_fields_": [("k1", ctypes.c_uint8), ("fx", fx_type)]}
+        )
+        self._prefix = spec.c_prefix
+        pointer = ctypes.POINTER(self.state_type)
+        signatures: dict[str, tuple[Any, list[Any]]] = {
+            "init": (None, [pointer]),
+            "classify": (ctypes.c_uint8, [ctypes.c_uint8] * len(spec.sensors)),
+            "decide": (ctypes.c_int8, [ctypes.c_uint8, ctypes.c_uint8, ctypes.c_int32]),
+            "step": (ctypes.c_int8, [pointer, ctypes.c_uint8]),
+        }
+        for short, (restype, argtypes) in signatures.items():
+            fn = self.fn(short)
+            fn.restype, fn.argtypes = restype, argtypes
+
+    def fn(self, short: str) -> Any:
+        """The ctypes function ``<prefix>_<short>``."""
+        return getattr(self._lib, f"{self._prefix}_{short}")
+
+    def classify(self, flags: Sequence[bool]) -> int:
+        return int(self.fn("classify")(*[int(bool(f)) for f in flags]))
+
+    def decide(self, k: int, k1: int, fx: int) -> int:
+        return int(self.fn("decide")(k, k1, fx))
+
+    def controller(self) -> Stepper:
+        return _CController(self)
+
+
+def _digest(paths: Sequence[Path], *extra: str) -> str:
+    h = hashlib.sha256()
+    for p in paths:
+        h.update(p.read_bytes())
+    for e in extra:
+        h.update(e.encode())
+    return h.hexdigest()[:16]
+
+
+def _run(cmd: Sequence[str], cwd: Path | None = None, env: dict[str, str] | None = None) -> None:
+    proc = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, check=False)
+    if proc.returncode != 0:
+        raise BuildError(f"{' '.join(cmd)} failed:\n{proc.stdout}{proc.stderr}".strip())
+
+
+def build_c(spec: Spec, generated: Path, build: Path, sanitize: bool = False) -> Path:
+    """Compile generated/c into a shared library (cached by source hash)."""
+    source = generated / "c" / f"{spec.name}.c"
+    header = source.with_suffix(".h")
+    flags = [*C_FLAGS, "-O2", "-shared", "-fPIC", *(SANITIZE if sanitize else ())]
+    out = build / f"lib{spec.name}-c-{_digest([source, header], *flags)}.so"
+    if not out.exists():
+        build.mkdir(parents=True, exist_ok=True)
+        tmp = out.with_suffix(f".{os.getpid()}.tmp")
+        _run([os.environ.get("CC", "gcc"), *flags, "-o", str(tmp), str(source)])
+        os.replace(tmp, out)
+    return out
+
+
+def build_rust(spec: Spec, generated: Path, build: Path) -> Path:
+    """``cargo build --release`` of generated/rust into build/cargo (cargo caches)."""
+    crate = generated / "rust"
+    if shutil.which("cargo") is None:
+        raise BuildError("cargo is not installed — install Rust (rustup or Debian's cargo)")
+    target_dir = (build / "cargo").absolute()
+    env = {**os.environ, "CARGO_TARGET_DIR": str(target_dir)}
+    _run(["cargo", "build", "--release", "--quiet", "--offline"], cwd=crate, env=env)
+    return target_dir / "release" / f"lib{spec.name}.so"
+
+
+def load_python(spec: Spec, generated: Path) -> ModuleType:
+    """Import generated/python/<name> under a name unique to its spec hash."""
+    init = generated / "python" / spec.name / "__init__.py"
+    unique = f"_wallspec_{spec.name}_{spec.sha256[:12]}"
+    if unique in sys.modules:
+        return sys.modules[unique]
+    loader_spec = importlib.util.spec_from_file_location(unique, init)
+    if loader_spec is None or loader_spec.loader is None:
+        raise BuildError(f"cannot import {init}")
+    module = importlib.util.module_from_spec(loader_spec)
+    sys.modules[unique] = module
+    loader_spec.loader.exec_module(module)
+    return module
+
+
+def generated_for(spec: Spec, generated: Path, build: Path) -> Path:
+    """The generated tree for this spec: ``generated`` if it was made from it, else a
+    fresh rendering under build/ (e.g. for spec/current_only.yaml)."""
+    vectors = generated / "vectors.json"
+    if vectors.exists() and f'"sha256": "{spec.sha256}"' in vectors.read_text(encoding="utf-8"):
+        return generated
+    from codegen.generate import render_all
+    from codegen.writer import write_tree
+
+    tree = build / f"generated-{spec.name}-{spec.sha256[:12]}"
+    write_tree(tree, render_all(spec))
+    return tree
+
+
+def load_target(
+    impl: str, spec: Spec, generated: Path = Path("generated"), build: Path = Path("build"), sanitize: bool = False
+) -> Target:
+    """One implementation of the spec by name: reference, python, c or rust."""
+    if impl == "reference":
+        return Reference(spec)
+    tree = generated_for(spec, generated, build)
+    if impl == "python":
+        return PythonModule(load_python(spec, tree))
+    if impl == "c":
+        return NativeLibrary("c", build_c(spec, tree, build, sanitize), spec)
+    if impl == "rust":
+        return NativeLibrary("rust", build_rust(spec, tree, build), spec)
+    raise ValueError(f"unknown implementation '{impl}' — use one of {', '.join(IMPLEMENTATIONS)}")
