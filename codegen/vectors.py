@@ -57,7 +57,9 @@ def _sequences(spec: Spec) -> list[dict[str, Any]]:
     dec = min(c.decrement_when_k1, default=1)
     span = c.max - c.min
     rng = random.Random(SEED)
-    every_pair = [k for k in spec.state_ids for _ in range(2)] + [k1 for k1 in spec.state_ids for k in spec.state_ids]
+    # Each k twice, then k1 followed by k for every pair: every (k, k1) transition occurs.
+    every_pair = [k for k in spec.state_ids for _ in range(2)]
+    every_pair += [s for k1 in spec.state_ids for k in spec.state_ids for s in (k1, k)]
     seqs = [
         ("every_state_twice_then_each_pair", every_pair),
         ("saturate_up_then_every_state", [inc] * (c.max - spec.initial_fx + 3) + list(spec.state_ids)),

@@ -14,7 +14,8 @@ from spec import Spec, load
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "spec" / "wall_following.yaml"
 FIXTURES = ROOT / "tests" / "fixtures"
-WALLSPEC = [sys.executable, "-m", "wallspec"]
+# The installed console script, as a user runs it (``python -m`` would put the cwd on sys.path).
+WALLSPEC = [str(Path(sys.executable).with_name("wallspec"))]
 
 
 @pytest.fixture(scope="session")

@@ -1,0 +1,175 @@
+"""The generator: deterministic, traceable, gated by the checker, atomic on disk."""
+
+from __future__ import annotations
+
+import difflib
+import re
+import shutil
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+
+from codegen import GENERATOR
+from codegen.generate import render_all
+from codegen.writer import MANIFEST, write_tree
+from spec import Spec, load
+from tests.conftest import FIXTURES, PAPER, ROOT, run_cli
+
+SOURCES = ["c/wallfollow.h", "c/wallfollow.c", "python/wallfollow/__init__.py", "rust/src/lib.rs"]
+
+
+def tree(path: Path) -> dict[str, bytes]:
+    return {p.relative_to(path).as_posix(): p.read_bytes() for p in sorted(path.rglob("*")) if p.is_file()}
+
+
+def test_rendering_is_deterministic(paper: Spec) -> None:
+    assert render_all(paper) == render_all(load(PAPER))
+
+
+def test_committed_generated_tree_is_fresh() -> None:
+    result = run_cli("generate", "--check")
+    assert result.returncode == 0, result.stderr
+
+
+@pytest.mark.parametrize("path", [*SOURCES, "python/pyproject.toml", "rust/Cargo.toml", "rust/src/conformance.rs"])
+def test_every_file_starts_with_a_do_not_edit_header(paper: Spec, path: str) -> None:
+    head = "\n".join(render_all(paper)[path].decode().splitlines()[:6])
+    assert GENERATOR in head and "spec/wall_following.yaml" in head and paper.sha256 in head
+    assert "DO NOT EDIT" in head
+
+
+@pytest.mark.parametrize("path", SOURCES[1:])
+def test_every_table_row_names_its_spec_line(paper: Spec, path: str) -> None:
+    text = render_all(paper)[path].decode()
+    for k in paper.state_ids:
+        line = paper.table_rows[k].line
+        assert re.search(rf"k={k} {paper.state(k).name}: spec/wall_following\.yaml:{line} \(Table 1 row {k}\)", text)
+    spec_lines = PAPER.read_text(encoding="utf-8").splitlines()
+    for ref in re.findall(r"spec/wall_following\.yaml:(\d+) \(Table 1 row (\d+)\)", text):
+        assert spec_lines[int(ref[0]) - 1].strip().startswith(f"{ref[1]}: ["), ref
+
+
+def test_vectors_carry_the_spec_hash(paper: Spec) -> None:
+    assert f'"sha256": "{paper.sha256}"' in render_all(paper)["vectors.json"].decode()
+
+
+def test_generate_writes_a_fresh_tree_and_is_idempotent(tmp_path: Path, paper: Spec) -> None:
+    out = tmp_path / "gen"
+    first = run_cli("generate", "--out", str(out))
+    assert first.returncode == 0, first.stderr
+    assert tree(out) == render_all(paper)
+    before = tree(out)
+    again = run_cli("generate", "--out", str(out))
+    assert again.returncode == 0 and "0 of" in again.stdout
+    assert tree(out) == before
+
+
+@pytest.mark.parametrize(
+    "fixture", ["invalid/unknown_action", "invalid/python_tag", "broken/completeness_missing_tiebreak"]
+)
+def test_invalid_spec_exits_2_and_writes_nothing(tmp_path: Path, fixture: str) -> None:
+    out = tmp_path / "gen"
+    shutil.copytree(ROOT / "generated", out)
+    before = tree(out)
+    result = run_cli("generate", str(FIXTURES / f"{fixture}.yaml"), "--out", str(out))
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    assert tree(out) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["gen"]  # no staging left behind
+
+
+def test_failed_proof_exits_1_unless_allowed(tmp_path: Path) -> None:
+    out = tmp_path / "gen"
+    broken = str(FIXTURES / "broken" / "mirror_broken.yaml")
+    refused = run_cli("generate", broken, "--out", str(out))
+    assert refused.returncode == 1 and not out.exists()
+    assert "--allow-failed-proofs" in refused.stderr
+    allowed = run_cli("generate", broken, "--out", str(out), "--allow-failed-proofs")
+    assert allowed.returncode == 0 and (out / "c" / "wallfollow.c").exists()
+
+
+def test_check_lists_stale_files_and_exits_1(tmp_path: Path) -> None:
+    out = tmp_path / "gen"
+    shutil.copytree(ROOT / "generated", out)
+    (out / "c" / "wallfollow.c").write_text("/* hand edit */\n")
+    (out / "python" / "wallfollow" / "__init__.py").unlink()
+    result = run_cli("generate", "--check", "--out", str(out))
+    assert result.returncode == 1
+    assert "c/wallfollow.c: stale" in result.stderr and "python/wallfollow/__init__.py: stale" in result.stderr
+    assert (out / "c" / "wallfollow.c").read_text() == "/* hand edit */\n"  # --check writes nothing
+
+
+def test_foreign_files_survive_and_obsolete_owned_files_go(tmp_path: Path, paper: Spec) -> None:
+    out = tmp_path / "gen"
+    files = render_all(paper)
+    write_tree(out, {**files, "old/obsolete.txt": b"x", MANIFEST: files[MANIFEST] + b"0  old/obsolete.txt\n"})
+    (out / "rust" / "target").mkdir()
+    (out / "rust" / "target" / "cache.bin").write_bytes(b"build output")
+    write_tree(out, files)
+    assert (out / "rust" / "target" / "cache.bin").read_bytes() == b"build output"
+    assert not (out / "old" / "obsolete.txt").exists()
+    assert tree(out) == {**files, "rust/target/cache.bin": b"build output"}
+
+
+def test_unwritable_output_is_a_clear_error(tmp_path: Path) -> None:
+    blocker = tmp_path / "file"
+    blocker.write_text("not a directory")
+    result = run_cli("generate", "--out", str(blocker / "gen"))
+    assert result.returncode == 2 and "cannot write" in result.stderr and "Traceback" not in result.stderr
+
+
+def _regenerated_diff(tmp_path: Path, edit: tuple[str, str]) -> dict[str, list[str]]:
+    """Generate the paper spec and an edited copy at the same relative path; diff each source."""
+    trees = []
+    for name, edits in (("old", ()), ("new", (edit,))):
+        project = tmp_path / name
+        (project / "spec").mkdir(parents=True)
+        text = PAPER.read_text(encoding="utf-8")
+        for old, new in edits:
+            text = text.replace(old, new)
+        (project / "spec" / "wall_following.yaml").write_text(text, encoding="utf-8")
+        result = run_cli(
+            "generate", "spec/wall_following.yaml", "--out", "generated", "--allow-failed-proofs", cwd=project
+        )
+        assert result.returncode == 0, result.stderr
+        trees.append(tree(project / "generated"))
+    changed: dict[str, list[str]] = {}
+    for path in SOURCES:
+        old, new = (t[path].decode().splitlines() for t in trees)
+        lines = [
+            d
+            for d in difflib.unified_diff(old, new, lineterm="", n=0)
+            if d[:1] in "+-" and not d.startswith(("+++", "---")) and "sha256" not in d.lower()
+        ]
+        changed[path] = lines
+    return changed
+
+
+def test_a_rule_edit_regenerates_only_that_cells_lines(tmp_path: Path) -> None:
+    # Table 1 cell (k=1, k1=2): left -> right; invariants still hold (nothing blocked on the right).
+    changed = _regenerated_diff(
+        tmp_path,
+        (
+            "    1: [forward, left, fx, right, left, right, fx, fx]",
+            "    1: [forward, right, fx, right, left, right, fx, fx]",
+        ),
+    )
+    assert changed["c/wallfollow.h"] == []
+    for path in ("c/wallfollow.c", "python/wallfollow/__init__.py", "rust/src/lib.rs"):
+        old, new = changed[path]
+        assert old.startswith("-") and new.startswith("+"), changed[path]
+        assert "LEFT, LEFT" in old and "RIGHT, RIGHT" in new  # the (cw, ccw) pair of that one cell
+        assert old.replace("LEFT, LEFT", "RIGHT, RIGHT", 1)[1:] == new[1:]
+
+
+def test_editing_in_a_copy_keeps_generated_untouched(edited_spec: Callable[..., Path], tmp_path: Path) -> None:
+    before = tree(ROOT / "generated")
+    spec = edited_spec(
+        (
+            "    1: [forward, left, fx, right, left, right, fx, fx]",
+            "    1: [forward, right, fx, right, left, right, fx, fx]",
+        )
+    )
+    result = run_cli("generate", str(spec), "--out", str(tmp_path / "gen"), "--allow-failed-proofs")
+    assert result.returncode == 0
+    assert tree(ROOT / "generated") == before

@@ -1,0 +1,218 @@
+"""All five implementations pass the same vectors (generated/vectors.json): the reference,
+the Python module, the C library and the Rust cdylib through one ctypes harness, and Rust
+natively through `cargo test`. Hypothesis then drives all of them with random sequences."""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from spec import Spec
+from tests.conftest import ROOT
+from verify.conformance import c_header, read_vectors, run_vectors
+from verify.targets import C_FLAGS, IMPLEMENTATIONS, SANITIZE, Target, load_target
+
+GENERATED = ROOT / "generated"
+BUILD = ROOT / "build"
+HAS_CARGO = shutil.which("cargo") is not None
+
+
+@pytest.fixture(scope="module")
+def vectors() -> dict[str, Any]:
+    return read_vectors(GENERATED / "vectors.json")
+
+
+@pytest.fixture(scope="module")
+def targets(paper: Spec) -> dict[str, Target]:
+    impls = [i for i in IMPLEMENTATIONS if i != "rust" or HAS_CARGO]
+    return {impl: load_target(impl, paper, GENERATED, BUILD) for impl in impls}
+
+
+def test_vectors_come_from_the_paper_spec(vectors: dict[str, Any], paper: Spec) -> None:
+    assert vectors["sha256"] == paper.sha256
+    assert len(vectors["decide"]) >= 64 * 9  # every cell at every probed fx, plus invalid inputs
+    assert {c["fx"] for c in vectors["decide"]} >= {-(2**31), -128, -1, 0, 127, 2**31 - 1}
+    assert sum(c["contradicted"] for c in vectors["examples"]) == 1
+
+
+@pytest.mark.parametrize("impl", IMPLEMENTATIONS)
+def test_target_passes_every_vector(targets: dict[str, Target], vectors: dict[str, Any], impl: str) -> None:
+    if impl not in targets:
+        pytest.skip("cargo is not installed")
+    assert run_vectors(targets[impl], vectors) == []
+
+
+@pytest.mark.skipif(not HAS_CARGO, reason="cargo is not installed")
+def test_rust_natively_passes_the_same_vectors() -> None:
+    env = {**os.environ, "CARGO_TARGET_DIR": str(BUILD / "cargo")}
+    result = subprocess.run(
+        ["cargo", "test", "--offline", "--quiet"],
+        cwd=GENERATED / "rust",
+        env=env,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "4 passed" in result.stdout
+
+
+@pytest.mark.skipif(not HAS_CARGO, reason="cargo is not installed")
+def test_rust_is_clippy_clean() -> None:
+    env = {**os.environ, "CARGO_TARGET_DIR": str(BUILD / "cargo")}
+    result = subprocess.run(
+        ["cargo", "clippy", "--offline", "--quiet", "--all-targets", "--", "-D", "warnings"],
+        cwd=GENERATED / "rust",
+        env=env,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert result.returncode == 0, result.stderr
+
+
+def test_rust_has_no_dependencies_and_unsafe_only_in_ffi() -> None:
+    cargo = (GENERATED / "rust" / "Cargo.toml").read_text()
+    assert re.search(r"^\[dependencies\]\n(\n|\Z|\[)", cargo, re.M)
+    lib = (GENERATED / "rust" / "src" / "lib.rs").read_text()
+    ffi = lib.index("#[allow(unsafe_code)]\npub mod ffi {")
+    end = lib.index("\n}\n", ffi)
+    assert not re.search(r"\bunsafe\s*(fn|\{|impl|extern)", lib[:ffi] + lib[end:])
+    assert lib.count("#[allow(unsafe_code)]") == 1
+    assert "#![deny(unsafe_code)]" in lib  # the compiler enforces it
+    assert "#![cfg_attr(not(test), no_std)]" in lib
+
+
+@pytest.mark.skipif(not HAS_CARGO, reason="cargo is not installed")
+def test_rust_cdylib_exports_exactly_the_c_abi(targets: dict[str, Target]) -> None:
+    library = Path(getattr(targets["rust"], "path"))
+    result = subprocess.run(["nm", "-D", "--defined-only", str(library)], capture_output=True, text=True, check=True)
+    exported = {line.split()[-1] for line in result.stdout.splitlines() if " T " in line}
+    assert exported == {"wf_init", "wf_classify", "wf_decide", "wf_step"}
+
+
+@pytest.mark.parametrize("compiler", ["gcc", "avr-gcc"])
+def test_c_builds_warning_free(tmp_path: Path, compiler: str) -> None:
+    if shutil.which(compiler) is None:
+        pytest.skip(f"{compiler} is not installed (.ci/run installs gcc-avr)")
+    flags = [*C_FLAGS, *(["-mmcu=atmega2560", "-Os"] if compiler == "avr-gcc" else ["-O2"])]
+    result = subprocess.run(
+        [compiler, *flags, "-c", str(GENERATED / "c" / "wallfollow.c"), "-o", str(tmp_path / "o")],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert result.returncode == 0 and result.stderr == "", result.stderr
+
+
+def test_c_has_no_heap_and_no_floating_point_in_the_decision_path() -> None:
+    source = (GENERATED / "c" / "wallfollow.c").read_text()
+    assert not re.search(r"\b(malloc|calloc|realloc|free|float|double)\b", source)
+    assert "PROGMEM" in source
+
+
+def test_c_conforms_under_address_and_undefined_sanitizers(tmp_path: Path, vectors: dict[str, Any]) -> None:
+    (tmp_path / "vectors.h").write_text(c_header(vectors, "wallfollow", "wf"))
+    exe = tmp_path / "conformance"
+    build = subprocess.run(
+        [
+            "gcc",
+            *C_FLAGS,
+            *SANITIZE,
+            "-g",
+            f"-I{tmp_path}",
+            f"-I{GENERATED / 'c'}",
+            str(ROOT / "verify" / "c_driver" / "conformance.c"),
+            str(GENERATED / "c" / "wallfollow.c"),
+            "-o",
+            str(exe),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert build.returncode == 0, build.stderr
+    run = subprocess.run([str(exe)], capture_output=True, text=True, check=False)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert run.stderr == ""  # a sanitizer report would land here
+    assert re.search(r"^\d+ checked, 0 failed$", run.stdout, re.M)
+
+
+def test_python_module_is_mypy_strict_clean() -> None:
+    result = subprocess.run(
+        [sys.executable, "-m", "mypy", "--strict", "-p", "wallfollow"],
+        cwd=GENERATED / "python",
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert result.returncode == 0, result.stdout
+
+
+def test_python_module_is_pip_installable(tmp_path: Path) -> None:
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--no-deps",
+            "--no-build-isolation",
+            "--quiet",
+            "-w",
+            str(tmp_path),
+            str(GENERATED / "python"),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert result.returncode == 0, result.stderr
+    assert [p.name for p in tmp_path.glob("*.whl")] == ["wallfollow-0.1.0-py3-none-any.whl"]
+    shutil.rmtree(GENERATED / "python" / "build", ignore_errors=True)
+    for egg in (GENERATED / "python").glob("*.egg-info"):
+        shutil.rmtree(egg)
+
+
+# -- every target, random input ------------------------------------------------------------
+
+ks = st.integers(min_value=0, max_value=255)
+valid_ks = st.integers(min_value=1, max_value=8)
+runs = st.lists(st.tuples(st.one_of(valid_ks, ks), st.integers(1, 300)), min_size=1, max_size=12)
+
+
+def trace(target: Target, steps: list[int]) -> tuple[list[int], tuple[int, int]]:
+    ctl = target.controller()
+    return [ctl.step(k) for k in steps], (ctl.k1, ctl.fx)
+
+
+@settings(max_examples=60, deadline=None)
+@given(runs=runs)
+def test_all_targets_agree_on_random_sequences(targets: dict[str, Target], runs: list[tuple[int, int]]) -> None:
+    steps = [k for k, n in runs for _ in range(n)]  # long runs of 2 or 4 drive fx to its bounds
+    reference = trace(targets["reference"], steps)
+    for name, target in targets.items():
+        assert trace(target, steps) == reference, name
+
+
+@settings(max_examples=200, deadline=None)
+@given(k=ks, k1=ks, fx=st.integers(-(2**31), 2**31 - 1))
+def test_all_targets_agree_on_decide(targets: dict[str, Target], k: int, k1: int, fx: int) -> None:
+    expected = targets["reference"].decide(k, k1, fx)
+    for name, target in targets.items():
+        assert target.decide(k, k1, fx) == expected, name
+
+
+def test_long_runs_reach_both_bounds(targets: dict[str, Target]) -> None:
+    for target in targets.values():
+        assert trace(target, [2] * 200)[1] == (2, 127)
+        assert trace(target, [4] * 400)[1] == (4, -128)
