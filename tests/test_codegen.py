@@ -135,10 +135,10 @@ def _regenerated_diff(tmp_path: Path, edit: tuple[str, str]) -> dict[str, list[s
         trees.append(tree(project / "generated"))
     changed: dict[str, list[str]] = {}
     for path in SOURCES:
-        old, new = (t[path].decode().splitlines() for t in trees)
+        before, after = (t[path].decode().splitlines() for t in trees)
         lines = [
             d
-            for d in difflib.unified_diff(old, new, lineterm="", n=0)
+            for d in difflib.unified_diff(before, after, lineterm="", n=0)
             if d[:1] in "+-" and not d.startswith(("+++", "---")) and "sha256" not in d.lower()
         ]
         changed[path] = lines

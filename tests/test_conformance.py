@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 from spec import Spec
 from tests.conftest import ROOT
 from verify.conformance import c_header, read_vectors, run_vectors
-from verify.targets import C_FLAGS, IMPLEMENTATIONS, SANITIZE, Target, load_target
+from verify.targets import C_FLAGS, IMPLEMENTATIONS, SANITIZE, NativeLibrary, Target, load_target
 
 GENERATED = ROOT / "generated"
 BUILD = ROOT / "build"
@@ -94,7 +94,9 @@ def test_rust_has_no_dependencies_and_unsafe_only_in_ffi() -> None:
 
 @pytest.mark.skipif(not HAS_CARGO, reason="cargo is not installed")
 def test_rust_cdylib_exports_exactly_the_c_abi(targets: dict[str, Target]) -> None:
-    library = Path(getattr(targets["rust"], "path"))
+    rust = targets["rust"]
+    assert isinstance(rust, NativeLibrary)
+    library = rust.path
     result = subprocess.run(["nm", "-D", "--defined-only", str(library)], capture_output=True, text=True, check=True)
     exported = {line.split()[-1] for line in result.stdout.splitlines() if " T " in line}
     assert exported == {"wf_init", "wf_classify", "wf_decide", "wf_step"}

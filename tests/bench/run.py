@@ -1,0 +1,157 @@
+"""`make bench`: speed and size figures, each against a baseline measured in the same run.
+
+- checker: `wallspec check` wall time on the paper spec (target < 2 s with start-up), and
+  how the check cost grows with synthetic specs of 3 to 6 sensors (ratio to 3 sensors);
+- firmware: wf_step cycles, flash and RAM on an ATmega2560 in simavr, against the
+  hand-written nested-if version (targets: <= 60 cycles, <= 320 B flash, <= 5 B state);
+- host: wf_decide calls per second for C and Rust against nested-if C (target >= 200 M/s),
+  and the generated Python decide against the reference semantics (target >= 2 M/s).
+
+Figures are the median of several runs; the machine is noisy, so compare the ratios.
+Results also go to build/bench.json.
+"""
+
+from __future__ import annotations
+
+import json
+import random
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import timeit
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from rich.console import Console
+from rich.table import Table
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+from spec import load  # noqa: E402
+from tests.support.specgen import synthetic, write  # noqa: E402
+from verify.checks import run_checks  # noqa: E402
+from verify.firmware import run_firmware, toolchain_missing  # noqa: E402
+from verify.targets import build_rust, load_python  # noqa: E402
+
+GENERATED = ROOT / "generated"
+BUILD = ROOT / "build"
+NESTED_IF = ROOT / "verify" / "firmware" / "nested_if.c"
+console = Console(width=120)
+rows: list[dict[str, Any]] = []
+
+
+def record(area: str, figure: str, value: float, unit: str, baseline: float | None = None,
+           target: str = "", met: bool | None = None) -> None:
+    ratio = value / baseline if baseline else None
+    rows.append({"area": area, "figure": figure, "value": value, "unit": unit, "baseline": baseline,
+                 "ratio": ratio, "target": target, "met": met})
+
+
+def median_time(fn: Callable[[], object], runs: int = 5) -> float:
+    times = []
+    for _ in range(runs):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def bench_checker() -> None:
+    wallspec = str(Path(sys.executable).with_name("wallspec"))
+    python_start = median_time(lambda: subprocess.run([sys.executable, "-c", "import z3"], check=True))
+    check = median_time(lambda: subprocess.run([wallspec, "check"], cwd=ROOT, check=True, capture_output=True))
+    record("checker", "wallspec check, paper spec, with start-up", check, "s", python_start,
+           "< 2 s", check < 2.0)
+    with tempfile.TemporaryDirectory() as tmp:
+        base = None
+        for n in range(3, 7):
+            spec = load(write(synthetic(n), Path(tmp) / f"s{n}.yaml"))
+            seconds = median_time(lambda spec=spec: run_checks(spec), runs=3 if n < 6 else 1)
+            base = base or seconds
+            record("checker", f"all checks, {n} sensors / {2 ** n} states", seconds, "s", base)
+
+
+def bench_firmware() -> None:
+    missing = toolchain_missing()
+    if missing:
+        console.print(f"[yellow]firmware skipped: {missing}[/]")
+        return
+    rng = random.Random(2020)
+    uniform = [[rng.randint(1, 8) for _ in range(3000)] for _ in range(2)]
+    wall = [([2] * 14 + [5] * 3 + [2] * 3 + [1] + [2] * 2 + [7, 7, 8, 7]) * 100]
+    with tempfile.TemporaryDirectory() as tmp:
+        for label, seqs in (("uniform random k", uniform), ("wall-following mix", wall)):
+            gen = run_firmware(GENERATED / "c" / "wallfollow.c", GENERATED / "c", seqs, Path(tmp) / "g")
+            base = run_firmware(NESTED_IF, GENERATED / "c", seqs, Path(tmp) / "b")
+            record("firmware", f"wf_step cycles mean ({label})", gen.cycles_mean, "cycles", base.cycles_mean,
+                   "<= 60", gen.cycles_mean <= 60)
+            record("firmware", f"wf_step cycles max ({label})", gen.cycles_max, "cycles", base.cycles_max)
+        record("firmware", "controller flash (code + tables)", gen.flash_bytes, "B", base.flash_bytes,
+               "<= 320", gen.flash_bytes <= 320)
+        record("firmware", "controller RAM (state + static)", gen.ram_bytes, "B", base.ram_bytes,
+               "<= 5", gen.ram_bytes <= 5)
+
+
+def _native_rate(objects: list[str], tmp: Path, name: str, extra: list[str] | None = None) -> float:
+    exe = tmp / name
+    subprocess.run(["gcc", "-O2", "-std=c99", f"-I{GENERATED / 'c'}", str(ROOT / "tests" / "bench" / "decide_bench.c"),
+                    *objects, "-o", str(exe), *(extra or [])], check=True)
+    rates = []
+    for _ in range(5):
+        out = subprocess.run([str(exe), "200000000"], check=True, capture_output=True, text=True).stdout.split()
+        rates.append(int(out[1]) / float(out[0]))
+    return statistics.median(rates)
+
+
+def bench_host() -> None:
+    spec = load(ROOT / "spec" / "wall_following.yaml")
+    with tempfile.TemporaryDirectory() as tmp_name:
+        tmp = Path(tmp_name)
+        baseline = _native_rate([str(NESTED_IF)], tmp, "nested_if")
+        c_rate = _native_rate([str(GENERATED / "c" / "wallfollow.c")], tmp, "generated_c")
+        record("host", "C wf_decide", c_rate / 1e6, "M calls/s", baseline / 1e6, ">= 200", c_rate >= 200e6)
+        lib = build_rust(spec, GENERATED, BUILD)
+        rust_rate = _native_rate([], tmp, "rust", [f"-L{lib.parent}", f"-l{spec.name}", f"-Wl,-rpath,{lib.parent}"])
+        record("host", "Rust wf_decide (cdylib)", rust_rate / 1e6, "M calls/s", baseline / 1e6, ">= 200",
+               rust_rate >= 200e6)
+    module = load_python(spec, GENERATED)
+    from spec.semantics import decide as reference_decide
+
+    rng = random.Random(2020)
+    inputs = [(rng.randint(1, 8), rng.randint(1, 8), rng.randint(-128, 127)) for _ in range(1000)]
+    n = 200
+
+    def rate(fn: Callable[[int, int, int], int]) -> float:
+        seconds = min(timeit.repeat(lambda: [fn(k, k1, fx) for k, k1, fx in inputs], number=n, repeat=5))
+        return len(inputs) * n / seconds
+
+    python_rate = rate(module.decide)
+    reference_rate = rate(lambda k, k1, fx: reference_decide(spec, k, k1, fx))
+    record("host", "Python decide", python_rate / 1e6, "M calls/s", reference_rate / 1e6, ">= 2",
+           python_rate >= 2e6)
+
+
+def main() -> int:
+    for section in (bench_checker, bench_firmware, bench_host):
+        console.print(f"[bold]{section.__name__.removeprefix('bench_')}[/] ...")
+        section()
+    table = Table(title="wallspec bench (baseline measured in the same run)")
+    for column in ("area", "figure", "value", "baseline", "ratio", "target", "met"):
+        table.add_column(column)
+    for r in rows:
+        table.add_row(r["area"], r["figure"], f"{r['value']:.4g} {r['unit']}",
+                      "" if r["baseline"] is None else f"{r['baseline']:.4g}",
+                      "" if r["ratio"] is None else f"{r['ratio']:.2f}x", r["target"],
+                      {True: "[green]yes[/]", False: "[red]NO[/]", None: ""}[r["met"]])
+    console.print(table)
+    BUILD.mkdir(exist_ok=True)
+    (BUILD / "bench.json").write_text(json.dumps(rows, indent=2) + "\n")
+    return 0 if all(r["met"] is not False for r in rows) else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
