@@ -60,7 +60,7 @@ table:
 
 # Kept so the controller interface is the same; no rule reads it.
 counter:
-  width_bits: 16
+  width_bits: 8
   saturate: true
   increment_when_k1: [2]
   decrement_when_k1: [4]

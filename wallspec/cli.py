@@ -162,5 +162,24 @@ def generate(
     )
 
 
+@app.command("diff")
+def diff_specs(
+    old: Annotated[Path, typer.Argument(help="the spec before the edit")],
+    new: Annotated[Path, typer.Argument(help="the spec after the edit")],
+    as_json: JsonOpt = False,
+) -> None:
+    """Semantic diff: changed (k, k1, direction) actions, property verdicts and parameters.
+    Exit 0 without behavioural change, 1 with changes, 2 on invalid input."""
+    from verify.diff import diff, render
+
+    before, after = load_or_exit(old), load_or_exit(new)
+    result = diff(before, after)
+    if as_json:
+        emit_json(result.as_json())
+    else:
+        sys.stdout.write("\n".join(render(result, before, after)) + "\n")  # unwrapped, for PR comments
+    raise typer.Exit(0 if result.empty else 1)
+
+
 def main() -> None:
     app()

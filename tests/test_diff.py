@@ -1,0 +1,61 @@
+"""`wallspec diff`: the semantic diff a reviewer reads on a rule change."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+
+from tests.conftest import run_cli
+from tests.test_paper_tables import paper_action
+
+CURRENT_ONLY = {1: "forward", 2: "forward", 3: "right", 4: "forward", 5: "right", 6: "left", 7: "forward", 8: "right"}
+
+
+def test_diff_against_current_only_lists_exactly_the_changed_cells() -> None:
+    result = run_cli("diff", "spec/wall_following.yaml", "spec/current_only.yaml", "--json")
+    assert result.returncode == 1
+    data = json.loads(result.stdout)
+    assert set(data) == {"changes", "properties", "parameters"}
+    expected = {
+        (k, k1, w): (paper_action(k, k1, w), CURRENT_ONLY[k])
+        for k in range(1, 9)
+        for k1 in range(1, 9)
+        for w in ("cw", "ccw")
+        if paper_action(k, k1, w) != CURRENT_ONLY[k]
+    }
+    got = {(c["k"], c["k1"], c["direction"]): (c["old"], c["new"]) for c in data["changes"]}
+    assert got == expected
+    assert {"name": "mirror", "old": "proved", "new": "not declared"} in data["properties"]
+
+
+def test_identical_specs_have_no_behavioural_change(edited_spec: Callable[..., Path]) -> None:
+    recommented = edited_spec(("# Check with `wallspec check`", "# A reworded comment only"))
+    result = run_cli("diff", "spec/wall_following.yaml", str(recommented))
+    assert result.returncode == 0 and "no behavioural change" in result.stdout
+
+
+def test_one_cell_edit_is_reported_by_row_with_property_verdicts(edited_spec: Callable[..., Path]) -> None:
+    edited = edited_spec(
+        (
+            "    2: [forward, forward, forward, right, forward, right, fx, fx]",
+            "    2: [left, forward, forward, right, forward, right, fx, fx]",
+        )
+    )
+    result = run_cli("diff", "spec/wall_following.yaml", str(edited))
+    assert result.returncode == 1
+    assert "  k=2 left_wall: k1=1: forward -> left" in result.stdout.splitlines()
+    assert "  invariants: proved -> failed" in result.stdout
+
+
+def test_parameter_changes_are_listed(edited_spec: Callable[..., Path]) -> None:
+    edited = edited_spec(("  threshold_m: 0.7 ", "  threshold_m: 0.5 "), ("  width_bits: 8", "  width_bits: 16"))
+    data = json.loads(run_cli("diff", "spec/wall_following.yaml", str(edited), "--json").stdout)
+    assert {"name": "sensing.threshold_m", "old": 0.7, "new": 0.5} in data["parameters"]
+    assert {"name": "counter.width_bits", "old": 8, "new": 16} in data["parameters"]
+    assert data["changes"] == []
+
+
+def test_invalid_input_exits_2() -> None:
+    result = run_cli("diff", "spec/wall_following.yaml", "tests/fixtures/invalid/unknown_action.yaml")
+    assert result.returncode == 2 and "unknown action 'forwrd'" in result.stderr

@@ -1,0 +1,139 @@
+"""Semantic diff of two specs: what a rule edit changes in behaviour, proofs and parameters."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from spec.model import DIRECTIONS, Direction, Spec
+from spec.semantics import IncompleteSpec, resolve
+
+from .checks import run_checks
+
+NONE = "(none)"
+
+
+@dataclass(frozen=True)
+class CellChange:
+    k: int
+    k1: int
+    direction: Direction
+    old: str
+    new: str
+
+    def as_json(self) -> dict[str, Any]:
+        return {"k": self.k, "k1": self.k1, "direction": self.direction, "old": self.old, "new": self.new}
+
+
+@dataclass(frozen=True)
+class Change:
+    name: str
+    old: Any
+    new: Any
+
+    def as_json(self) -> dict[str, Any]:
+        return {"name": self.name, "old": self.old, "new": self.new}
+
+
+@dataclass(frozen=True)
+class SpecDiff:
+    changes: list[CellChange]
+    properties: list[Change]
+    parameters: list[Change]
+
+    @property
+    def empty(self) -> bool:
+        return not (self.changes or self.properties or self.parameters)
+
+    def as_json(self) -> dict[str, Any]:
+        return {
+            "changes": [c.as_json() for c in self.changes],
+            "properties": [p.as_json() for p in self.properties],
+            "parameters": [p.as_json() for p in self.parameters],
+        }
+
+
+def _action(spec: Spec, k: int, k1: int, way: Direction) -> str:
+    if k not in spec.state_ids or k1 not in spec.state_ids:
+        return NONE
+    try:
+        return resolve(spec, k, k1, way)
+    except IncompleteSpec:
+        return NONE
+
+
+def parameters(spec: Spec) -> dict[str, Any]:
+    """Every behaviour-relevant value outside the tables, by a dotted name."""
+    c = spec.counter
+    values: dict[str, Any] = {
+        "sensing.threshold_m": spec.threshold_m,
+        "counter.width_bits": c.width_bits,
+        "counter.saturate": c.saturate,
+        "counter.increment_when_k1": sorted(c.increment_when_k1),
+        "counter.decrement_when_k1": sorted(c.decrement_when_k1),
+        "counter.clockwise_when_at_least": c.clockwise_when_at_least,
+        "initial.k1": spec.initial_k1,
+        "initial.fx": spec.initial_fx,
+        "invalid_input.action": spec.invalid_action,
+        "invalid_input.history": spec.invalid_history,
+        "states.count": len(spec.states),
+    }
+    for s in spec.sensors:
+        values[f"sensing.sensors.{s.name}"] = [s.from_deg, s.to_deg]
+    for st in spec.states:
+        values[f"states.{st.id}.when"] = [dict(cube) for cube in st.cubes]
+    for a in spec.actions:
+        values[f"actions.{a.name}"] = {"code": a.code, "v_mps": a.v_mps, "omega_radps": a.omega_radps}
+    return values
+
+
+def diff(old: Spec, new: Spec) -> SpecDiff:
+    ids = sorted(set(old.state_ids) | set(new.state_ids))
+    cells = [
+        CellChange(k, k1, way, a, b)
+        for k in ids
+        for k1 in ids
+        for way in DIRECTIONS
+        if (a := _action(old, k, k1, way)) != (b := _action(new, k, k1, way))
+    ]
+    before = {r.name: r.status for r in run_checks(old)}
+    after = {r.name: r.status for r in run_checks(new)}
+    props = [
+        Change(name, before.get(name, "not declared"), after.get(name, "not declared"))
+        for name in sorted(set(before) | set(after))
+        if before.get(name) != after.get(name)
+    ]
+    p_old, p_new = parameters(old), parameters(new)
+    params = [
+        Change(name, p_old.get(name), p_new.get(name))
+        for name in sorted(set(p_old) | set(p_new))
+        if p_old.get(name) != p_new.get(name)
+    ]
+    return SpecDiff(cells, props, params)
+
+
+def render(d: SpecDiff, old: Spec, new: Spec) -> list[str]:
+    """Compact, grouped by Table 1 row: fits a pull-request comment."""
+    if d.empty:
+        return [f"no behavioural change between {old.path} and {new.path}"]
+    lines = [f"wallspec diff {old.path} -> {new.path}"]
+    if d.changes:
+        lines.append(f"rules: {len(d.changes)} (k, k1, direction) entries changed")
+        for k in sorted({c.k for c in d.changes}):
+            name = new.state(k).name if k in new.state_ids else old.state(k).name
+            row = [c for c in d.changes if c.k == k]
+            parts = []
+            for k1 in sorted({c.k1 for c in row}):
+                pair = {c.direction: c for c in row if c.k1 == k1}
+                if len(pair) == 2 and pair["cw"].old == pair["ccw"].old and pair["cw"].new == pair["ccw"].new:
+                    parts.append(f"k1={k1}: {pair['cw'].old} -> {pair['cw'].new}")
+                else:
+                    parts += [f"k1={k1} {w}: {pair[w].old} -> {pair[w].new}" for w in DIRECTIONS if w in pair]
+            lines.append(f"  k={k} {name}: " + "; ".join(parts))
+    if d.properties:
+        lines.append("properties:")
+        lines += [f"  {p.name}: {p.old} -> {p.new}" for p in d.properties]
+    if d.parameters:
+        lines.append("parameters:")
+        lines += [f"  {p.name}: {p.old} -> {p.new}" for p in d.parameters]
+    return lines
