@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-$(shell sha256sum pyproject.toml | cut -c1-12)
 
-.PHONY: demo test lint bench generate clean
+.PHONY: demo test lint bench report generate clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -15,7 +15,8 @@ $(STAMP): pyproject.toml
 
 demo: $(STAMP)
 	$(BIN)/wallspec check
-	$(BIN)/wallspec table
+	$(BIN)/wallspec generate --check
+	$(BIN)/wallspec report --out reports
 
 test: $(STAMP) lint
 	$(BIN)/wallspec generate --check
@@ -27,6 +28,9 @@ lint: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python tests/bench/run.py
+
+report: $(STAMP)
+	$(BIN)/wallspec report --out reports
 
 generate: $(STAMP)
 	$(BIN)/wallspec generate

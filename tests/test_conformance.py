@@ -19,7 +19,15 @@ from hypothesis import strategies as st
 from spec import Spec
 from tests.conftest import ROOT
 from verify.conformance import c_header, read_vectors, run_vectors
-from verify.targets import C_FLAGS, IMPLEMENTATIONS, SANITIZE, NativeLibrary, Target, load_target
+from verify.targets import (
+    C_FLAGS,
+    IMPLEMENTATIONS,
+    SANITIZE,
+    NativeLibrary,
+    Target,
+    cargo_target_dir,
+    load_target,
+)
 
 GENERATED = ROOT / "generated"
 BUILD = ROOT / "build"
@@ -53,7 +61,7 @@ def test_target_passes_every_vector(targets: dict[str, Target], vectors: dict[st
 
 @pytest.mark.skipif(not HAS_CARGO, reason="cargo is not installed")
 def test_rust_natively_passes_the_same_vectors() -> None:
-    env = {**os.environ, "CARGO_TARGET_DIR": str(BUILD / "cargo")}
+    env = {**os.environ, "CARGO_TARGET_DIR": str(cargo_target_dir(GENERATED, BUILD))}
     result = subprocess.run(
         ["cargo", "test", "--offline", "--quiet"],
         cwd=GENERATED / "rust",
@@ -68,7 +76,7 @@ def test_rust_natively_passes_the_same_vectors() -> None:
 
 @pytest.mark.skipif(not HAS_CARGO, reason="cargo is not installed")
 def test_rust_is_clippy_clean() -> None:
-    env = {**os.environ, "CARGO_TARGET_DIR": str(BUILD / "cargo")}
+    env = {**os.environ, "CARGO_TARGET_DIR": str(cargo_target_dir(GENERATED, BUILD))}
     result = subprocess.run(
         ["cargo", "clippy", "--offline", "--quiet", "--all-targets", "--", "-D", "warnings"],
         cwd=GENERATED / "rust",

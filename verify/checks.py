@@ -213,7 +213,7 @@ class Checker:
                         "direction": way,
                         "action": self._name(_int(m, act)),
                     },
-                    [str(inv.location), *self._cells(ki, k1i, (way,))],
+                    [*self._cells(ki, k1i, (way,)), str(inv.location)],  # the cell first: what to change
                 )
 
     def mirror(self) -> None:

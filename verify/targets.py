@@ -164,15 +164,29 @@ def build_c(spec: Spec, generated: Path, build: Path, sanitize: bool = False) ->
     return out
 
 
+def cargo_target_dir(generated: Path, build: Path) -> Path:
+    """One cargo target directory per generated tree: two trees of the same crate name
+    must never overwrite each other's library."""
+    key = hashlib.sha256(str(generated.resolve()).encode()).hexdigest()[:12]
+    return (build / "cargo" / key).absolute()
+
+
 def build_rust(spec: Spec, generated: Path, build: Path) -> Path:
-    """``cargo build --release`` of generated/rust into build/cargo (cargo caches)."""
+    """``cargo build --release`` of generated/rust; the cdylib is copied to a name unique to
+    its sources, so a process never dlopens a stale library of the same path."""
     crate = generated / "rust"
     if shutil.which("cargo") is None:
         raise BuildError("cargo is not installed — install Rust (rustup or Debian's cargo)")
-    target_dir = (build / "cargo").absolute()
-    env = {**os.environ, "CARGO_TARGET_DIR": str(target_dir)}
-    _run(["cargo", "build", "--release", "--quiet", "--offline"], cwd=crate, env=env)
-    return target_dir / "release" / f"lib{spec.name}.so"
+    sources = [crate / "Cargo.toml", crate / "src" / "lib.rs"]
+    out = build / f"lib{spec.name}-rust-{_digest(sources)}.so"
+    if not out.exists():
+        target_dir = cargo_target_dir(generated, build)
+        env = {**os.environ, "CARGO_TARGET_DIR": str(target_dir)}
+        _run(["cargo", "build", "--release", "--quiet", "--offline"], cwd=crate, env=env)
+        tmp = out.with_suffix(f".{os.getpid()}.tmp")
+        shutil.copyfile(target_dir / "release" / f"lib{spec.name}.so", tmp)
+        os.replace(tmp, out)
+    return out
 
 
 def load_python(spec: Spec, generated: Path) -> ModuleType:

@@ -181,5 +181,52 @@ def diff_specs(
     raise typer.Exit(0 if result.empty else 1)
 
 
+@app.command()
+def report(
+    spec: SpecArg = Path(DEFAULT_SPEC),
+    out_dir: Annotated[Path, typer.Option("--out", help="where the four report files go")] = Path("reports"),
+    worlds: Annotated[str, typer.Option(help="comma-separated built-in worlds (default: all)")] = "",
+    max_time: Annotated[float, typer.Option("--max-time", help="simulated seconds per lap run")] = 900.0,
+) -> None:
+    """Run every verification stage and write report.md, report.html, junit.xml, report.json.
+    Exit 0 if everything passes, 1 if anything fails, 2 on invalid input."""
+    from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+    from sim.world import builtin_world_names
+    from wallspec.report.collect import Options, collect
+    from wallspec.report.render import write
+
+    model = load_or_exit(spec)
+    chosen = tuple(w.strip() for w in worlds.split(",") if w.strip()) or builtin_world_names()
+    unknown = [w for w in chosen if w not in builtin_world_names()]
+    if unknown:
+        err.print(f"--worlds: unknown world {', '.join(unknown)} — use {', '.join(builtin_world_names())}")
+        raise typer.Exit(2)
+    if not max_time > 0:
+        err.print(f"--max-time: {max_time} is not a positive number of seconds — e.g. --max-time 900")
+        raise typer.Exit(2)
+    options = Options(generated=Path("generated"), build=Path("build"), worlds=chosen, max_time_s=max_time)
+    with Progress(
+        SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(), console=err, transient=False
+    ) as bar:
+        task = bar.add_task("report", total=None)
+        result = collect(model, options, lambda what: bar.update(task, description=f"report: {what}"))
+        bar.update(task, description="report: writing")
+    try:
+        paths = write(result, out_dir)
+    except OSError as e:
+        err.print(f"{out_dir}: cannot write the report ({e.strerror}) — check the directory", markup=False)
+        raise typer.Exit(2) from None
+    out.print(f"report {'PASS' if result.passed else 'FAIL'}: wrote {', '.join(str(p) for p in paths)}")
+    from wallspec.report.collect import junit_counts
+
+    counts = junit_counts(result)
+    out.print(f"report: {counts['tests'] - counts['failures']} passed, {counts['failures']} failed")
+    raise typer.Exit(0 if result.passed else 1)
+
+
 def main() -> None:
+    from .sim_command import sim
+
+    app.command()(sim)
     app()

@@ -1,0 +1,1 @@
+"""`wallspec report`: every verification stage in one place, as markdown, HTML, JUnit and JSON."""

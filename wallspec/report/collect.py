@@ -1,0 +1,314 @@
+"""Run every stage of the verification report and gather plain, JSON-ready results.
+
+Stages: the z3 checks, generated/ drift, conformance per target, firmware in the loop
+(flash, RAM, cycles), simulator laps for every built-in world x target, and the
+current-only baseline comparison. Each stage has a verdict; the report passes when all do.
+"""
+
+from __future__ import annotations
+
+import base64
+import contextlib
+import math
+import tempfile
+import time
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from codegen import GENERATOR
+from codegen.generate import render_all
+from codegen.vectors import expand, vectors
+from codegen.writer import stale
+from spec import Spec, load
+from verify.checks import run_checks
+from verify.conformance import run_vectors
+from verify.targets import BuildError, generated_for, load_target
+
+LAP_IMPLS = ("python", "c", "rust")
+CONFORMANCE_IMPLS = ("reference", "python", "c", "rust")
+FIRMWARE_TARGETS = {"cycles_mean": 60.0, "flash_bytes": 320, "ram_bytes": 5}
+BASELINE_SPEC = Path("spec/current_only.yaml")
+MAX_LAP_TIME_S = 900.0
+
+Progress = Callable[[str], None]
+
+
+@dataclass
+class Report:
+    spec: str
+    sha256: str
+    generator: str = GENERATOR
+    sections: dict[str, dict[str, Any]] = field(default_factory=dict)
+    plots: dict[str, str] = field(default_factory=dict)  # name -> PNG as base64, for the HTML
+
+    @property
+    def passed(self) -> bool:
+        return all(s["verdict"] == "pass" for s in self.sections.values())
+
+    def as_json(self) -> dict[str, Any]:
+        data: dict[str, Any] = _finite(
+            {
+                "generator": self.generator,
+                "spec": self.spec,
+                "sha256": self.sha256,
+                "verdict": "pass" if self.passed else "fail",
+                "sections": self.sections,
+                "junit": junit_counts(self),
+            }
+        )
+        return data
+
+
+def _finite(value: Any) -> Any:
+    """JSON has no inf or NaN: they become null."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_finite(v) for v in value]
+    return value
+
+
+def testcases(report: Report) -> list[dict[str, Any]]:
+    """One JUnit testcase per proof, per conformance target and per world x target lap."""
+    cases: list[dict[str, Any]] = []
+    for c in report.sections.get("checks", {}).get("items", []):
+        failure = None if c["status"] == "proved" else f"{c['message']}\ncounterexample: {c['counterexample']}"
+        cases.append({"suite": "proofs", "name": c["name"], "seconds": c["seconds"], "failure": failure})
+    for t in report.sections.get("conformance", {}).get("items", []):
+        failure = None if t["verdict"] == "pass" else "\n".join(t["mismatches"]) or t.get("error", "")
+        cases.append({"suite": "conformance", "name": t["target"], "seconds": t["seconds"], "failure": failure})
+    for lap in report.sections.get("laps", {}).get("items", []):
+        failure = None if lap["verdict"] == "pass" else lap_failure(lap)
+        cases.append(
+            {
+                "suite": "laps",
+                "name": f"{lap['world']} x {lap['impl']}",
+                "seconds": lap.get("wall_time_s", 0.0),
+                "failure": failure,
+            }
+        )
+    return cases
+
+
+def lap_failure(lap: dict[str, Any]) -> str:
+    if "error" in lap:
+        return str(lap["error"])
+    keys = (
+        "lap_completed",
+        "paper_lap_completed",
+        "collisions",
+        "lap_time_s",
+        "sim_time_s",
+        "wall_coverage",
+        "min_clearance_m",
+        "actions_sha256",
+    )
+    return "no strict lap: " + ", ".join(f"{k}={lap.get(k)}" for k in keys)
+
+
+def junit_counts(report: Report) -> dict[str, int]:
+    cases = testcases(report)
+    return {"tests": len(cases), "failures": sum(c["failure"] is not None for c in cases)}
+
+
+# -- stages ----------------------------------------------------------------------------------
+
+
+def check_stage(spec: Spec) -> dict[str, Any]:
+    results = run_checks(spec)
+    notes = [n for r in results for n in r.notes]
+    ok = all(r.status == "proved" for r in results)
+    return {"verdict": "pass" if ok else "fail", "items": [r.as_json() for r in results], "contradicted": notes}
+
+
+def drift_stage(spec: Spec, generated: Path) -> dict[str, Any]:
+    files = render_all(spec)
+    wrong = stale(generated, files)
+    return {
+        "verdict": "pass" if not wrong else "fail",
+        "directory": str(generated),
+        "stale": wrong,
+        "files": len(files),
+    }
+
+
+def conformance_stage(spec: Spec, generated: Path, build: Path) -> dict[str, Any]:
+    data = vectors(spec)
+    items = []
+    for impl in CONFORMANCE_IMPLS:
+        start = time.perf_counter()
+        try:
+            mismatches = [str(m) for m in run_vectors(load_target(impl, spec, generated, build), data)]
+            item: dict[str, Any] = {
+                "target": impl,
+                "verdict": "pass" if not mismatches else "fail",
+                "mismatches": mismatches[:20],
+                "mismatch_count": len(mismatches),
+            }
+        except (BuildError, OSError) as e:
+            item = {"target": impl, "verdict": "fail", "mismatches": [], "mismatch_count": 0, "error": str(e)}
+        item["seconds"] = round(time.perf_counter() - start, 3)
+        items.append(item)
+    items.append(firmware_conformance(spec, generated, build, data))
+    return {
+        "verdict": "pass" if all(i["verdict"] == "pass" for i in items) else "fail",
+        "items": items,
+        "cases": len(data["decide"]) + len(data["examples"]) + len(data["classify"]) + len(data["sequences"]),
+    }
+
+
+def firmware_conformance(spec: Spec, generated: Path, build: Path, data: dict[str, Any]) -> dict[str, Any]:
+    from verify.firmware import FirmwareError, run_firmware, toolchain_missing
+
+    start = time.perf_counter()
+    item: dict[str, Any] = {"target": "firmware (atmega2560, simavr)", "mismatches": [], "mismatch_count": 0}
+    missing = toolchain_missing()
+    if missing:
+        item.update(verdict="fail", error=f"not run: {missing}")
+    else:
+        tree = generated_for(spec, generated, build)
+        sequences = [expand(s["steps"]) for s in data["sequences"]]
+        try:
+            with tempfile.TemporaryDirectory() as tmp:
+                fw = run_firmware(tree / "c" / f"{spec.name}.c", tree / "c", sequences, Path(tmp))
+            wrong = [
+                f"sequence {s['name']}"
+                for s, got, final in zip(data["sequences"], fw.actions, fw.final_states, strict=True)
+                if got != expand(s["actions"]) or final != (s["final"]["k1"], s["final"]["fx"])
+            ]
+            figures = {
+                "cycles_mean": round(fw.cycles_mean, 2),
+                "cycles_min": fw.cycles_min,
+                "cycles_max": fw.cycles_max,
+                "flash_bytes": fw.flash_bytes,
+                "ram_bytes": fw.ram_bytes,
+                "state_bytes": fw.state_bytes,
+            }
+            over = [f"{k} {figures[k]} > {limit}" for k, limit in FIRMWARE_TARGETS.items() if figures[k] > limit]
+            item.update(
+                verdict="pass" if not (wrong or over) else "fail",
+                mismatches=wrong + over,
+                mismatch_count=len(wrong),
+                figures=figures,
+                targets=FIRMWARE_TARGETS,
+            )
+        except (FirmwareError, ValueError) as e:
+            item.update(verdict="fail", error=str(e).splitlines()[0])
+    item["seconds"] = round(time.perf_counter() - start, 3)
+    return item
+
+
+@dataclass(frozen=True)
+class LapJob:
+    spec_path: str
+    world: str
+    impl: str
+    generated: str
+    build: str
+    max_time_s: float
+    plot: bool
+
+
+def _lap_job(job: LapJob) -> tuple[dict[str, Any], str | None]:
+    """One closed-loop run (in a worker process): its summary and, if asked, the trajectory PNG."""
+    from sim.controllers import controller, robot_from_spec
+    from sim.plots import plot_trajectory
+    from sim.run import simulate
+    from sim.world import builtin_world
+
+    spec = load(job.spec_path)
+    world = builtin_world(job.world)
+    try:
+        ctl = controller(job.impl, spec, Path(job.generated), Path(job.build))
+        result = simulate(world, robot_from_spec(spec), ctl, impl=job.impl, seed=0, max_time_s=job.max_time_s)
+    except (BuildError, OSError, ValueError) as e:
+        return {"world": job.world, "impl": job.impl, "verdict": "fail", "error": str(e)}, None
+    summary = result.summary()
+    summary["verdict"] = "pass" if result.lap_completed else "fail"
+    png = None
+    if job.plot:
+        with tempfile.TemporaryDirectory() as tmp:
+            paths = plot_trajectory(result, world, Path(tmp) / "trajectory")
+            png = base64.b64encode(next(p for p in paths if p.suffix == ".png").read_bytes()).decode()
+    return summary, png
+
+
+def lap_stage(spec: Spec, options: Options, report: Report, progress: Progress) -> dict[str, Any]:
+    for impl in LAP_IMPLS:  # build each native target once here, not in every worker
+        with contextlib.suppress(BuildError):  # the lap job reports it
+            load_target(impl, spec, options.generated, options.build)
+    jobs = [
+        LapJob(spec.path, w, impl, str(options.generated), str(options.build), options.max_time_s, impl == LAP_IMPLS[0])
+        for w in options.worlds
+        for impl in LAP_IMPLS
+    ]
+    items = []
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        for summary, png in pool.map(_lap_job, jobs):
+            progress(f"lap {summary['world']} x {summary['impl']}: {summary['verdict']}")
+            items.append(summary)
+            if png:
+                report.plots[f"trajectory {summary['world']}"] = png
+    hashes = {
+        w: {i["actions_sha256"] for i in items if i["world"] == w and "actions_sha256" in i} for w in options.worlds
+    }
+    identical = all(len(h) == 1 for h in hashes.values())
+    ok = identical and all(i["verdict"] == "pass" for i in items)
+    return {"verdict": "pass" if ok else "fail", "items": items, "identical_actions": identical}
+
+
+def baseline_stage(spec: Spec, options: Options, progress: Progress) -> dict[str, Any]:
+    keys = ("lap_completed", "lap_time_s", "path_length_m", "wall_coverage", "repeated_path", "collisions")
+    jobs = [
+        LapJob(path, w, "reference", str(options.generated), str(options.build), options.max_time_s, False)
+        for path in (spec.path, str(BASELINE_SPEC))
+        for w in options.worlds
+    ]
+    items = []
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        for job, (summary, _) in zip(jobs, pool.map(_lap_job, jobs), strict=True):
+            label = "history (this spec)" if job.spec_path == spec.path else "current only"
+            progress(f"baseline {summary['world']} with {label}")
+            items.append({"world": summary["world"], "rule_base": label, **{k: summary.get(k) for k in keys}})
+    items.sort(key=lambda i: i["world"])  # each world's two rule bases side by side
+    return {"verdict": "pass", "items": items, "baseline_spec": str(BASELINE_SPEC)}
+
+
+@dataclass(frozen=True)
+class Options:
+    generated: Path
+    build: Path
+    worlds: tuple[str, ...]
+    max_time_s: float = MAX_LAP_TIME_S
+    laps: bool = True
+
+
+def collect(spec: Spec, options: Options, progress: Progress) -> Report:
+    """Every stage, in order; a stage that cannot run on this spec says why and fails."""
+    generated, build, laps = options.generated, options.build, options.laps
+    report = Report(spec.path, spec.sha256)
+    progress("checks")
+    report.sections["checks"] = check_stage(spec)
+    wellformed = not any(c["wellformedness"] and c["status"] != "proved" for c in report.sections["checks"]["items"])
+    later = ("drift", "conformance", "laps", "baseline") if laps else ("drift", "conformance")
+    if not wellformed:
+        for name in later:
+            report.sections[name] = {
+                "verdict": "fail",
+                "items": [],
+                "error": "not run: the tables are not well-formed (see checks)",
+            }
+        return report
+    progress("generated/ drift")
+    report.sections["drift"] = drift_stage(spec, generated)
+    progress("conformance and firmware in the loop")
+    report.sections["conformance"] = conformance_stage(spec, generated, build)
+    if laps:
+        report.sections["laps"] = lap_stage(spec, options, report, progress)
+        report.sections["baseline"] = baseline_stage(spec, options, progress)
+    return report

@@ -1,0 +1,151 @@
+"""`wallspec sim`: run a generated controller in the pymunk simulator."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+from spec import DEFAULT_SPEC, Spec
+
+out = Console(highlight=False, width=None if sys.stdout.isatty() else 160)
+err = Console(stderr=True, highlight=False)
+
+SIM_IMPLS = ("reference", "python", "c", "rust")
+JSON_KEYS = (
+    "world",
+    "impl",
+    "spec_sha256",
+    "seed",
+    "lap_completed",
+    "paper_lap_completed",
+    "lap_time_s",
+    "paper_lap_time_s",
+    "collisions",
+    "path_length_m",
+    "min_clearance_m",
+    "wall_coverage",
+    "repeated_path",
+    "sim_time_s",
+    "wall_time_s",
+    "real_time_factor",
+    "steps",
+    "scans",
+    "actions_sha256",
+    "time_physics_s",
+    "time_lidar_s",
+    "time_controller_s",
+)
+
+
+def _summary(result: Any, spec: Spec) -> dict[str, Any]:
+    data = {**result.summary(), "spec_sha256": spec.sha256, "spec": spec.path}
+    return {
+        k: (None if isinstance(v, float) and v != v or v in (float("inf"), float("-inf")) else v)
+        for k, v in ((key, data[key]) for key in (*JSON_KEYS, "spec"))
+    }
+
+
+def sim(
+    world: Annotated[str, typer.Option("--world", help="a built-in world name or a world YAML file")] = "",
+    impl: Annotated[str, typer.Option("--impl", help="reference | python | c | rust")] = "python",
+    spec_path: Annotated[Path, typer.Option("--spec", help="the rule base")] = Path(DEFAULT_SPEC),
+    seed: Annotated[int, typer.Option("--seed", help="seed for the lidar noise and faults")] = 0,
+    max_time: Annotated[float, typer.Option("--max-time", help="simulated seconds before giving up")] = 900.0,
+    plot: Annotated[Path | None, typer.Option("--plot", help="write PNG and SVG plots into DIR")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="machine-readable output on stdout")] = False,
+    run_all: Annotated[bool, typer.Option("--all", help="every built-in world x implementation")] = False,
+) -> None:
+    """Closed loop in pymunk: lidar -> classify -> step -> motion, until a strict lap.
+    Exit 0 on a strict lap (all of them with --all), 1 otherwise, 2 on bad input."""
+    from sim.controllers import controller, robot_from_spec
+    from sim.plots import plot_run
+    from sim.run import simulate
+    from sim.world import WorldError, builtin_world_names, resolve_world
+    from verify.targets import BuildError
+    from wallspec.cli import load_or_exit
+
+    model = load_or_exit(spec_path)
+    impls = SIM_IMPLS if run_all else (impl,)
+    if impl not in SIM_IMPLS:
+        err.print(f"--impl: unknown implementation '{impl}' — use one of {', '.join(SIM_IMPLS)}")
+        raise typer.Exit(2)
+    if not run_all and not world:
+        err.print("--world is required (a built-in world or a file) — or use --all")
+        raise typer.Exit(2)
+    names = builtin_world_names() if run_all else (world,)
+    try:
+        worlds = [resolve_world(name) for name in names]
+    except WorldError as e:
+        err.print(str(e), markup=False)
+        raise typer.Exit(2) from None
+    robot = robot_from_spec(model)
+    results = []
+    with Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        TextColumn("{task.percentage:>3.0f}%"),
+        TimeElapsedColumn(),
+        console=err,
+        disable=as_json and not sys.stderr.isatty(),
+    ) as bar:
+        for w in worlds:
+            for name in impls:
+                task = bar.add_task(f"{w.name} x {name}", total=max_time)
+                try:
+                    ctl = controller(name, model)
+                except BuildError as e:
+                    err.print(f"{name}: cannot build the generated target — {e}", markup=False)
+                    raise typer.Exit(2) from None
+                result = simulate(
+                    w,
+                    robot,
+                    ctl,
+                    impl=name,
+                    seed=seed,
+                    max_time_s=max_time,
+                    progress=lambda t, total, task=task: bar.update(task, completed=min(t, total)),
+                )
+                bar.update(task, completed=max_time)
+                results.append(result)
+                if plot is not None:
+                    plot_run(result, w, plot)
+    summaries = [_summary(r, model) for r in results]
+    if as_json:
+        sys.stdout.write(json.dumps(summaries if run_all else summaries[0], indent=2) + "\n")
+    else:
+        grid = Table(title=f"wallspec sim ({model.path})")
+        for column in (
+            "world",
+            "impl",
+            "strict lap",
+            "paper lap",
+            "lap time s",
+            "collisions",
+            "coverage",
+            "real-time x",
+            "actions sha256",
+        ):
+            grid.add_column(column)
+        for s in summaries:
+            grid.add_row(
+                s["world"],
+                s["impl"],
+                "yes" if s["lap_completed"] else "[red]no[/]",
+                "yes" if s["paper_lap_completed"] else "no",
+                "—" if s["lap_time_s"] is None else f"{s['lap_time_s']:.1f}",
+                str(s["collisions"]),
+                f"{100 * s['wall_coverage']:.0f}%",
+                f"{s['real_time_factor'] or 0:.0f}",
+                s["actions_sha256"][:12],
+            )
+        out.print(grid)
+        if plot is not None:
+            out.print(f"plots in {plot}")
+    raise typer.Exit(0 if all(r.lap_completed for r in results) else 1)
