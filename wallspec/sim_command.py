@@ -13,6 +13,7 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
 from spec import DEFAULT_SPEC, Spec
+from wallspec.jsonable import finite
 
 out = Console(highlight=False, width=None if sys.stdout.isatty() else 160)
 err = Console(stderr=True, highlight=False)
@@ -46,10 +47,8 @@ JSON_KEYS = (
 
 def _summary(result: Any, spec: Spec) -> dict[str, Any]:
     data = {**result.summary(), "spec_sha256": spec.sha256, "spec": spec.path}
-    return {
-        k: (None if isinstance(v, float) and v != v or v in (float("inf"), float("-inf")) else v)
-        for k, v in ((key, data[key]) for key in (*JSON_KEYS, "spec"))
-    }
+    summary: dict[str, Any] = finite({key: data[key] for key in (*JSON_KEYS, "spec")})
+    return summary
 
 
 def sim(

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import base64
 import contextlib
-import math
 import tempfile
 import time
 from collections.abc import Callable
@@ -26,6 +25,7 @@ from spec import Spec, load
 from verify.checks import run_checks
 from verify.conformance import run_vectors
 from verify.targets import BuildError, generated_for, load_target
+from wallspec.jsonable import finite
 
 LAP_IMPLS = ("python", "c", "rust")
 CONFORMANCE_IMPLS = ("reference", "python", "c", "rust")
@@ -49,7 +49,7 @@ class Report:
         return all(s["verdict"] == "pass" for s in self.sections.values())
 
     def as_json(self) -> dict[str, Any]:
-        data: dict[str, Any] = _finite(
+        data: dict[str, Any] = finite(
             {
                 "generator": self.generator,
                 "spec": self.spec,
@@ -60,17 +60,6 @@ class Report:
             }
         )
         return data
-
-
-def _finite(value: Any) -> Any:
-    """JSON has no inf or NaN: they become null."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: _finite(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_finite(v) for v in value]
-    return value
 
 
 def testcases(report: Report) -> list[dict[str, Any]]:
