@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import json
+from functools import partial
 import sys
 from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 from rich.console import Console
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
 from spec import DEFAULT_SPEC, Spec
@@ -49,6 +50,10 @@ def _summary(result: Any, spec: Spec) -> dict[str, Any]:
     data = {**result.summary(), "spec_sha256": spec.sha256, "spec": spec.path}
     summary: dict[str, Any] = finite({key: data[key] for key in (*JSON_KEYS, "spec")})
     return summary
+
+
+def _advance(bar: Progress, task: TaskID, sim_time_s: float, max_time_s: float) -> None:
+    bar.update(task, completed=min(sim_time_s, max_time_s))
 
 
 def sim(
@@ -103,13 +108,7 @@ def sim(
                     err.print(f"{name}: cannot build the generated target — {e}", markup=False)
                     raise typer.Exit(2) from None
                 result = simulate(
-                    w,
-                    robot,
-                    ctl,
-                    impl=name,
-                    seed=seed,
-                    max_time_s=max_time,
-                    progress=lambda t, total, task=task: bar.update(task, completed=min(t, total)),
+                    w, robot, ctl, impl=name, seed=seed, max_time_s=max_time, progress=partial(_advance, bar, task)
                 )
                 bar.update(task, completed=max_time)
                 results.append(result)
