@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import json
-from functools import partial
 import sys
+from functools import partial
 from pathlib import Path
 from typing import Annotated, Any
 
