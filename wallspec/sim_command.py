@@ -113,7 +113,7 @@ def sim(
                 bar.update(task, completed=max_time)
                 results.append(result)
                 if plot is not None:
-                    plot_run(result, w, plot)
+                    plot_run(result, w, plot, {a.code: a.name for a in model.actions})
     summaries = [_summary(r, model) for r in results]
     if as_json:
         sys.stdout.write(json.dumps(summaries if run_all else summaries[0], indent=2) + "\n")

@@ -22,6 +22,7 @@ import tempfile
 import time
 import timeit
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -70,7 +71,7 @@ def bench_checker() -> None:
         base = None
         for n in range(3, 7):
             spec = load(write(synthetic(n), Path(tmp) / f"s{n}.yaml"))
-            seconds = median_time(lambda spec=spec: run_checks(spec), runs=3 if n < 6 else 1)
+            seconds = median_time(partial(run_checks, spec), runs=3 if n < 6 else 1)
             base = base or seconds
             record("checker", f"all checks, {n} sensors / {2 ** n} states", seconds, "s", base)
 

@@ -1,0 +1,16 @@
+"""Closed-loop pymunk simulator for the wall-following rule base.
+
+Modules, one job each:
+
+* :mod:`sim.robot` -- ``Sector``, ``RobotConfig`` (from the spec, plus the simulated robot
+  radius ``DEFAULT_ROBOT_RADIUS_M``) and the ``Controller`` protocol;
+* :mod:`sim.controllers` -- the robot and the controllers of a spec (any implementation);
+* :mod:`sim.world` -- the world file format, its validation (``WorldError``) and the built-in
+  worlds in ``sim/worlds``;
+* :mod:`sim.lidar` -- the numpy ray caster and the sector perception policy;
+* :mod:`sim.physics` -- the pymunk space, robot body and collision counting;
+* :mod:`sim.laps` -- lap criteria and path metrics as pure functions of a trajectory;
+* :mod:`sim.run` -- ``simulate(...) -> RunResult``, the closed loop;
+* :mod:`sim.rooms` -- seeded random rooms; :mod:`sim.survey` -- lap statistics over them;
+* :mod:`sim.plots` -- the paper-style figures.
+"""

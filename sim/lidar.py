@@ -1,0 +1,334 @@
+"""A 2-D lidar: a numpy ray caster over the world's wall segments, and sector perception.
+
+Ray casting
+    Every wall is a segment of radius ``wall_radius`` (a capsule), exactly as the pymunk shapes
+    that do the collisions.  A beam's range is the distance from the lidar (the robot centre) to
+    the first capsule surface along the beam: the face of the capsule that looks towards the
+    lidar, or one of its round end caps.  All beams and all segments are handled at once in
+    numpy (no Python work per beam), about 40x faster than 360 calls of pymunk's
+    ``segment_query_first``, with which it agrees to ~1e-12 m (``tests/sim/test_sim_lidar.py``).
+    The one known difference is chipmunk's: from a point within the wall radius of a wall's
+    extended centre line, beyond the wall's end, chipmunk may report a ray at the face line
+    although it entered the capsule earlier through the end cap; we report the cap.
+
+Perception policy (one obstacle flag per sector)
+    * ``inf`` (or anything beyond the maximum range): no return in range -> the beam is clear.
+    * ``0``, negative values and ``NaN``: an invalid beam (dropout) -> ignored.
+    * A sector is flagged when at least one *valid* beam in it reads strictly less than the
+      threshold.
+    * A sector with no valid beam at all is flagged as an obstacle (blind is treated as
+      blocked): the safe choice, since a blind front sector then never lets the robot drive
+      forward into something it cannot see.
+
+Beam ``i`` of ``n`` points ``i * 360 / n`` degrees counter-clockwise from the heading; a beam
+belongs to a sector by its angle (see :class:`sim.robot.Sector`), never by its index.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from sim.geometry import FloatArray, closed_edges, open_edges, signed_area
+from sim.robot import Sector
+from sim.world import World
+
+BoolArray = NDArray[np.bool_]
+
+
+@dataclass(frozen=True)
+class LidarConfig:
+    """The simulated lidar.  Noise is Gaussian on finite readings; ``dropout`` is the probability
+    that a beam returns an invalid reading (half of them ``0``, half ``NaN``)."""
+
+    beams: int = 360
+    range_m: float = 10.0
+    rate_hz: float = 10.0
+    noise_std_m: float = 0.01
+    dropout: float = 0.01
+
+    def __post_init__(self) -> None:
+        if self.beams < 1:
+            raise ValueError("beams must be >= 1")
+        if not self.range_m > 0:
+            raise ValueError("range_m must be > 0")
+        if not self.rate_hz > 0:
+            raise ValueError("rate_hz must be > 0")
+        if self.noise_std_m < 0 or not 0.0 <= self.dropout < 1.0:
+            raise ValueError("noise_std_m must be >= 0 and dropout in [0, 1)")
+
+
+_WIDEN_RAD = 1e-9
+
+
+def beam_angles_deg(beams: int) -> FloatArray:
+    """Beam angles, degrees counter-clockwise from the heading, beam 0 straight ahead."""
+    return np.arange(beams, dtype=np.float64) * (360.0 / beams)
+
+
+class RayCaster:
+    """Casts all beams of one scan against a fixed set of capsule walls.
+
+    The walls are described by their surface primitives: *faces* (a wall's long side, i.e. its
+    centre line offset by the radius to its left) and round *caps* (discs of the wall radius at
+    segment ends).  From the lidar's position every face turned towards it, and every cap,
+    covers one contiguous, exactly computed range of beam indices; within that range every beam
+    hits the primitive, so the hit distance needs no further test: a face at perpendicular
+    distance h is hit at h / cos(angle to its normal), a cap at the near root of the ray/circle
+    equation.  The (beam, primitive) pairs are expanded with ``np.repeat`` and reduced per beam
+    with ``np.minimum.at``.  Points are complex numbers (x + iy), which keeps the number of numpy
+    calls per scan small: that call count, not the arithmetic, is what costs.
+
+    The first hit of a union of capsules is the nearest primitive hit, because a ray from
+    outside must enter through a turned-towards face or a cap.  :meth:`from_segments` keeps both
+    faces of every segment and every cap (valid anywhere outside the walls);
+    :meth:`from_world` keeps only the faces towards free space and the caps that free space can
+    see (valid for origins in the world's free space, about half the primitives).
+    """
+
+    def __init__(
+        self,
+        faces: FloatArray,
+        caps: FloatArray,
+        wall_radius: float,
+        beams: int,
+        max_range: float,
+    ) -> None:
+        seg = np.asarray(faces, dtype=np.float64).reshape(-1, 4)
+        cap_xy = np.asarray(caps, dtype=np.float64).reshape(-1, 2)
+        if beams < 1:
+            raise ValueError("beams must be >= 1")
+        r = float(wall_radius)
+        if r < 0.0:
+            raise ValueError("wall_radius must be >= 0")
+        self.radius = r
+        self.max_range = float(max_range)
+        self._n = int(beams)
+        self._inv = beams / (2.0 * math.pi)  # beam indices per radian
+        self._zb = np.exp(1j * np.arange(beams) * (2.0 * math.pi / beams))
+        a = seg[:, 0] + 1j * seg[:, 1]
+        b = seg[:, 2] + 1j * seg[:, 3]
+        e = b - a
+        length = np.abs(e)
+        if np.any(length <= 0.0):
+            raise ValueError("zero-length wall segment")
+        nl = 1j * e / length  # left unit normal of a -> b
+        face_a = a + r * nl
+        face_b = b + r * nl
+        caps_c = (cap_xy[:, 0] + 1j * cap_xy[:, 1]) if r > 0.0 else np.zeros(0, complex)
+        f, c = len(face_a), len(caps_c)
+        k = f + c
+        self._f, self._k = f, k
+        # Layout: [face starts | caps | face ends | caps]; an interval is [first half, second half].
+        self._pts = np.concatenate([face_a, caps_c, face_b, caps_c])
+        self._rr = np.concatenate([np.zeros(f), np.full(c, r), np.zeros(f), np.full(c, r)])
+        self._sgn = np.concatenate([-np.ones(k), np.ones(k)])
+        self._nlc = np.conj(nl)
+        self._arange_k = np.arange(k)
+        self._arange_p = np.arange(beams * k + 1)
+        self._inf = np.full(beams, np.inf)
+        self._r2 = r * r
+
+    @classmethod
+    def from_segments(
+        cls, segments: FloatArray, wall_radius: float, beams: int, max_range: float
+    ) -> RayCaster:
+        """Both faces of every segment and a cap at every end point."""
+        seg = np.asarray(segments, dtype=np.float64).reshape(-1, 4)
+        faces = np.vstack([seg, seg[:, [2, 3, 0, 1]]])
+        caps = np.unique(np.vstack([seg[:, 0:2], seg[:, 2:4]]), axis=0)
+        return cls(faces, caps, wall_radius, beams, max_range)
+
+    @classmethod
+    def from_world(
+        cls, world: World, wall_radius: float, beams: int, max_range: float
+    ) -> RayCaster:
+        """Only what free space can see: polygon faces on the free side (inside the boundary,
+        outside obstacles), caps only at polygon corners that point into free space, and both
+        faces plus every vertex cap of thin walls."""
+        faces: list[FloatArray] = []
+        caps: list[FloatArray] = []
+        for i, poly in enumerate(world.walls):
+            p = np.asarray(poly, dtype=np.float64)
+            ccw = signed_area(poly) > 0.0
+            # Free space on the left of every edge: boundary counter-clockwise, obstacles
+            # clockwise.
+            if ccw != (i == 0):
+                p = p[::-1]
+            faces.append(closed_edges(p))
+            prev_e = p - np.roll(p, 1, axis=0)
+            next_e = np.roll(p, -1, axis=0) - p
+            turn = prev_e[:, 0] * next_e[:, 1] - prev_e[:, 1] * next_e[:, 0]
+            # A right turn (free side on the left) is a corner jutting into free space.
+            caps.append(p[turn < 0.0])
+        for line in world.segments:
+            e = open_edges(line)
+            faces += [e, e[:, [2, 3, 0, 1]]]
+            caps.append(np.asarray(line, dtype=np.float64))
+        return cls(
+            np.vstack(faces) if faces else np.zeros((0, 4)),
+            np.vstack(caps) if caps else np.zeros((0, 2)),
+            wall_radius,
+            beams,
+            max_range,
+        )
+
+    @property
+    def beams(self) -> int:
+        return self._n
+
+    def cast(self, x: float, y: float, heading: float) -> FloatArray:
+        """Ranges of all beams from (x, y) with the given heading (radians); ``inf`` where no
+        wall is within ``max_range``.  The origin must be outside every wall."""
+        f, k, n, inv = self._f, self._k, self._n, self._inv
+        if k == 0:
+            return self._inf.copy()
+        rel = self._pts - complex(x, y)
+        dist = np.abs(rel)
+        # Beam-index interval of every primitive: [bearing of start, bearing of end] for
+        # faces, bearing -/+ the half angle the disc subtends for caps.
+        lohi = np.arctan2(rel.imag, rel.real)
+        half = np.arcsin(np.fmin(self._rr / dist, 1.0))
+        # Widen every interval by a hair so that a beam exactly through a face end point is
+        # kept whatever the rounding (it then hits the face line at that point).
+        half += _WIDEN_RAD
+        half *= self._sgn
+        lohi += half
+        lohi *= inv
+        lohi -= heading * inv
+        lo = lohi[:k]
+        span = lohi[k:] - lo
+        span %= n
+        ilo = np.ceil(lo)
+        span += lo
+        ihi = np.floor(span)
+        cnt = np.empty(k, np.intp)
+        np.subtract(ihi, ilo, out=cnt, casting="unsafe")
+        cnt += 1
+        # Minus the distance from the origin to each face line; faces turned away get no beams.
+        hneg = (rel[:f] * self._nlc).real
+        cnt[:f][hneg >= 0.0] = 0
+        np.maximum(cnt, 0, out=cnt)
+        csum = np.cumsum(cnt)
+        pairs = int(csum[-1])
+        face_pairs = int(csum[f - 1]) if f else 0
+        prim = np.repeat(self._arange_k, cnt)
+        off = ilo.astype(np.intp)
+        off -= csum
+        off += cnt
+        beam = np.repeat(off, cnt)
+        beam += self._arange_p[:pairs]
+        beam %= n
+        # cos of the angle between beam and face normal / projection of the cap centre.
+        q = np.concatenate([self._nlc, np.conj(rel[f:k])])
+        q *= complex(math.cos(heading), math.sin(heading))
+        val = (self._zb.take(beam) * q.take(prim)).real
+        t = np.empty(pairs)
+        np.divide(hneg.take(prim[:face_pairs]), val[:face_pairs], out=t[:face_pairs])
+        tc = val[face_pairs:]
+        dk = dist[:k]
+        qq = dk * dk
+        qq -= self._r2
+        disc = tc * tc
+        disc -= qq.take(prim[face_pairs:])
+        np.maximum(disc, 0.0, out=disc)
+        np.sqrt(disc, out=disc)
+        np.subtract(tc, disc, out=t[face_pairs:])
+        best = self._inf.copy()
+        np.minimum.at(best, beam, t)
+        best[best > self.max_range] = np.inf
+        return best
+
+
+def sector_masks(sectors: Sequence[Sector], beam_angles_deg: FloatArray) -> BoolArray:
+    """(n_sectors, n_beams) membership by angle: closed intervals, modulo 360 degrees."""
+    ang = np.asarray(beam_angles_deg, dtype=np.float64)
+    rows = []
+    for sec in sectors:
+        span = sec.to_deg - sec.from_deg
+        rel = np.mod(ang - sec.from_deg, 360.0)
+        # rel is in [0, 360); a beam exactly at to_deg may land at ~span or at ~0 after wrap.
+        inside = (rel <= span + 1e-9) | (rel >= 360.0 - 1e-9)
+        if not inside.any():
+            raise ValueError(
+                f"sector {sec.name!r} [{sec.from_deg}, {sec.to_deg}] contains no lidar beam"
+            )
+        rows.append(inside)
+    return np.stack(rows)
+
+
+class Perception:
+    """Turns a scan into one obstacle flag per sector (policy in the module docstring)."""
+
+    def __init__(
+        self, sectors: Sequence[Sector], beam_angles_deg: FloatArray, threshold_m: float
+    ) -> None:
+        self.sectors = tuple(sectors)
+        self.threshold_m = float(threshold_m)
+        self.masks = sector_masks(self.sectors, beam_angles_deg)
+        self._masks_t = self.masks.T  # boolean matrix products answer "any beam in sector"
+
+    def flags(self, ranges: FloatArray) -> tuple[bool, ...]:
+        valid = ranges > 0.0  # False for 0, negative and NaN readings; True for inf
+        near = ranges < self.threshold_m  # False for NaN and inf
+        near &= valid
+        blocked = (near @ self._masks_t) | ~(valid @ self._masks_t)
+        return tuple(blocked.tolist())
+
+
+class Lidar:
+    """Caster + noise model; the same seed gives the same scans for the same poses.
+
+    Noise and dropouts are drawn in blocks of scans ahead of time (the draws do not depend on
+    the trajectory), which keeps the per-scan cost to a couple of array operations."""
+
+    _BLOCK = 256
+
+    def __init__(
+        self,
+        config: LidarConfig,
+        caster: RayCaster,
+        rng: np.random.Generator,
+    ) -> None:
+        if caster.beams != config.beams or caster.max_range != config.range_m:
+            raise ValueError("caster and lidar config disagree on beams or range")
+        self.config = config
+        self.angles_deg = beam_angles_deg(config.beams)
+        self.caster = caster
+        self._rng = rng
+        self._row = self._BLOCK
+        self._noise = np.zeros((0, config.beams))
+        self._drop = np.zeros((0, config.beams), dtype=bool)
+        self._drop_value = np.zeros((0, config.beams))
+
+    def _refill(self) -> None:
+        cfg, b, n = self.config, self._BLOCK, self.config.beams
+        if cfg.noise_std_m > 0:
+            noise = self._rng.standard_normal((b, n), dtype=np.float32)
+            noise *= np.float32(cfg.noise_std_m)
+            self._noise = noise.astype(np.float64)
+        else:
+            self._noise = np.zeros((b, n))
+        u = self._rng.random((b, n), dtype=np.float32) if cfg.dropout > 0 else np.ones((b, n))
+        self._drop = u < cfg.dropout
+        # Half of the invalid readings are 0, the other half NaN.
+        self._drop_value = np.where(u < 0.5 * cfg.dropout, 0.0, np.nan)
+        self._row = 0
+
+    def scan(self, x: float, y: float, heading: float) -> FloatArray:
+        r = self.caster.cast(x, y, heading)
+        cfg = self.config
+        if cfg.noise_std_m == 0.0 and cfg.dropout == 0.0:
+            return r
+        if self._row >= self._BLOCK:
+            self._refill()
+        i = self._row
+        self._row += 1
+        r += self._noise[i]
+        r[r > cfg.range_m] = np.inf
+        np.copyto(r, self._drop_value[i], where=self._drop[i])
+        return r

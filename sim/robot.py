@@ -1,0 +1,83 @@
+"""Robot parameters and the controller protocol the simulator drives.
+
+The rule base itself lives in the spec; the simulator only needs what is declared here:
+
+* :class:`Sector` / :class:`RobotConfig` -- the sensing sectors, the obstacle threshold and the
+  action-code -> (v, omega) table, normally built from the spec by the caller, plus the robot
+  radius, which is a property of the *simulated body* and therefore owned by ``sim``
+  (:data:`DEFAULT_ROBOT_RADIUS_M`).
+* :class:`Controller` -- the two calls the closed loop makes once per lidar scan.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Protocol, runtime_checkable
+
+#: Radius of the simulated circular differential-drive robot, in metres.
+#: 0.18 m is the footprint of the common round research bases (e.g. a Kobuki base is 0.176 m);
+#: the paper (section 3) only says "circular chassis" with a lidar at the centre.  The lidar is
+#: mounted at the body centre, so a range reading r means the body surface is r - 0.18 m away.
+DEFAULT_ROBOT_RADIUS_M = 0.18
+
+@dataclass(frozen=True)
+class Sector:
+    """An angular sensing sector, in degrees counter-clockwise from the robot heading.
+
+    A beam at angle ``a`` belongs to the sector when ``from_deg <= a <= to_deg`` (closed interval,
+    angles compared modulo 360), so a beam exactly on a shared boundary counts for both sectors.
+    ``to_deg - from_deg`` must be in (0, 360].
+    """
+
+    name: str
+    from_deg: float
+    to_deg: float
+
+    def __post_init__(self) -> None:
+        span = self.to_deg - self.from_deg
+        if not 0.0 < span <= 360.0:
+            raise ValueError(
+                f"sector {self.name!r}: to_deg - from_deg must be in (0, 360], got {span}"
+            )
+
+
+@dataclass(frozen=True)
+class RobotConfig:
+    """Everything about the robot that the closed loop needs.
+
+    ``sectors`` are in the order the controller's ``classify`` expects its flags (the paper spec:
+    front, left, right).  ``motions`` maps each action code the controller may return to a body
+    velocity command ``(v m/s, omega rad/s)``; omega is counter-clockwise positive.
+    """
+
+    radius_m: float
+    sectors: tuple[Sector, ...]
+    threshold_m: float
+    motions: Mapping[int, tuple[float, float]] = field(hash=False)
+
+    def __post_init__(self) -> None:
+        if not self.radius_m > 0.0:
+            raise ValueError(f"radius_m must be > 0, got {self.radius_m}")
+        if not self.threshold_m > 0.0:
+            raise ValueError(f"threshold_m must be > 0, got {self.threshold_m}")
+        if not self.sectors:
+            raise ValueError("at least one sector is required")
+        if not self.motions:
+            raise ValueError("motions must map at least one action code")
+        object.__setattr__(self, "motions", MappingProxyType(dict(self.motions)))
+
+
+@runtime_checkable
+class Controller(Protocol):
+    """What the simulator calls once per lidar scan, in this order."""
+
+    def classify(self, flags: Sequence[bool]) -> int:
+        """Map one obstacle flag per sector (in ``RobotConfig.sectors`` order) to a state k."""
+        ...
+
+    def step(self, k: int) -> int:
+        """Advance the controller with state k and return the action code to hold until the
+        next scan."""
+        ...

@@ -1,0 +1,247 @@
+"""The closed loop: perception -> controller.classify -> controller.step -> motion.
+
+Timing: physics runs at a fixed ``physics_hz`` (default 50 Hz); the lidar scans at
+``lidar.rate_hz`` (10 Hz).  At every scan the controller is stepped exactly once and its action
+is held for the ``physics_hz / rate_hz`` physics steps until the next scan.  Everything the loop
+does is determined by (world, robot, controller, config, seed): the seed drives the lidar noise
+and dropouts, pymunk is deterministic, so the same inputs give the same ``actions_sha256``.
+
+A run stops at the strict lap (see :mod:`sim.laps`) or at ``max_time_s``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from sim.geometry import FloatArray, point_segment_distances
+from sim.laps import (
+    DEFAULT_CRITERIA,
+    LapCriteria,
+    StrictLapDetector,
+    paper_lap_index,
+    path_length,
+    repeated_path,
+    wall_coverage,
+)
+from sim.lidar import Lidar, LidarConfig, Perception, RayCaster
+from sim.physics import PhysicsWorld
+from sim.robot import Controller, RobotConfig
+from sim.world import WALL_RADIUS_M, World
+
+IntArray = NDArray[np.int64]
+
+#: Extra reach beyond the obstacle threshold for :func:`sim.laps.wall_coverage`.
+COVERAGE_MARGIN_M = 0.3
+
+ProgressFn = Callable[[float, float], None]
+"""``progress(sim_time_s, max_time_s)``, called every ``SimConfig.progress_every_s``."""
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    physics_hz: float = 50.0
+    lidar: LidarConfig = field(default_factory=LidarConfig)
+    criteria: LapCriteria = DEFAULT_CRITERIA
+    stop_at_lap: bool = True
+    progress_every_s: float = 10.0
+
+    def __post_init__(self) -> None:
+        if self.physics_hz < 50.0:
+            raise ValueError("physics_hz must be at least 50")
+        ratio = self.physics_hz / self.lidar.rate_hz
+        if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+            raise ValueError("physics_hz must be a whole multiple of lidar.rate_hz")
+
+    @property
+    def steps_per_scan(self) -> int:
+        return round(self.physics_hz / self.lidar.rate_hz)
+
+
+@dataclass
+class RunResult:
+    """One closed-loop run.  Scalars first; then per-scan logs (index i = scan i)."""
+
+    world: str
+    impl: str
+    seed: int
+    lap_completed: bool
+    paper_lap_completed: bool
+    lap_time_s: float | None  # when the strict lap closed (even if there were collisions)
+    paper_lap_time_s: float | None
+    collisions: int
+    path_length_m: float
+    min_clearance_m: float  # robot surface to wall surface, over the scan samples
+    wall_coverage: float
+    repeated_path: float
+    sim_time_s: float
+    wall_time_s: float
+    real_time_factor: float
+    steps: int  # physics steps
+    scans: int
+    actions_sha256: str
+    time_physics_s: float
+    time_lidar_s: float  # ray casting, noise and sector perception
+    time_controller_s: float  # classify + step
+    time_metrics_s: float  # post-run metrics (not part of wall_time_s)
+    t: FloatArray = field(repr=False)  # scan times, s
+    pose: FloatArray = field(repr=False)  # (scans, 3): x, y, unwrapped heading (rad) at scan
+    k: IntArray = field(repr=False)
+    k1: IntArray = field(repr=False)  # previous k (1 before the first scan)
+    action: IntArray = field(repr=False)
+    flags: NDArray[np.bool_] = field(repr=False)  # (scans, n_sectors)
+    lap_index: int | None = None
+    paper_lap_index: int | None = None
+
+    def summary(self) -> dict[str, Any]:
+        """The scalar fields, JSON-ready."""
+        keys = (
+            "world", "impl", "seed", "lap_completed", "paper_lap_completed", "lap_time_s",
+            "paper_lap_time_s", "collisions", "path_length_m", "min_clearance_m",
+            "wall_coverage", "repeated_path", "sim_time_s", "wall_time_s",
+            "real_time_factor", "steps", "scans", "actions_sha256", "time_physics_s",
+            "time_lidar_s", "time_controller_s", "time_metrics_s",
+        )
+        return {k: getattr(self, k) for k in keys}
+
+
+def actions_digest(actions: NDArray[np.integer[Any]] | list[int]) -> str:
+    """sha256 hex of the action codes as a sequence of int8 bytes."""
+    return hashlib.sha256(np.asarray(actions, dtype=np.int8).tobytes()).hexdigest()
+
+
+def simulate(
+    world: World,
+    robot: RobotConfig,
+    controller: Controller,
+    *,
+    impl: str,
+    seed: int,
+    max_time_s: float,
+    progress: ProgressFn | None = None,
+    config: SimConfig | None = None,
+) -> RunResult:
+    """Run ``controller`` in ``world`` until the strict lap or ``max_time_s``."""
+    cfg = config or SimConfig()
+    segments = world.wall_segments()
+    start = (world.start.x, world.start.y, world.start.heading_rad)
+    phys = PhysicsWorld(segments, WALL_RADIUS_M, robot.radius_m, start, cfg.physics_hz)
+    caster = RayCaster.from_world(world, WALL_RADIUS_M, cfg.lidar.beams, cfg.lidar.range_m)
+    lidar = Lidar(cfg.lidar, caster, np.random.default_rng(seed))
+    perception = Perception(robot.sectors, lidar.angles_deg, robot.threshold_m)
+    motions = dict(robot.motions)
+    n_hold = cfg.steps_per_scan
+    scan_dt = 1.0 / cfg.lidar.rate_hz
+    max_scans = max(1, math.ceil(max_time_s * cfg.lidar.rate_hz - 1e-9))
+    progress_every = max(1, round(cfg.progress_every_s * cfg.lidar.rate_hz))
+    criteria = cfg.criteria
+    detector = StrictLapDetector(start, criteria)
+
+    ts: list[float] = []
+    xs: list[float] = []
+    ys: list[float] = []
+    hs: list[float] = []
+    ks: list[int] = []
+    k1s: list[int] = []
+    acts: list[int] = []
+    flag_log: list[tuple[bool, ...]] = []
+    t_phys = t_lidar = t_ctrl = 0.0
+    prev_k = 1
+    lap_idx: int | None = None
+    clock = time.perf_counter
+    wall0 = clock()
+    for i in range(max_scans):
+        x, y, h = phys.pose()
+        ts.append(i * scan_dt)
+        xs.append(x)
+        ys.append(y)
+        hs.append(h)
+        c0 = clock()
+        ranges = lidar.scan(x, y, h)
+        flags = perception.flags(ranges)
+        c1 = clock()
+        k = controller.classify(flags)
+        action = controller.step(k)
+        c2 = clock()
+        flag_log.append(flags)
+        ks.append(k)
+        k1s.append(prev_k)
+        acts.append(action)
+        prev_k = k
+        t_lidar += c1 - c0
+        t_ctrl += c2 - c1
+        if detector.update(x, y, h) and lap_idx is None:
+            lap_idx = i
+            if cfg.stop_at_lap:
+                break
+        try:
+            v, omega = motions[action]
+        except KeyError:
+            raise ValueError(
+                f"controller returned action code {action!r}, which the robot config does not "
+                f"map to a motion (known: {sorted(motions)})"
+            ) from None
+        c3 = clock()
+        phys.advance(v, omega, n_hold)
+        t_phys += clock() - c3
+        if progress is not None and (i + 1) % progress_every == 0:
+            progress((i + 1) * scan_dt, max_time_s)
+    wall = clock() - wall0
+    sim_time = phys.steps * phys.dt
+
+    m0 = clock()
+    t = np.asarray(ts)
+    pose = np.column_stack([xs, ys, hs]) if xs else np.zeros((0, 3))
+    xy = pose[:, :2]
+    paper_idx = paper_lap_index(xy, criteria)
+    clearance = (
+        float(point_segment_distances(xy, segments).min()) - WALL_RADIUS_M - robot.radius_m
+        if len(segments) and len(xy)
+        else math.inf
+    )
+    coverage = wall_coverage(
+        xy, world.boundary, robot.threshold_m + COVERAGE_MARGIN_M + WALL_RADIUS_M
+    )
+    repeated = repeated_path(t, xy)
+    metrics_time = clock() - m0
+    if progress is not None:
+        progress(sim_time, max_time_s)
+    return RunResult(
+        world=world.name,
+        impl=impl,
+        seed=seed,
+        lap_completed=lap_idx is not None and phys.collisions == 0,
+        paper_lap_completed=paper_idx is not None,
+        lap_time_s=float(t[lap_idx]) if lap_idx is not None else None,
+        paper_lap_time_s=float(t[paper_idx]) if paper_idx is not None else None,
+        collisions=phys.collisions,
+        path_length_m=path_length(xy),
+        min_clearance_m=clearance,
+        wall_coverage=coverage,
+        repeated_path=repeated,
+        sim_time_s=sim_time,
+        wall_time_s=wall,
+        real_time_factor=sim_time / wall if wall > 0 else math.inf,
+        steps=phys.steps,
+        scans=len(ts),
+        actions_sha256=actions_digest(acts),
+        time_physics_s=t_phys,
+        time_lidar_s=t_lidar,
+        time_controller_s=t_ctrl,
+        time_metrics_s=metrics_time,
+        t=t,
+        pose=pose,
+        k=np.asarray(ks, dtype=np.int64),
+        k1=np.asarray(k1s, dtype=np.int64),
+        action=np.asarray(acts, dtype=np.int64),
+        flags=np.asarray(flag_log, dtype=bool).reshape(len(flag_log), len(robot.sectors)),
+        lap_index=lap_idx,
+        paper_lap_index=paper_idx,
+    )

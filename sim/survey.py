@@ -1,0 +1,142 @@
+"""Lap statistics over seeded random rooms (see :mod:`sim.rooms`), with a failure analysis.
+
+Each room is simulated with a fresh controller and the lidar seed equal to the room seed.  A
+run that does not complete the strict lap is put in exactly one failure class:
+
+* ``collision`` -- touched a wall;
+* ``stuck`` -- moved less than 1 m in the last 300 s: the robot dithers in place, a 2-cycle
+  of opposite turns (e.g. k = 8 -> tie-break turn, then k = 6 or 5 -> the opposite turn, in
+  a pocket or a dead end; or k = 3 -> clockwise tie-break right, then k = 6 -> left when an
+  object sits on the edge of the right sector);
+* ``back-wrong-heading`` -- came back within 0.5 m of the start but never with the start
+  heading and one winding (e.g. on a different loop through the start);
+* ``never-back`` -- kept moving but its path never came back within 0.5 m of the start (it
+  settled on a cycle that skips the start, typically after cutting an outer corner).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from collections.abc import Callable, Iterable
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+
+from sim.robot import Controller, RobotConfig
+from sim.rooms import random_room_info
+from sim.run import RunResult, SimConfig, simulate
+
+FAILURE_MODES = ("collision", "stuck", "back-wrong-heading", "never-back")
+
+
+@dataclass
+class RoomRun:
+    seed: int
+    outline: str
+    features: list[str]
+    obstacles: list[str]
+    start_side: str
+    lap_completed: bool
+    paper_lap_completed: bool
+    mode: str  # "lap" or one of FAILURE_MODES
+    collisions: int
+    lap_time_s: float | None
+    wall_coverage: float
+    real_time_factor: float
+    actions_sha256: str
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+def classify_run(r: RunResult, *, radius_m: float = 0.5, stuck_window_s: float = 300.0) -> str:
+    if r.lap_completed:
+        return "lap"
+    if r.collisions:
+        return "collision"
+    xy = r.pose[:, :2]
+    tail = r.t >= r.t[-1] - stuck_window_s
+    moved = float(np.hypot(*np.diff(xy[tail], axis=0).T).sum()) if tail.sum() > 1 else 0.0
+    if r.t[-1] >= stuck_window_s and moved < 1.0:
+        return "stuck"
+    d = np.hypot(*(xy - xy[0]).T)
+    away = np.flatnonzero(d > 2.0)
+    if len(away) and bool((d[away[0] :] <= radius_m).any()):
+        return "back-wrong-heading"
+    return "never-back"
+
+
+def survey_rooms(
+    make_controller: Callable[[], Controller],
+    robot: RobotConfig,
+    *,
+    impl: str,
+    count: int = 200,
+    first_seed: int = 0,
+    max_time_s: float = 1200.0,
+    config: SimConfig | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> list[RoomRun]:
+    """Simulate ``count`` random rooms (seeds ``first_seed ...``)."""
+    rows = []
+    for i, seed in enumerate(range(first_seed, first_seed + count)):
+        world, info = random_room_info(seed, robot_radius_m=robot.radius_m)
+        r = simulate(world, robot, make_controller(), impl=impl, seed=seed,
+                     max_time_s=max_time_s, config=config)
+        rows.append(
+            RoomRun(
+                seed=seed, outline=info.outline, features=list(info.features),
+                obstacles=list(info.obstacles), start_side=info.start_side,
+                lap_completed=r.lap_completed, paper_lap_completed=r.paper_lap_completed,
+                mode=classify_run(r), collisions=r.collisions, lap_time_s=r.lap_time_s,
+                wall_coverage=r.wall_coverage, real_time_factor=r.real_time_factor,
+                actions_sha256=r.actions_sha256,
+            )
+        )
+        if progress is not None:
+            progress(i + 1, count)
+    return rows
+
+
+def _rate(rows: list[RoomRun]) -> str:
+    if not rows:
+        return "-"
+    laps = sum(r.lap_completed for r in rows)
+    return f"{laps}/{len(rows)} = {laps / len(rows):.0%}"
+
+
+def summarize(rows: Iterable[RoomRun]) -> dict[str, Any]:
+    """Lap rate overall and per room feature, failure classes, median real-time factor."""
+    rows = list(rows)
+    groups: dict[str, list[RoomRun]] = {
+        "all": rows,
+        "rectangle": [r for r in rows if r.outline == "rectangle"],
+        "l-shape": [r for r in rows if r.outline == "l-shape"],
+        "irregular (non-orthogonal)": [r for r in rows if r.outline == "irregular"],
+        "with notch": [r for r in rows if "notch" in r.features],
+        "without notch": [r for r in rows if "notch" not in r.features],
+        "with dead-end corridor": [r for r in rows if "corridor" in r.features],
+        "without dead-end corridor": [r for r in rows if "corridor" not in r.features],
+        "with alcove": [r for r in rows if "alcove" in r.features],
+        "with near-wall obstacle": [r for r in rows if "near-wall" in r.obstacles],
+        "with free obstacle": [r for r in rows if "free" in r.obstacles],
+        "no obstacles": [r for r in rows if not r.obstacles],
+        "no features, no obstacles": [r for r in rows if not r.features and not r.obstacles],
+        "wall on the left (clockwise)": [r for r in rows if r.start_side == "left"],
+        "wall on the right (counter-clockwise)": [r for r in rows if r.start_side == "right"],
+    }
+    rtf = [r.real_time_factor for r in rows if math.isfinite(r.real_time_factor)]
+    return {
+        "rooms": len(rows),
+        "strict_laps": sum(r.lap_completed for r in rows),
+        "paper_laps": sum(r.paper_lap_completed for r in rows),
+        "paper_only": sum(r.paper_lap_completed and not r.lap_completed for r in rows),
+        "collisions": sum(r.collisions for r in rows),
+        "modes": dict(Counter(r.mode for r in rows)),
+        "lap_rate_by_group": {k: _rate(v) for k, v in groups.items()},
+        "median_real_time_factor": float(np.median(rtf)) if rtf else math.nan,
+    }
+
+
+def to_records(rows: Iterable[RoomRun]) -> list[dict[str, Any]]:
+    return [asdict(r) for r in rows]

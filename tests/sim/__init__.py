@@ -1,0 +1,1 @@
+"""Simulator tests (closed loop, lidar, laps, worlds, rooms, plots)."""

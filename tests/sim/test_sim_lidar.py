@@ -1,0 +1,232 @@
+"""The numpy ray caster against pymunk, and the sector perception policy."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pymunk
+import pytest
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+
+from sim.geometry import point_in_polygon, point_segment_distances
+from sim.lidar import Lidar, LidarConfig, Perception, RayCaster, beam_angles_deg, sector_masks
+from sim.robot import Sector
+from sim.world import WALL_RADIUS_M, World, builtin_world, parse_world
+from tests.sim.conftest import paper_robot
+
+PAPER_SECTORS = paper_robot().sectors
+
+RANGE = 10.0
+BEAMS = 360
+
+WORLD = parse_world(
+    """
+name: mixed
+walls:
+  - [[0, 0], [10, 0], [10, 4], [5, 4], [5, 8], [0, 8]]
+  - [[3, 2], [4, 2], [4, 2.5], [3, 2.5]]
+  - [[6, 1], [7, 3], [8, 1.5]]
+segments:
+  - [[1, 7], [2, 6], [3, 7]]
+  - [[0, 5], [1.5, 5]]
+start: {x: 0.6, y: 2.0, heading_deg: 90}
+"""
+)
+
+
+def pymunk_space(world: World, radius: float = WALL_RADIUS_M) -> pymunk.Space:
+    space = pymunk.Space()
+    for ax, ay, bx, by in world.wall_segments().tolist():
+        space.add(pymunk.Segment(space.static_body, (ax, ay), (bx, by), radius))
+    return space
+
+
+def pymunk_scan(space: pymunk.Space, x: float, y: float, heading: float) -> np.ndarray:
+    out = np.full(BEAMS, np.inf)
+    everything = pymunk.ShapeFilter()
+    for i, a in enumerate(np.radians(beam_angles_deg(BEAMS)).tolist()):
+        end = (x + RANGE * math.cos(heading + a), y + RANGE * math.sin(heading + a))
+        hit = space.segment_query_first((x, y), end, 0.0, everything)
+        if hit is not None:
+            out[i] = hit.alpha * RANGE
+    return out
+
+
+def in_free_space(world: World, x: float, y: float, margin: float) -> bool:
+    if not point_in_polygon((x, y), world.boundary):
+        return False
+    if any(point_in_polygon((x, y), o) for o in world.obstacles):
+        return False
+    d = point_segment_distances(np.array([[x, y]]), world.wall_segments()).min()
+    return bool(d > WALL_RADIUS_M + margin)
+
+
+def off_wall_lines(world: World, x: float, y: float) -> bool:
+    """True unless (x, y) lies within the wall radius of a wall's *infinite* centre line.
+
+    There, beyond the end of a wall, chipmunk's segment query takes a shortcut: it only tests
+    the end caps when the ray does not pass between the two ends of the near face, so a ray
+    that enters the capsule through its cap but then crosses the face line is reported at the
+    face line.  Our caster reports the true entry through the cap."""
+    seg = world.wall_segments()
+    ex, ey = seg[:, 2] - seg[:, 0], seg[:, 3] - seg[:, 1]
+    d = np.abs((x - seg[:, 0]) * ey - (y - seg[:, 1]) * ex) / np.hypot(ex, ey)
+    return bool(np.all(d > WALL_RADIUS_M + 1e-6))
+
+
+def beam_through_a_vertex(world: World, x: float, y: float, heading: float) -> bool:
+    v = world.wall_segments().reshape(-1, 2)
+    bearing = np.arctan2(v[:, 1] - y, v[:, 0] - x) - heading
+    units = bearing * BEAMS / (2 * math.pi)
+    return bool(np.any(np.abs(units - np.round(units)) < 1e-6))
+
+
+def assert_agrees(ours: np.ndarray, ref: np.ndarray) -> None:
+    assert np.array_equal(np.isfinite(ours), np.isfinite(ref))
+    fin = np.isfinite(ref)
+    assert np.max(np.abs(ours[fin] - ref[fin]), initial=0.0) <= 1e-9
+
+
+SPACE = pymunk_space(WORLD)
+SPACE_THIN = pymunk_space(WORLD, radius=0.0)
+CASTERS = {
+    "from_world": RayCaster.from_world(WORLD, WALL_RADIUS_M, BEAMS, RANGE),
+    "from_segments": RayCaster.from_segments(WORLD.wall_segments(), WALL_RADIUS_M, BEAMS, RANGE),
+}
+THIN = RayCaster.from_world(WORLD, 0.0, BEAMS, RANGE)
+
+
+@pytest.mark.parametrize("kind", sorted(CASTERS))
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+@given(
+    x=st.floats(0.0, 10.0),
+    y=st.floats(0.0, 8.0),
+    heading=st.floats(-4 * math.pi, 4 * math.pi),
+)
+def test_caster_matches_pymunk_segment_query(kind: str, x: float, y: float, heading: float) -> None:
+    assume(in_free_space(WORLD, x, y, margin=0.05))
+    assume(off_wall_lines(WORLD, x, y))
+    assert_agrees(CASTERS[kind].cast(x, y, heading), pymunk_scan(SPACE, x, y, heading))
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+@given(
+    x=st.floats(0.0, 10.0),
+    y=st.floats(0.0, 8.0),
+    heading=st.floats(-4 * math.pi, 4 * math.pi),
+)
+def test_caster_matches_pymunk_for_zero_radius_walls(x: float, y: float, heading: float) -> None:
+    assume(in_free_space(WORLD, x, y, margin=0.05))
+    # A beam exactly through a wall corner grazes it: which side it falls on is a matter of
+    # rounding (chipmunk and we may differ), so such poses are not compared.
+    assume(not beam_through_a_vertex(WORLD, x, y, heading))
+    assert_agrees(THIN.cast(x, y, heading), pymunk_scan(SPACE_THIN, x, y, heading))
+
+
+def test_cap_entry_beyond_a_wall_end() -> None:
+    # On the extension of the thin wall (1, 7) -> (2, 6): the beam along it enters the wall
+    # through its round end cap at (1, 7), 0.2 * sqrt(2) ... minus the radius away.
+    x, y = 0.75, 7.25
+    r = CASTERS["from_world"].cast(x, y, 0.0)
+    assert r[315] == pytest.approx(math.hypot(0.25, 0.25) - WALL_RADIUS_M, abs=1e-12)
+    assert r[314] < math.hypot(0.25, 0.25)  # pymunk reports 1.146 m here (the face line)
+
+
+@pytest.mark.parametrize("name", ["corners", "irregular", "central_wall", "complex_room"])
+def test_caster_matches_pymunk_in_builtin_worlds(name: str) -> None:
+    world = builtin_world(name)
+    space = pymunk_space(world)
+    caster = RayCaster.from_world(world, WALL_RADIUS_M, BEAMS, RANGE)
+    rng = np.random.default_rng(7)
+    lo = np.min(world.boundary, axis=0)
+    hi = np.max(world.boundary, axis=0)
+    done = 0
+    while done < 15:
+        x, y = rng.uniform(lo, hi)
+        if not in_free_space(world, x, y, margin=0.2) or not off_wall_lines(world, x, y):
+            continue
+        h = float(rng.uniform(-math.pi, math.pi))
+        assert_agrees(caster.cast(x, y, h), pymunk_scan(space, x, y, h))
+        done += 1
+
+
+def test_out_of_range_is_inf() -> None:
+    world = parse_world(
+        "name: big\nwalls:\n  - [[0, 0], [30, 0], [30, 30], [0, 30]]\n"
+        "start: {x: 1, y: 15, heading_deg: 0}\n"
+    )
+    r = RayCaster.from_world(world, WALL_RADIUS_M, BEAMS, RANGE).cast(1.0, 15.0, 0.0)
+    assert np.isinf(r[0])  # 29 m ahead, beyond range
+    assert r[180] == pytest.approx(1.0 - WALL_RADIUS_M)
+
+
+# ---------------------------------------------------------------------------- perception
+
+ANGLES = beam_angles_deg(BEAMS)
+
+
+def perception() -> Perception:
+    return Perception(PAPER_SECTORS, ANGLES, threshold_m=0.7)
+
+
+def test_sectors_are_by_angle_not_index() -> None:
+    for beams in (360, 720, 90):
+        masks = sector_masks(PAPER_SECTORS, beam_angles_deg(beams))
+        ang = beam_angles_deg(beams)
+        front = ang[masks[0]]
+        left = ang[masks[1]]
+        right = ang[masks[2]]
+        assert set(front) == {a for a in ang if a <= 30 or a >= 330}
+        assert set(left) == {a for a in ang if 30 <= a <= 120}
+        assert set(right) == {a for a in ang if 240 <= a <= 330}
+
+
+def test_empty_sector_is_a_configuration_error() -> None:
+    with pytest.raises(ValueError, match="contains no lidar beam"):
+        sector_masks([Sector("sliver", 10.2, 10.4)], ANGLES)
+
+
+def test_inf_means_clear() -> None:
+    assert perception().flags(np.full(BEAMS, np.inf)) == (False, False, False)
+
+
+def test_near_reading_flags_its_sector_only() -> None:
+    r = np.full(BEAMS, 5.0)
+    r[90] = 0.5  # straight left
+    assert perception().flags(r) == (False, True, False)
+    r[90] = 0.7  # the threshold itself is not "closer than"
+    assert perception().flags(r) == (False, False, False)
+    r[30] = 0.3  # on the front/left boundary: both
+    assert perception().flags(r) == (True, True, False)
+
+
+@pytest.mark.parametrize("invalid", [0.0, math.nan, -1.0])
+def test_invalid_beams_are_ignored(invalid: float) -> None:
+    r = np.full(BEAMS, np.inf)
+    r[0] = invalid
+    r[100] = invalid
+    assert perception().flags(r) == (False, False, False)
+
+
+def test_sector_without_valid_beam_is_blocked() -> None:
+    r = np.full(BEAMS, np.inf)
+    masks = sector_masks(PAPER_SECTORS, ANGLES)
+    r[masks[0]] = np.nan  # front blind
+    assert perception().flags(r) == (True, False, False)
+    r[masks[2]] = 0.0  # right blind too
+    assert perception().flags(r) == (True, False, True)
+
+
+def test_lidar_noise_is_seeded() -> None:
+    caster = RayCaster.from_world(WORLD, WALL_RADIUS_M, BEAMS, RANGE)
+    cfg = LidarConfig(noise_std_m=0.01, dropout=0.05)
+    a = Lidar(cfg, caster, np.random.default_rng(3))
+    b = Lidar(cfg, caster, np.random.default_rng(3))
+    c = Lidar(cfg, caster, np.random.default_rng(4))
+    for _ in range(300):  # crosses a block refill
+        ra, rb, rc = a.scan(2.0, 3.0, 0.1), b.scan(2.0, 3.0, 0.1), c.scan(2.0, 3.0, 0.1)
+        assert np.array_equal(ra, rb, equal_nan=True)
+    assert not np.array_equal(ra, rc, equal_nan=True)
+    assert np.any(ra == 0.0) or np.any(np.isnan(ra))
