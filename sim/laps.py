@@ -71,9 +71,7 @@ class StrictLapDetector:
     """The predicate of :func:`strict_lap_mask`, fed one sample at a time (used while
     simulating, to stop at the lap)."""
 
-    def __init__(
-        self, start: tuple[float, float, float], criteria: LapCriteria = DEFAULT_CRITERIA
-    ) -> None:
+    def __init__(self, start: tuple[float, float, float], criteria: LapCriteria = DEFAULT_CRITERIA) -> None:
         self.start = start
         self.criteria = criteria
         self.has_left = False
@@ -97,16 +95,16 @@ class StrictLapDetector:
         return abs(abs(turned) - self._winding) <= self._winding_tol
 
 
-def strict_lap_index(
-    xy: ArrayLike, heading: ArrayLike, criteria: LapCriteria = DEFAULT_CRITERIA
-) -> int | None:
+def strict_lap_index(xy: ArrayLike, heading: ArrayLike, criteria: LapCriteria = DEFAULT_CRITERIA) -> int | None:
     """First sample at which the strict lap closes, or None."""
     idx = np.flatnonzero(strict_lap_mask(xy, heading, criteria))
     return int(idx[0]) if len(idx) else None
 
 
 def lap_completed(
-    xy: ArrayLike, heading: ArrayLike, collisions: int,
+    xy: ArrayLike,
+    heading: ArrayLike,
+    collisions: int,
     criteria: LapCriteria = DEFAULT_CRITERIA,
 ) -> bool:
     """Strict lap: closed (see :func:`strict_lap_index`) and no collision during the run."""
@@ -143,9 +141,7 @@ def _chunked_min_dist2(points: FloatArray, others: FloatArray, chunk: int = 1024
     return out
 
 
-def wall_coverage(
-    xy: ArrayLike, boundary: Sequence[Point], reach_m: float, spacing_m: float = 0.05
-) -> float:
+def wall_coverage(xy: ArrayLike, boundary: Sequence[Point], reach_m: float, spacing_m: float = 0.05) -> float:
     """Share of the closed ``boundary`` polyline's length lying within ``reach_m`` of some
     trajectory sample (the boundary is sampled every ``spacing_m``)."""
     xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
@@ -166,9 +162,7 @@ def wall_coverage(
     return float(w[covered].sum() / w.sum())
 
 
-def repeated_path(
-    t: ArrayLike, xy: ArrayLike, radius_m: float = 0.2, min_age_s: float = 3.0
-) -> float:
+def repeated_path(t: ArrayLike, xy: ArrayLike, radius_m: float = 0.2, min_age_s: float = 3.0) -> float:
     """Length share of the path whose pieces pass within ``radius_m`` of a sample visited
     more than ``min_age_s`` earlier.  A piece is the step between consecutive samples,
     represented by its end point; turning on the spot has no length and does not count."""

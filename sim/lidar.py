@@ -43,7 +43,7 @@ BoolArray = NDArray[np.bool_]
 @dataclass(frozen=True)
 class LidarConfig:
     """The simulated lidar.  Noise is Gaussian on finite readings; ``dropout`` is the probability
-    that a beam returns an invalid reading (half of them ``0``, half ``NaN``)."""
+    that a beam returns garbage instead: a third each ``0``, ``NaN`` and ``inf``."""
 
     beams: int = 360
     range_m: float = 10.0
@@ -134,9 +134,7 @@ class RayCaster:
         self._r2 = r * r
 
     @classmethod
-    def from_segments(
-        cls, segments: FloatArray, wall_radius: float, beams: int, max_range: float
-    ) -> RayCaster:
+    def from_segments(cls, segments: FloatArray, wall_radius: float, beams: int, max_range: float) -> RayCaster:
         """Both faces of every segment and a cap at every end point."""
         seg = np.asarray(segments, dtype=np.float64).reshape(-1, 4)
         faces = np.vstack([seg, seg[:, [2, 3, 0, 1]]])
@@ -144,9 +142,7 @@ class RayCaster:
         return cls(faces, caps, wall_radius, beams, max_range)
 
     @classmethod
-    def from_world(
-        cls, world: World, wall_radius: float, beams: int, max_range: float
-    ) -> RayCaster:
+    def from_world(cls, world: World, wall_radius: float, beams: int, max_range: float) -> RayCaster:
         """Only what free space can see: polygon faces on the free side (inside the boundary,
         outside obstacles), caps only at polygon corners that point into free space, and both
         faces plus every vertex cap of thin walls."""
@@ -254,9 +250,7 @@ def sector_masks(sectors: Sequence[Sector], beam_angles_deg: FloatArray) -> Bool
         # rel is in [0, 360); a beam exactly at to_deg may land at ~span or at ~0 after wrap.
         inside = (rel <= span + 1e-9) | (rel >= 360.0 - 1e-9)
         if not inside.any():
-            raise ValueError(
-                f"sector {sec.name!r} [{sec.from_deg}, {sec.to_deg}] contains no lidar beam"
-            )
+            raise ValueError(f"sector {sec.name!r} [{sec.from_deg}, {sec.to_deg}] contains no lidar beam")
         rows.append(inside)
     return np.stack(rows)
 
@@ -264,9 +258,7 @@ def sector_masks(sectors: Sequence[Sector], beam_angles_deg: FloatArray) -> Bool
 class Perception:
     """Turns a scan into one obstacle flag per sector (policy in the module docstring)."""
 
-    def __init__(
-        self, sectors: Sequence[Sector], beam_angles_deg: FloatArray, threshold_m: float
-    ) -> None:
+    def __init__(self, sectors: Sequence[Sector], beam_angles_deg: FloatArray, threshold_m: float) -> None:
         self.sectors = tuple(sectors)
         self.threshold_m = float(threshold_m)
         self.masks = sector_masks(self.sectors, beam_angles_deg)
@@ -315,8 +307,9 @@ class Lidar:
             self._noise = np.zeros((b, n))
         u = self._rng.random((b, n), dtype=np.float32) if cfg.dropout > 0 else np.ones((b, n))
         self._drop = u < cfg.dropout
-        # Half of the invalid readings are 0, the other half NaN.
-        self._drop_value = np.where(u < 0.5 * cfg.dropout, 0.0, np.nan)
+        # A third of the garbage readings each: 0, NaN, inf (a beam that "saw nothing").
+        third = cfg.dropout / 3.0
+        self._drop_value = np.where(u < third, 0.0, np.where(u < 2.0 * third, np.nan, np.inf))
         self._row = 0
 
     def scan(self, x: float, y: float, heading: float) -> FloatArray:

@@ -22,6 +22,7 @@ from sim.world import World
 
 FORMATS = ("png", "svg")
 
+
 def _save(fig: Figure, stem: Path) -> list[Path]:
     stem.parent.mkdir(parents=True, exist_ok=True)
     out = []
@@ -57,17 +58,17 @@ def plot_trajectory(result: RunResult, world: World, stem: str | Path) -> list[P
     s = world.start
     ax.plot([s.x], [s.y], "o", color="tab:green", ms=8, label="start")
     ax.annotate(
-        "", xy=(s.x + 0.5 * math.cos(s.heading_rad), s.y + 0.5 * math.sin(s.heading_rad)),
-        xytext=(s.x, s.y), arrowprops={"arrowstyle": "->", "color": "tab:green", "lw": 1.5},
+        "",
+        xy=(s.x + 0.5 * math.cos(s.heading_rad), s.y + 0.5 * math.sin(s.heading_rad)),
+        xytext=(s.x, s.y),
+        arrowprops={"arrowstyle": "->", "color": "tab:green", "lw": 1.5},
     )
     if result.lap_index is not None:
         p = xy[result.lap_index]
-        ax.plot([p[0]], [p[1]], "*", color="tab:red", ms=14,
-                label=f"strict lap ({result.lap_time_s:.1f} s)")
+        ax.plot([p[0]], [p[1]], "*", color="tab:red", ms=14, label=f"strict lap ({result.lap_time_s:.1f} s)")
     if result.paper_lap_index is not None:
         p = xy[result.paper_lap_index]
-        ax.plot([p[0]], [p[1]], "X", color="tab:orange", ms=10,
-                label=f"paper lap ({result.paper_lap_time_s:.1f} s)")
+        ax.plot([p[0]], [p[1]], "X", color="tab:orange", ms=10, label=f"paper lap ({result.paper_lap_time_s:.1f} s)")
     status = "lap" if result.lap_completed else "no strict lap"
     ax.set_title(f"{result.world} / {result.impl}: {status}, {result.collisions} collisions")
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, borderaxespad=0.0)
@@ -120,9 +121,7 @@ def plot_decisions(
         ax.grid(alpha=0.3)
     axes[2].set_yticklabels([f"{a} {names[a]}" for a in sorted(names)])
     axes[2].set_xlabel("scan")
-    axes[0].set_title(
-        f"{result.world} / {result.impl}: decisions, scans {start}-{start + count - 1}"
-    )
+    axes[0].set_title(f"{result.world} / {result.impl}: decisions, scans {start}-{start + count - 1}")
     return _save(fig, Path(stem))
 
 

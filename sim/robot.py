@@ -22,6 +22,7 @@ from typing import Protocol, runtime_checkable
 #: mounted at the body centre, so a range reading r means the body surface is r - 0.18 m away.
 DEFAULT_ROBOT_RADIUS_M = 0.18
 
+
 @dataclass(frozen=True)
 class Sector:
     """An angular sensing sector, in degrees counter-clockwise from the robot heading.
@@ -38,9 +39,7 @@ class Sector:
     def __post_init__(self) -> None:
         span = self.to_deg - self.from_deg
         if not 0.0 < span <= 360.0:
-            raise ValueError(
-                f"sector {self.name!r}: to_deg - from_deg must be in (0, 360], got {span}"
-            )
+            raise ValueError(f"sector {self.name!r}: to_deg - from_deg must be in (0, 360], got {span}")
 
 
 @dataclass(frozen=True)

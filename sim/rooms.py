@@ -72,15 +72,10 @@ def _irregular(rng: np.random.Generator, w: float, h: float) -> list[Point]:
     # Half evenly spaced, half random: irregular, but without slivers.
     ang = 0.5 * even + 0.5 * (drawn - drawn[0] + even[0])
     rad = rng.uniform(0.7, 1.0, n)
-    return [
-        (0.5 * w * r * math.cos(a), 0.5 * h * r * math.sin(a))
-        for a, r in zip(ang, rad, strict=True)
-    ]
+    return [(0.5 * w * r * math.cos(a), 0.5 * h * r * math.sin(a)) for a, r in zip(ang, rad, strict=True)]
 
 
-def _edge_feature(
-    poly: list[Point], edge: int, offset: float, width: float, depth: float
-) -> list[Point]:
+def _edge_feature(poly: list[Point], edge: int, offset: float, width: float, depth: float) -> list[Point]:
     """Insert a rectangular step of ``width`` at ``offset`` along ``edge``; positive ``depth``
     goes outwards (the outline is counter-clockwise, so outwards is to the right)."""
     a = np.asarray(poly[edge])

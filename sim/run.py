@@ -14,6 +14,7 @@ from __future__ import annotations
 import hashlib
 import math
 import time
+from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -46,12 +47,26 @@ ProgressFn = Callable[[float, float], None]
 
 
 @dataclass(frozen=True)
+class Blind:
+    """A sensor fault: every beam of one sector reads NaN for ``duration_s`` from ``at_s``."""
+
+    sector: str
+    at_s: float
+    duration_s: float = 1.0
+
+    def active(self, t: float) -> bool:
+        return self.at_s <= t < self.at_s + self.duration_s
+
+
+@dataclass(frozen=True)
 class SimConfig:
     physics_hz: float = 50.0
     lidar: LidarConfig = field(default_factory=LidarConfig)
     criteria: LapCriteria = DEFAULT_CRITERIA
     stop_at_lap: bool = True
     progress_every_s: float = 10.0
+    blind: Blind | None = None
+    latency_scans: int = 0  # the controller sees the scan this many scans late
 
     def __post_init__(self) -> None:
         if self.physics_hz < 50.0:
@@ -59,6 +74,8 @@ class SimConfig:
         ratio = self.physics_hz / self.lidar.rate_hz
         if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
             raise ValueError("physics_hz must be a whole multiple of lidar.rate_hz")
+        if self.latency_scans < 0:
+            raise ValueError("latency_scans must be >= 0")
 
     @property
     def steps_per_scan(self) -> int:
@@ -103,11 +120,28 @@ class RunResult:
     def summary(self) -> dict[str, Any]:
         """The scalar fields, JSON-ready."""
         keys = (
-            "world", "impl", "seed", "lap_completed", "paper_lap_completed", "lap_time_s",
-            "paper_lap_time_s", "collisions", "path_length_m", "min_clearance_m",
-            "wall_coverage", "repeated_path", "sim_time_s", "wall_time_s",
-            "real_time_factor", "steps", "scans", "actions_sha256", "time_physics_s",
-            "time_lidar_s", "time_controller_s", "time_metrics_s",
+            "world",
+            "impl",
+            "seed",
+            "lap_completed",
+            "paper_lap_completed",
+            "lap_time_s",
+            "paper_lap_time_s",
+            "collisions",
+            "path_length_m",
+            "min_clearance_m",
+            "wall_coverage",
+            "repeated_path",
+            "sim_time_s",
+            "wall_time_s",
+            "real_time_factor",
+            "steps",
+            "scans",
+            "actions_sha256",
+            "time_physics_s",
+            "time_lidar_s",
+            "time_controller_s",
+            "time_metrics_s",
         )
         return {k: getattr(self, k) for k in keys}
 
@@ -142,6 +176,13 @@ def simulate(
     max_scans = max(1, math.ceil(max_time_s * cfg.lidar.rate_hz - 1e-9))
     progress_every = max(1, round(cfg.progress_every_s * cfg.lidar.rate_hz))
     criteria = cfg.criteria
+    blind_mask = None
+    if cfg.blind is not None:
+        names = [s.name for s in robot.sectors]
+        if cfg.blind.sector not in names:
+            raise ValueError(f"cannot blind sector {cfg.blind.sector!r}: the robot has {', '.join(names)}")
+        blind_mask = perception.masks[names.index(cfg.blind.sector)]
+    late: deque[tuple[bool, ...]] = deque(maxlen=cfg.latency_scans + 1)
     detector = StrictLapDetector(start, criteria)
 
     ts: list[float] = []
@@ -165,7 +206,10 @@ def simulate(
         hs.append(h)
         c0 = clock()
         ranges = lidar.scan(x, y, h)
-        flags = perception.flags(ranges)
+        if blind_mask is not None and cfg.blind is not None and cfg.blind.active(i * scan_dt):
+            ranges[blind_mask] = np.nan
+        late.append(perception.flags(ranges))
+        flags = late[0]  # with latency, the oldest scan kept; the first scans see the first
         c1 = clock()
         k = controller.classify(flags)
         action = controller.step(k)
@@ -206,9 +250,7 @@ def simulate(
         if len(segments) and len(xy)
         else math.inf
     )
-    coverage = wall_coverage(
-        xy, world.boundary, robot.threshold_m + COVERAGE_MARGIN_M + WALL_RADIUS_M
-    )
+    coverage = wall_coverage(xy, world.boundary, robot.threshold_m + COVERAGE_MARGIN_M + WALL_RADIUS_M)
     repeated = repeated_path(t, xy)
     metrics_time = clock() - m0
     if progress is not None:

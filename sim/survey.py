@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from sim.robot import Controller, RobotConfig
-from sim.rooms import random_room_info
+from sim.rooms import RoomInfo, random_room_info
 from sim.run import RunResult, SimConfig, simulate
 
 FAILURE_MODES = ("collision", "stuck", "back-wrong-heading", "never-back")
@@ -81,21 +81,30 @@ def survey_rooms(
     rows = []
     for i, seed in enumerate(range(first_seed, first_seed + count)):
         world, info = random_room_info(seed, robot_radius_m=robot.radius_m)
-        r = simulate(world, robot, make_controller(), impl=impl, seed=seed,
-                     max_time_s=max_time_s, config=config)
-        rows.append(
-            RoomRun(
-                seed=seed, outline=info.outline, features=list(info.features),
-                obstacles=list(info.obstacles), start_side=info.start_side,
-                lap_completed=r.lap_completed, paper_lap_completed=r.paper_lap_completed,
-                mode=classify_run(r), collisions=r.collisions, lap_time_s=r.lap_time_s,
-                wall_coverage=r.wall_coverage, real_time_factor=r.real_time_factor,
-                actions_sha256=r.actions_sha256,
-            )
-        )
+        r = simulate(world, robot, make_controller(), impl=impl, seed=seed, max_time_s=max_time_s, config=config)
+        rows.append(room_run(info, r))
         if progress is not None:
             progress(i + 1, count)
     return rows
+
+
+def room_run(info: RoomInfo, r: RunResult) -> RoomRun:
+    """The survey row of one random room's run."""
+    return RoomRun(
+        seed=info.seed,
+        outline=info.outline,
+        features=list(info.features),
+        obstacles=list(info.obstacles),
+        start_side=info.start_side,
+        lap_completed=r.lap_completed,
+        paper_lap_completed=r.paper_lap_completed,
+        mode=classify_run(r),
+        collisions=r.collisions,
+        lap_time_s=r.lap_time_s,
+        wall_coverage=r.wall_coverage,
+        real_time_factor=r.real_time_factor,
+        actions_sha256=r.actions_sha256,
+    )
 
 
 def _rate(rows: list[RoomRun]) -> str:

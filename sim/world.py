@@ -144,7 +144,10 @@ def _to_plain(yaml: YAML, node: Node, loc: _Loc, marks: _Marks) -> Any:
             if not isinstance(knode, ScalarNode) or knode.tag != "tag:yaml.org,2002:str":
                 line, col = _mark(knode)
                 raise WorldError(
-                    marks.source, line, col, "keys must be plain strings",
+                    marks.source,
+                    line,
+                    col,
+                    "keys must be plain strings",
                     "write the key as a bare word such as `name`",
                 )
             k = str(knode.value)
@@ -152,7 +155,10 @@ def _to_plain(yaml: YAML, node: Node, loc: _Loc, marks: _Marks) -> Any:
                 line, col = _mark(knode)
                 first = marks.key[(*loc, k)]
                 raise WorldError(
-                    marks.source, line, col, f"duplicate key '{k}' (first given at line {first[0]})",
+                    marks.source,
+                    line,
+                    col,
+                    f"duplicate key '{k}' (first given at line {first[0]})",
                     "keep only one of them",
                 )
             marks.key[(*loc, k)] = _mark(knode)
@@ -162,8 +168,11 @@ def _to_plain(yaml: YAML, node: Node, loc: _Loc, marks: _Marks) -> Any:
         return [_to_plain(yaml, v, (*loc, i), marks) for i, v in enumerate(node.value)]
     if isinstance(node, ScalarNode):
         if node.tag in (
-            "tag:yaml.org,2002:int", "tag:yaml.org,2002:float", "tag:yaml.org,2002:bool",
-            "tag:yaml.org,2002:null", "tag:yaml.org,2002:str",
+            "tag:yaml.org,2002:int",
+            "tag:yaml.org,2002:float",
+            "tag:yaml.org,2002:bool",
+            "tag:yaml.org,2002:null",
+            "tag:yaml.org,2002:str",
         ):
             return yaml.constructor.construct_object(node, deep=True)
         return str(node.value)
@@ -231,42 +240,59 @@ def _pydantic_error(err: ValidationError, marks: _Marks) -> WorldError:
     if kind == "missing":
         parent = loc[:-1]
         return marks.error(
-            parent, f"missing key '{loc[-1]}' in {_where(parent)}",
+            parent,
+            f"missing key '{loc[-1]}' in {_where(parent)}",
             f"add `{loc[-1]}:` (required keys here: {_ALLOWED.get(parent, '?')})",
         )
     if kind == "extra_forbidden":
         parent = loc[:-1]
         return marks.error(
-            loc, f"unknown key '{loc[-1]}' in {_where(parent)}",
-            f"remove it or fix its spelling (allowed: {_ALLOWED.get(parent, '?')})", key=True,
+            loc,
+            f"unknown key '{loc[-1]}' in {_where(parent)}",
+            f"remove it or fix its spelling (allowed: {_ALLOWED.get(parent, '?')})",
+            key=True,
         )
     if kind in ("float_type", "finite_number", "float_parsing"):
         what = "a non-finite number" if kind == "finite_number" else f"{got!r}"
-        return marks.error(loc, f"{where} must be a finite number, got {what}",
-                           "write a plain number such as 1.5 (no quotes, no true/false)")
+        return marks.error(
+            loc,
+            f"{where} must be a finite number, got {what}",
+            "write a plain number such as 1.5 (no quotes, no true/false)",
+        )
     if kind in ("string_type", "string_too_short", "string_pattern_mismatch"):
-        return marks.error(loc, f"{where} must be a word of letters, digits, '-', '_' or '.', "
-                           f"got {got!r}", "write a name such as `name: my-room`")
+        return marks.error(
+            loc,
+            f"{where} must be a word of letters, digits, '-', '_' or '.', got {got!r}",
+            "write a name such as `name: my-room`",
+        )
     if kind in ("list_type", "tuple_type"):
-        return marks.error(loc, f"{where} must be a list, got {type(got).__name__}",
-                           "write it as a YAML list, e.g. [[0, 0], [1, 0], [1, 1]]")
+        return marks.error(
+            loc,
+            f"{where} must be a list, got {type(got).__name__}",
+            "write it as a YAML list, e.g. [[0, 0], [1, 0], [1, 1]]",
+        )
     if kind in ("model_type", "dict_type", "model_attributes_type"):
-        return marks.error(loc, f"{where} must be a mapping, got {type(got).__name__}",
-                           "write it as `key: value` pairs, e.g. {x: 1, y: 1, heading_deg: 0}")
+        return marks.error(
+            loc,
+            f"{where} must be a mapping, got {type(got).__name__}",
+            "write it as `key: value` pairs, e.g. {x: 1, y: 1, heading_deg: 0}",
+        )
     if kind in ("too_short", "too_long"):
         n = ctx.get("actual_length")
         if len(loc) == 3:
-            return marks.error(loc, f"{where} has {n} coordinates, a point needs exactly 2",
-                               "write each point as [x, y]")
+            return marks.error(
+                loc, f"{where} has {n} coordinates, a point needs exactly 2", "write each point as [x, y]"
+            )
         if loc == ("walls",):
-            return marks.error(loc, "walls is empty",
-                               "give at least the outer boundary polygon")
+            return marks.error(loc, "walls is empty", "give at least the outer boundary polygon")
         if len(loc) == 2 and loc[0] == "walls":
-            return marks.error(loc, f"{where} has {n} points, a polygon needs at least 3",
-                               "add vertices, or remove the polygon")
+            return marks.error(
+                loc, f"{where} has {n} points, a polygon needs at least 3", "add vertices, or remove the polygon"
+            )
         if len(loc) == 2 and loc[0] == "segments":
-            return marks.error(loc, f"{where} has {n} points, a polyline needs at least 2",
-                               "add points, or remove the polyline")
+            return marks.error(
+                loc, f"{where} has {n} points, a polyline needs at least 2", "add points, or remove the polyline"
+            )
     return marks.error(loc, f"{where}: {e['msg']}", "fix the value to match the world format")
 
 
@@ -286,28 +312,30 @@ def _check_edges(pts: Sequence[Point], closed: bool, loc: _Loc, marks: _Marks) -
         a, b = pts[i], pts[(i + 1) % n]
         if math.hypot(b[0] - a[0], b[1] - a[1]) < _MIN_EDGE_M:
             raise marks.error(
-                (*loc, (i + 1) % n), f"{_where(loc)} repeats point {i} at point {(i + 1) % n}",
+                (*loc, (i + 1) % n),
+                f"{_where(loc)} repeats point {i} at point {(i + 1) % n}",
                 "remove the duplicate point (zero-length wall)",
             )
 
 
-def _check_world(
-    data: dict[str, Any], marks: _Marks, robot_radius_m: float
-) -> World:
+def _check_world(data: dict[str, Any], marks: _Marks, robot_radius_m: float) -> World:
     walls: list[list[Point]] = []
     for wi, poly in enumerate(data["walls"]):
         pts = _dedupe_closing([(float(x), float(y)) for x, y in poly])
         loc: _Loc = ("walls", wi)
         if len(pts) < 3:
-            raise marks.error(loc, f"{_where(loc)} has {len(pts)} distinct points, a polygon needs at least 3",
-                              "add vertices, or remove the polygon")
+            raise marks.error(
+                loc,
+                f"{_where(loc)} has {len(pts)} distinct points, a polygon needs at least 3",
+                "add vertices, or remove the polygon",
+            )
         _check_edges(pts, True, loc, marks)
         hit = self_intersection(pts)
         if hit is not None:
             i, j = hit
             raise marks.error(
-                (*loc, j), f"{_where(loc)} self-intersects: edge {i}->{(i + 1) % len(pts)} "
-                f"meets edge {j}->{(j + 1) % len(pts)}",
+                (*loc, j),
+                f"{_where(loc)} self-intersects: edge {i}->{(i + 1) % len(pts)} meets edge {j}->{(j + 1) % len(pts)}",
                 "reorder or move the vertices so the outline does not cross itself",
             )
         walls.append(pts)
@@ -338,19 +366,31 @@ def _check_world(
 
 
 def _check_inside(
-    pts: Sequence[Point], closed: bool, boundary: Sequence[Point], bedges: FloatArray,
-    loc: _Loc, marks: _Marks, *, allow_touch: bool,
+    pts: Sequence[Point],
+    closed: bool,
+    boundary: Sequence[Point],
+    bedges: FloatArray,
+    loc: _Loc,
+    marks: _Marks,
+    *,
+    allow_touch: bool,
 ) -> None:
     kind = "obstacle" if closed else "thin wall"
     for i, p in enumerate(pts):
         d, _ = min_distance_to_segments(p, bedges)
         on_boundary = d <= 1e-9
         if on_boundary and not allow_touch:
-            raise marks.error((*loc, i), f"{kind} {_where(loc)} point {i} lies on the outer boundary",
-                              "move the obstacle fully inside walls[0] (or make it part of the boundary)")
+            raise marks.error(
+                (*loc, i),
+                f"{kind} {_where(loc)} point {i} lies on the outer boundary",
+                "move the obstacle fully inside walls[0] (or make it part of the boundary)",
+            )
         if not on_boundary and not point_in_polygon(p, boundary):
-            raise marks.error((*loc, i), f"{kind} {_where(loc)} point {i} {list(p)} is outside the outer boundary",
-                              "move it inside walls[0]; the outer boundary must be listed first")
+            raise marks.error(
+                (*loc, i),
+                f"{kind} {_where(loc)} point {i} {list(p)} is outside the outer boundary",
+                "move it inside walls[0]; the outer boundary must be listed first",
+            )
     n = len(pts)
     for i in range(n if closed else n - 1):
         a, b = pts[i], pts[(i + 1) % n]
@@ -359,8 +399,11 @@ def _check_inside(
             if segments_touch(a, b, c, d_):
                 if allow_touch and (_near(a, c, d_) or _near(b, c, d_)):
                     continue
-                raise marks.error((*loc, i), f"{kind} {_where(loc)} edge {i} crosses the outer boundary",
-                                  "move it fully inside walls[0]")
+                raise marks.error(
+                    (*loc, i),
+                    f"{kind} {_where(loc)} edge {i} crosses the outer boundary",
+                    "move it fully inside walls[0]",
+                )
 
 
 def _near(p: Point, a: Point, b: Point) -> bool:
@@ -373,17 +416,18 @@ def _check_start(world: World, marks: _Marks, robot_radius_m: float) -> None:
     p = (s.x, s.y)
     loc: _Loc = ("start",)
     if not point_in_polygon(p, world.boundary):
-        raise marks.error(loc, f"start ({s.x}, {s.y}) is outside the outer boundary",
-                          "put the start inside walls[0]")
+        raise marks.error(loc, f"start ({s.x}, {s.y}) is outside the outer boundary", "put the start inside walls[0]")
     for wi, poly in enumerate(world.obstacles, start=1):
         if point_in_polygon(p, poly):
-            raise marks.error(loc, f"start ({s.x}, {s.y}) is inside obstacle walls[{wi}]",
-                              "move the start into free space")
+            raise marks.error(
+                loc, f"start ({s.x}, {s.y}) is inside obstacle walls[{wi}]", "move the start into free space"
+            )
     d, _ = min_distance_to_segments(p, world.wall_segments())
     clearance = d - WALL_RADIUS_M
     if clearance < robot_radius_m:
         raise marks.error(
-            loc, f"start ({s.x}, {s.y}) is {clearance:.3f} m from the nearest wall surface, "
+            loc,
+            f"start ({s.x}, {s.y}) is {clearance:.3f} m from the nearest wall surface, "
             f"less than the robot radius {robot_radius_m} m",
             f"move the start at least {robot_radius_m} m away from every wall",
         )
@@ -393,9 +437,7 @@ def _check_start(world: World, marks: _Marks, robot_radius_m: float) -> None:
 # Public API
 
 
-def parse_world(
-    text: str, source: str = "<string>", *, robot_radius_m: float = DEFAULT_ROBOT_RADIUS_M
-) -> World:
+def parse_world(text: str, source: str = "<string>", *, robot_radius_m: float = DEFAULT_ROBOT_RADIUS_M) -> World:
     """Parse and validate a world from YAML text; ``source`` names it in error messages."""
     yaml = YAML(typ="safe", pure=True)
     marks = _Marks(source)
@@ -405,18 +447,20 @@ def parse_world(
         m = exc.problem_mark or exc.context_mark
         line, col = (m.line + 1, m.column + 1) if m is not None else (1, 1)
         problem = (exc.problem or exc.context or "invalid YAML").replace("\n", " ")
-        raise WorldError(source, line, col, f"YAML syntax error: {problem}",
-                         "fix the YAML syntax (indentation, brackets, colons)") from None
+        raise WorldError(
+            source, line, col, f"YAML syntax error: {problem}", "fix the YAML syntax (indentation, brackets, colons)"
+        ) from None
     except YAMLError as exc:
-        raise WorldError(source, 1, 1, f"YAML error: {str(exc).splitlines()[0]}",
-                         "fix the YAML syntax") from None
+        raise WorldError(source, 1, 1, f"YAML error: {str(exc).splitlines()[0]}", "fix the YAML syntax") from None
     if node is None:
-        raise WorldError(source, 1, 1, "the world file is empty",
-                         "write a mapping with name, walls and start")
+        raise WorldError(source, 1, 1, "the world file is empty", "write a mapping with name, walls and start")
     data = _to_plain(yaml, node, (), marks)
     if not isinstance(data, dict):
-        raise marks.error((), f"the document must be a mapping, got {type(data).__name__}",
-                          "write `name:`, `walls:` and `start:` at the top level")
+        raise marks.error(
+            (),
+            f"the document must be a mapping, got {type(data).__name__}",
+            "write `name:`, `walls:` and `start:` at the top level",
+        )
     try:
         _WorldModel.model_validate(data)
     except ValidationError as exc:
@@ -430,11 +474,9 @@ def load_world(path: str | Path, *, robot_radius_m: float = DEFAULT_ROBOT_RADIUS
     try:
         text = p.read_text(encoding="utf-8")
     except OSError as exc:
-        raise WorldError(str(p), 1, 1, f"cannot read the world file ({exc.strerror})",
-                         "check the path") from None
+        raise WorldError(str(p), 1, 1, f"cannot read the world file ({exc.strerror})", "check the path") from None
     except UnicodeDecodeError:
-        raise WorldError(str(p), 1, 1, "the world file is not UTF-8 text",
-                         "save it as UTF-8") from None
+        raise WorldError(str(p), 1, 1, "the world file is not UTF-8 text", "save it as UTF-8") from None
     return parse_world(text, str(p), robot_radius_m=robot_radius_m)
 
 

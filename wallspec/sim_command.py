@@ -58,16 +58,26 @@ def _advance(bar: Progress, task: TaskID, sim_time_s: float, max_time_s: float) 
 
 def sim(
     world: Annotated[str, typer.Option("--world", help="a built-in world name or a world YAML file")] = "",
-    impl: Annotated[str, typer.Option("--impl", help="reference | python | c | rust")] = "python",
+    impl: Annotated[str, typer.Option("--impl", help="reference | python | c | rust")] = "",
     spec_path: Annotated[Path, typer.Option("--spec", help="the rule base")] = Path(DEFAULT_SPEC),
     seed: Annotated[int, typer.Option("--seed", help="seed for the lidar noise and faults")] = 0,
     max_time: Annotated[float, typer.Option("--max-time", help="simulated seconds before giving up")] = 900.0,
     plot: Annotated[Path | None, typer.Option("--plot", help="write PNG and SVG plots into DIR")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="machine-readable output on stdout")] = False,
     run_all: Annotated[bool, typer.Option("--all", help="every built-in world x implementation")] = False,
+    campaign: Annotated[int, typer.Option("--campaign", help="run N seeded random rooms per target")] = 0,
+    noise: Annotated[float, typer.Option("--noise", help="campaign: lidar range noise sigma in metres")] = 0.0,
+    dropout: Annotated[float, typer.Option("--dropout", help="campaign: share of beams reading 0/NaN/inf")] = 0.0,
+    blind: Annotated[str, typer.Option("--blind", help="campaign: blind this sector for 1 s per run")] = "",
+    latency: Annotated[int, typer.Option("--latency", help="campaign: lidar latency in scans")] = 0,
+    out_dir: Annotated[Path, typer.Option("--out", help="campaign: campaign.json and failing rooms")] = Path(
+        "reports/campaign"
+    ),
 ) -> None:
     """Closed loop in pymunk: lidar -> classify -> step -> motion, until a strict lap.
-    Exit 0 on a strict lap (all of them with --all), 1 otherwise, 2 on bad input."""
+    Exit 0 on a strict lap (all of them with --all), 1 otherwise, 2 on bad input.
+    With --campaign N: N random rooms for each target (--impl, or python, c and rust with
+    --all or by default), with the given faults; exit 1 on any collision or disagreement."""
     from sim.controllers import controller, robot_from_spec
     from sim.plots import plot_run
     from sim.run import simulate
@@ -76,8 +86,24 @@ def sim(
     from wallspec.cli import load_or_exit
 
     model = load_or_exit(spec_path)
+    if campaign:
+        run_campaign_command(
+            model,
+            campaign,
+            seed,
+            "" if run_all else impl,
+            noise,
+            dropout,
+            blind,
+            latency,
+            max_time,
+            out_dir,
+        )
     impls = SIM_IMPLS if run_all else (impl,)
-    if impl not in SIM_IMPLS:
+    if not run_all and not impl:
+        err.print(f"--impl is required — use one of {', '.join(SIM_IMPLS)} (or --all)")
+        raise typer.Exit(2)
+    if impl and impl not in SIM_IMPLS:
         err.print(f"--impl: unknown implementation '{impl}' — use one of {', '.join(SIM_IMPLS)}")
         raise typer.Exit(2)
     if not run_all and not world:
@@ -147,3 +173,75 @@ def sim(
         if plot is not None:
             out.print(f"plots in {plot}")
     raise typer.Exit(0 if all(r.lap_completed for r in results) else 1)
+
+
+def run_campaign_command(
+    model: Spec,
+    count: int,
+    seed: int,
+    impl: str,
+    noise: float,
+    dropout: float,
+    blind: str,
+    latency: int,
+    max_time: float,
+    out_dir: Path,
+) -> None:
+    from sim.campaign import Faults, run_campaign
+    from verify.targets import BuildError
+
+    try:
+        faults = Faults(noise_std_m=noise, dropout=dropout, blind_sector=blind or None, latency_scans=latency)
+    except ValueError as e:
+        err.print(f"campaign: {e}")
+        raise typer.Exit(2) from None
+    if blind and blind not in [s.name for s in model.sensors]:
+        err.print(f"--blind: no sector '{blind}' — use one of {', '.join(s.name for s in model.sensors)}")
+        raise typer.Exit(2)
+    if impl and impl not in SIM_IMPLS:
+        err.print(f"--impl: unknown implementation '{impl}' — use one of {', '.join(SIM_IMPLS)}")
+        raise typer.Exit(2)
+    impls = (impl,) if impl else ("python", "c", "rust")
+    with Progress(
+        TextColumn("campaign"),
+        BarColumn(),
+        TextColumn("{task.completed}/{task.total} runs"),
+        TimeElapsedColumn(),
+        console=err,
+    ) as bar:
+        task = bar.add_task("campaign", total=count * len(impls))
+        try:
+            result = run_campaign(
+                model.path,
+                impls,
+                count,
+                seed,
+                faults,
+                max_time_s=max_time,
+                out_dir=out_dir,
+                progress=lambda done, _total: bar.update(task, completed=done),
+            )
+        except BuildError as e:
+            err.print(f"cannot build a generated target — {e}", markup=False)
+            raise typer.Exit(2) from None
+    grid = Table(title=f"campaign: {count} rooms from seed {seed}, faults {result['faults']}")
+    for column in ("target", "strict lap rate", "paper lap rate", "collisions", "mean lap time s", "failure modes"):
+        grid.add_column(column)
+    for name, t in result["targets"].items():
+        survey = t["survey"]
+        modes = ", ".join(f"{m} {n}" for m, n in sorted(survey["modes"].items()) if m != "lap")
+        grid.add_row(
+            name,
+            f"{100 * t['lap_rate']:.1f}%",
+            f"{100 * survey['paper_laps'] / t['rooms']:.1f}%",
+            str(t["collisions"]),
+            "—" if t["mean_lap_time_s"] is None else f"{t['mean_lap_time_s']:.1f}",
+            modes,
+        )
+    out.print(grid)
+    out.print(
+        f"actions identical across targets: {'yes' if result['identical_actions'] else 'NO'}; "
+        f"results and failing rooms in {out_dir}"
+    )
+    ok = result["identical_actions"] and all(t["collisions"] == 0 for t in result["targets"].values())
+    raise typer.Exit(0 if ok else 1)
