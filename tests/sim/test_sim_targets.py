@@ -1,0 +1,108 @@
+"""Every generated controller laps every built-in world, and they all act identically."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sim.campaign import Faults
+from sim.controllers import controller
+from sim.run import Blind, SimConfig, simulate
+from sim.world import builtin_world, builtin_world_names, load_world
+from tests.conftest import run_cli
+from tests.sim.conftest import paper_robot, paper_spec
+
+JSON_KEYS = {"world", "impl", "spec_sha256", "lap_completed", "paper_lap_completed", "lap_time_s", "collisions",
+             "path_length_m", "min_clearance_m", "wall_coverage", "sim_time_s", "wall_time_s", "real_time_factor",
+             "steps", "actions_sha256"}
+
+
+@pytest.mark.sim_lap
+@pytest.mark.parametrize("world", builtin_world_names())
+def test_python_c_and_rust_lap_with_identical_actions(world: str) -> None:
+    runs = {impl: simulate(builtin_world(world), paper_robot(), controller(impl, paper_spec()), impl=impl, seed=0,
+                           max_time_s=900.0) for impl in ("python", "c", "rust")}
+    for impl, r in runs.items():
+        assert r.lap_completed and r.collisions == 0, (impl, r.summary())
+    assert len({r.actions_sha256 for r in runs.values()}) == 1
+
+
+def test_sim_json_has_the_pinned_keys() -> None:
+    result = run_cli("sim", "--world", "simple_room", "--impl", "c", "--json")
+    assert result.returncode == 0, result.stderr
+    data = json.loads(result.stdout)
+    assert set(data) >= JSON_KEYS and data["lap_completed"] is True and data["impl"] == "c"
+    assert data["spec_sha256"] == paper_spec().sha256
+
+
+def test_sim_without_a_lap_exits_1() -> None:
+    result = run_cli("sim", "--world", "corners", "--impl", "python", "--max-time", "20", "--json")
+    assert result.returncode == 1 and json.loads(result.stdout)["lap_completed"] is False
+
+
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [(("--world", "atlantis", "--impl", "c"), "atlantis"), (("--world", "corners", "--impl", "java"), "java"),
+     (("--world", "corners"), "--impl is required"), (("--impl", "c"), "--world is required")],
+)
+def test_sim_bad_input_exits_2(args: tuple[str, ...], words: str) -> None:
+    result = run_cli("sim", *args)
+    assert result.returncode == 2 and words in result.stderr and "Traceback" not in result.stderr
+
+
+def test_sim_plots_are_written(tmp_path: Path) -> None:
+    result = run_cli("sim", "--world", "simple_room", "--impl", "rust", "--plot", str(tmp_path))
+    assert result.returncode == 0
+    names = {p.name for p in tmp_path.iterdir()}
+    for figure in ("trajectory", "k", "decisions"):
+        assert {f"simple_room_rust_{figure}.png", f"simple_room_rust_{figure}.svg"} <= names
+
+
+def test_blinded_sector_reads_as_blocked_for_one_second() -> None:
+    world = builtin_world("simple_room")
+    blind = Blind("front", at_s=2.0, duration_s=1.0)
+    r = simulate(world, paper_robot(), controller("reference", paper_spec()), impl="reference", seed=0,
+                 max_time_s=5.0, config=SimConfig(blind=blind))
+    window = (r.t >= 2.0) & (r.t < 3.0)
+    assert r.flags[window, 0].all()  # no valid front beam: treated as blocked
+    assert not r.flags[(r.t < 2.0), 0].all()
+
+
+def test_latency_delays_the_flags_by_one_scan() -> None:
+    world = builtin_world("simple_room")
+    a = simulate(world, paper_robot(), controller("reference", paper_spec()), impl="r", seed=0, max_time_s=3.0,
+                 config=SimConfig(stop_at_lap=False))
+    b = simulate(world, paper_robot(), controller("reference", paper_spec()), impl="r", seed=0, max_time_s=3.0,
+                 config=SimConfig(stop_at_lap=False, latency_scans=1))
+    # Until the delayed actions change the path, the late run sees what the prompt one saw a scan earlier.
+    same = int(np.argmax(np.any(a.pose[1:] != b.pose[1:], axis=1))) or len(a.t) - 1
+    assert np.array_equal(b.flags[1:same], a.flags[: same - 1])
+
+
+def test_faults_are_validated() -> None:
+    for bad in ({"noise_std_m": -0.01}, {"dropout": 0.9}, {"latency_scans": 5}):
+        with pytest.raises(ValueError):
+            Faults(**bad)
+
+
+def test_campaign_saves_failures_as_replayable_worlds(tmp_path: Path) -> None:
+    result = run_cli("sim", "--campaign", "3", "--seed", "2", "--impl", "c", "--noise", "0.02", "--dropout", "0.05",
+                     "--blind", "left", "--latency", "1", "--max-time", "200", "--out", str(tmp_path))
+    assert result.returncode == 0, result.stderr
+    data = json.loads((tmp_path / "campaign.json").read_text())
+    assert data["targets"]["c"]["rooms"] == 3 and data["targets"]["c"]["collisions"] == 0
+    assert data["faults"] == {"noise_std_m": 0.02, "dropout": 0.05, "blind_sector": "left", "latency_scans": 1}
+    failed = [run for run in data["runs"] if not run["lap_completed"]]
+    assert failed  # rooms 2-4 within 200 s: two do not lap (the saved files are the point)
+    for run in failed:
+        replay = load_world(run["world_file"])
+        assert replay.name == f"room-{run['seed']}"
+        assert (tmp_path / "failures" / f"room-{run['seed']}_c_trajectory.png").exists()
+
+
+def test_campaign_rejects_an_unknown_sector(tmp_path: Path) -> None:
+    result = run_cli("sim", "--campaign", "1", "--blind", "back", "--out", str(tmp_path))
+    assert result.returncode == 2 and "no sector 'back'" in result.stderr
