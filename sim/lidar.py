@@ -31,6 +31,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import pymunk
 from numpy.typing import NDArray
 
 from sim.geometry import FloatArray, closed_edges, open_edges, signed_area
@@ -325,3 +326,16 @@ class Lidar:
         r[r > cfg.range_m] = np.inf
         np.copyto(r, self._drop_value[i], where=self._drop[i])
         return r
+
+
+def pymunk_scan(space: pymunk.Space, x: float, y: float, heading: float, beams: int, range_m: float) -> FloatArray:
+    """The same scan with one pymunk ``segment_query_first`` per beam: the reference the
+    numpy caster is tested against, and the baseline of its benchmark."""
+    out = np.full(beams, np.inf)
+    everything = pymunk.ShapeFilter()
+    for i, a in enumerate(np.radians(beam_angles_deg(beams)).tolist()):
+        end = (x + range_m * math.cos(heading + a), y + range_m * math.sin(heading + a))
+        hit = space.segment_query_first((x, y), end, 0.0, everything)
+        if hit is not None:
+            out[i] = hit.alpha * range_m
+    return out

@@ -136,8 +136,48 @@ def bench_host() -> None:
            python_rate >= 2e6)
 
 
+def bench_sim() -> None:
+    """Real-time factor of a full lap per world (one process), where the time goes, and the
+    numpy lidar against pymunk's segment_query_first."""
+    import numpy as np
+    import pymunk
+
+    from sim.controllers import controller, robot_from_spec
+    from sim.lidar import RayCaster, pymunk_scan
+    from sim.run import simulate
+    from sim.world import WALL_RADIUS_M, builtin_world, builtin_world_names
+
+    spec = load(ROOT / "spec" / "wall_following.yaml")
+    robot = robot_from_spec(spec)
+    factors = []
+    for name in builtin_world_names():
+        world = builtin_world(name)
+        best = None
+        for _ in range(3):
+            r = simulate(world, robot, controller("c", spec, GENERATED, BUILD), impl="c", seed=0, max_time_s=900.0)
+            best = r if best is None or r.real_time_factor > best.real_time_factor else best
+        assert best is not None
+        factors.append(best.real_time_factor)
+        total = best.time_physics_s + best.time_lidar_s + best.time_controller_s
+        record("sim", f"{name}: real-time factor of a lap (C)", best.real_time_factor, "x")
+        for part in ("physics", "lidar", "controller"):
+            share = 100 * getattr(best, f"time_{part}_s") / total
+            record("sim", f"{name}: share of loop time in {part}", share, "%")
+    median = float(np.median(factors))
+    record("sim", "median real-time factor over the worlds", median, "x", target=">= 1000", met=median >= 1000)
+    world = builtin_world("complex_room")
+    caster = RayCaster.from_world(world, WALL_RADIUS_M, 360, 10.0)
+    space = pymunk.Space()
+    for ax, ay, bx, by in world.wall_segments().tolist():
+        space.add(pymunk.Segment(space.static_body, (ax, ay), (bx, by), WALL_RADIUS_M))
+    x, y, h = world.start.x, world.start.y, world.start.heading_rad
+    numpy_s = min(timeit.repeat(lambda: caster.cast(x, y, h), number=200, repeat=5)) / 200
+    pymunk_s = min(timeit.repeat(lambda: pymunk_scan(space, x, y, h, 360, 10.0), number=20, repeat=5)) / 20
+    record("sim", "lidar scan, numpy caster (360 beams)", numpy_s * 1e3, "ms", pymunk_s * 1e3)
+
+
 def main() -> int:
-    for section in (bench_checker, bench_firmware, bench_host):
+    for section in (bench_checker, bench_firmware, bench_host, bench_sim):
         console.print(f"[bold]{section.__name__.removeprefix('bench_')}[/] ...")
         section()
     table = Table(title="wallspec bench (baseline measured in the same run)")

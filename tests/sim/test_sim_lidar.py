@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 
 from sim.geometry import point_in_polygon, point_segment_distances
 from sim.lidar import Lidar, LidarConfig, Perception, RayCaster, beam_angles_deg, sector_masks
+from sim.lidar import pymunk_scan as lidar_pymunk_scan
 from sim.robot import Sector
 from sim.world import WALL_RADIUS_M, World, builtin_world, parse_world
 from tests.sim.conftest import paper_robot
@@ -44,14 +45,7 @@ def pymunk_space(world: World, radius: float = WALL_RADIUS_M) -> pymunk.Space:
 
 
 def pymunk_scan(space: pymunk.Space, x: float, y: float, heading: float) -> np.ndarray:
-    out = np.full(BEAMS, np.inf)
-    everything = pymunk.ShapeFilter()
-    for i, a in enumerate(np.radians(beam_angles_deg(BEAMS)).tolist()):
-        end = (x + RANGE * math.cos(heading + a), y + RANGE * math.sin(heading + a))
-        hit = space.segment_query_first((x, y), end, 0.0, everything)
-        if hit is not None:
-            out[i] = hit.alpha * RANGE
-    return out
+    return lidar_pymunk_scan(space, x, y, heading, BEAMS, RANGE)
 
 
 def in_free_space(world: World, x: float, y: float, margin: float) -> bool:

@@ -1,0 +1,4 @@
+# bad spec: comments and blank lines but no document
+
+# meta:
+#   name: wallfollow

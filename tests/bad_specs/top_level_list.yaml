@@ -1,0 +1,3 @@
+# bad spec: the document is a list
+- meta
+- sensing

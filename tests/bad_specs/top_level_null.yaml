@@ -1,0 +1,2 @@
+# bad spec: the document is null
+~
