@@ -17,6 +17,7 @@ from typing import Any
 from sim.controllers import controller, robot_from_spec
 from sim.lidar import LidarConfig
 from sim.plots import plot_run
+from sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M
 from sim.rooms import random_room_info
 from sim.run import Blind, SimConfig, simulate
 from sim.survey import RoomRun, room_run, summarize
@@ -26,10 +27,10 @@ from spec import load
 
 @dataclass(frozen=True)
 class Faults:
-    """The sensor faults of a campaign (all off by default)."""
+    """The sensor faults of a run: by default the simulator's ordinary lidar imperfections."""
 
-    noise_std_m: float = 0.0
-    dropout: float = 0.0
+    noise_std_m: float = LIDAR_NOISE_M
+    dropout: float = LIDAR_DROPOUT
     blind_sector: str | None = None  # blinded for one second, at a time drawn from the room seed
     latency_scans: int = 0
 
@@ -76,7 +77,15 @@ def run_job(job: Job) -> dict[str, Any]:
         world_file = out / f"{world.name}.yaml"
         world_file.write_text(dump_world(world), encoding="utf-8")
         plot_run(result, world, out, {a.code: a.name for a in spec.actions})
+        f = job.faults
         record["world_file"] = str(world_file)
+        record["replay"] = (
+            f"wallspec sim --world {world_file} --impl {job.impl} --spec {job.spec_path} "
+            f"--seed {job.seed} --max-time {job.max_time_s:g} --noise {f.noise_std_m:g} "
+            f"--dropout {f.dropout:g}"
+            + (f" --blind {f.blind_sector}" if f.blind_sector else "")
+            + (f" --latency {f.latency_scans}" if f.latency_scans else "")
+        )
     return record
 
 

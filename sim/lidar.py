@@ -35,7 +35,7 @@ import pymunk
 from numpy.typing import NDArray
 
 from sim.geometry import FloatArray, closed_edges, open_edges, signed_area
-from sim.robot import Sector
+from sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, Sector
 from sim.world import World
 
 BoolArray = NDArray[np.bool_]
@@ -49,8 +49,8 @@ class LidarConfig:
     beams: int = 360
     range_m: float = 10.0
     rate_hz: float = 10.0
-    noise_std_m: float = 0.01
-    dropout: float = 0.01
+    noise_std_m: float = LIDAR_NOISE_M
+    dropout: float = LIDAR_DROPOUT
 
     def __post_init__(self) -> None:
         if self.beams < 1:

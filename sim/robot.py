@@ -22,6 +22,11 @@ from typing import Protocol, runtime_checkable
 #: mounted at the body centre, so a range reading r means the body surface is r - 0.18 m away.
 DEFAULT_ROBOT_RADIUS_M = 0.18
 
+#: The simulated lidar's ordinary imperfections: Gaussian range noise and the share of beams
+#: returning garbage (0, NaN or inf). Kept here, dependency-free, so the CLI can show them.
+LIDAR_NOISE_M = 0.01
+LIDAR_DROPOUT = 0.01
+
 
 @dataclass(frozen=True)
 class Sector:

@@ -6,15 +6,19 @@ import json
 import sys
 from functools import partial
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
+from sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M
 from spec import DEFAULT_SPEC, Spec
 from wallspec.jsonable import finite
+
+if TYPE_CHECKING:
+    from sim.campaign import Faults
 
 out = Console(highlight=False, width=None if sys.stdout.isatty() else 160)
 err = Console(stderr=True, highlight=False)
@@ -66,10 +70,10 @@ def sim(
     as_json: Annotated[bool, typer.Option("--json", help="machine-readable output on stdout")] = False,
     run_all: Annotated[bool, typer.Option("--all", help="every built-in world x implementation")] = False,
     campaign: Annotated[int, typer.Option("--campaign", help="run N seeded random rooms per target")] = 0,
-    noise: Annotated[float, typer.Option("--noise", help="campaign: lidar range noise sigma in metres")] = 0.0,
-    dropout: Annotated[float, typer.Option("--dropout", help="campaign: share of beams reading 0/NaN/inf")] = 0.0,
-    blind: Annotated[str, typer.Option("--blind", help="campaign: blind this sector for 1 s per run")] = "",
-    latency: Annotated[int, typer.Option("--latency", help="campaign: lidar latency in scans")] = 0,
+    noise: Annotated[float, typer.Option("--noise", help="lidar range noise sigma, metres")] = LIDAR_NOISE_M,
+    dropout: Annotated[float, typer.Option("--dropout", help="share of beams reading 0, NaN or inf")] = LIDAR_DROPOUT,
+    blind: Annotated[str, typer.Option("--blind", help="blind this sector for 1 s per run")] = "",
+    latency: Annotated[int, typer.Option("--latency", help="lidar latency, in scans")] = 0,
     out_dir: Annotated[Path, typer.Option("--out", help="campaign: campaign.json and failing rooms")] = Path(
         "reports/campaign"
     ),
@@ -86,19 +90,9 @@ def sim(
     from wallspec.cli import load_or_exit
 
     model = load_or_exit(spec_path)
+    faults = faults_or_exit(model, noise, dropout, blind, latency)
     if campaign:
-        run_campaign_command(
-            model,
-            campaign,
-            seed,
-            "" if run_all else impl,
-            noise,
-            dropout,
-            blind,
-            latency,
-            max_time,
-            out_dir,
-        )
+        run_campaign_command(model, campaign, seed, "" if run_all else impl, faults, max_time, out_dir)
     impls = SIM_IMPLS if run_all else (impl,)
     if not run_all and not impl:
         err.print(f"--impl is required — use one of {', '.join(SIM_IMPLS)} (or --all)")
@@ -134,7 +128,14 @@ def sim(
                     err.print(f"{name}: cannot build the generated target — {e}", markup=False)
                     raise typer.Exit(2) from None
                 result = simulate(
-                    w, robot, ctl, impl=name, seed=seed, max_time_s=max_time, progress=partial(_advance, bar, task)
+                    w,
+                    robot,
+                    ctl,
+                    impl=name,
+                    seed=seed,
+                    max_time_s=max_time,
+                    progress=partial(_advance, bar, task),
+                    config=faults.config(seed),
                 )
                 bar.update(task, completed=max_time)
                 results.append(result)
@@ -175,29 +176,26 @@ def sim(
     raise typer.Exit(0 if all(r.lap_completed for r in results) else 1)
 
 
-def run_campaign_command(
-    model: Spec,
-    count: int,
-    seed: int,
-    impl: str,
-    noise: float,
-    dropout: float,
-    blind: str,
-    latency: int,
-    max_time: float,
-    out_dir: Path,
-) -> None:
-    from sim.campaign import Faults, run_campaign
-    from verify.targets import BuildError
+def faults_or_exit(model: Spec, noise: float, dropout: float, blind: str, latency: int) -> Faults:
+    from sim.campaign import Faults
 
     try:
         faults = Faults(noise_std_m=noise, dropout=dropout, blind_sector=blind or None, latency_scans=latency)
     except ValueError as e:
-        err.print(f"campaign: {e}")
+        err.print(f"sim: {e}")
         raise typer.Exit(2) from None
     if blind and blind not in [s.name for s in model.sensors]:
         err.print(f"--blind: no sector '{blind}' — use one of {', '.join(s.name for s in model.sensors)}")
         raise typer.Exit(2)
+    return faults
+
+
+def run_campaign_command(
+    model: Spec, count: int, seed: int, impl: str, faults: Faults, max_time: float, out_dir: Path
+) -> None:
+    from sim.campaign import run_campaign
+    from verify.targets import BuildError
+
     if impl and impl not in SIM_IMPLS:
         err.print(f"--impl: unknown implementation '{impl}' — use one of {', '.join(SIM_IMPLS)}")
         raise typer.Exit(2)
