@@ -1,7 +1,7 @@
-"""Lap statistics over seeded random rooms (see :mod:`sim.rooms`), with a failure analysis.
+"""Lap statistics over seeded random rooms (see :mod:`sim.rooms`), with a failure analysis;
+:mod:`sim.campaign` runs the rooms.
 
-Each room is simulated with a fresh controller and the lidar seed equal to the room seed.  A
-run that does not complete the strict lap is put in exactly one failure class:
+A run that does not complete the strict lap is put in exactly one failure class:
 
 * ``collision`` -- touched a wall;
 * ``stuck`` -- moved less than 1 m in the last 300 s: the robot dithers in place, a 2-cycle
@@ -18,15 +18,14 @@ from __future__ import annotations
 
 import math
 from collections import Counter
-from collections.abc import Callable, Iterable
-from dataclasses import asdict, dataclass, field
+from collections.abc import Iterable
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from sim.robot import Controller, RobotConfig
-from sim.rooms import RoomInfo, random_room_info
-from sim.run import RunResult, SimConfig, simulate
+from sim.rooms import RoomInfo
+from sim.run import RunResult
 
 FAILURE_MODES = ("collision", "stuck", "back-wrong-heading", "never-back")
 
@@ -64,28 +63,6 @@ def classify_run(r: RunResult, *, radius_m: float = 0.5, stuck_window_s: float =
     if len(away) and bool((d[away[0] :] <= radius_m).any()):
         return "back-wrong-heading"
     return "never-back"
-
-
-def survey_rooms(
-    make_controller: Callable[[], Controller],
-    robot: RobotConfig,
-    *,
-    impl: str,
-    count: int = 200,
-    first_seed: int = 0,
-    max_time_s: float = 1200.0,
-    config: SimConfig | None = None,
-    progress: Callable[[int, int], None] | None = None,
-) -> list[RoomRun]:
-    """Simulate ``count`` random rooms (seeds ``first_seed ...``)."""
-    rows = []
-    for i, seed in enumerate(range(first_seed, first_seed + count)):
-        world, info = random_room_info(seed, robot_radius_m=robot.radius_m)
-        r = simulate(world, robot, make_controller(), impl=impl, seed=seed, max_time_s=max_time_s, config=config)
-        rows.append(room_run(info, r))
-        if progress is not None:
-            progress(i + 1, count)
-    return rows
 
 
 def room_run(info: RoomInfo, r: RunResult) -> RoomRun:
@@ -145,7 +122,3 @@ def summarize(rows: Iterable[RoomRun]) -> dict[str, Any]:
         "lap_rate_by_group": {k: _rate(v) for k, v in groups.items()},
         "median_real_time_factor": float(np.median(rtf)) if rtf else math.nan,
     }
-
-
-def to_records(rows: Iterable[RoomRun]) -> list[dict[str, Any]]:
-    return [asdict(r) for r in rows]

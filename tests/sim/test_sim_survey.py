@@ -1,40 +1,18 @@
-"""Random-room survey.  The full survey is a measurement, not a test: it runs only when
-``WALLSPEC_SIM_SURVEY=<rooms>`` is set (and writes JSON to ``WALLSPEC_SIM_SURVEY_OUT`` if
-given); by default a three-room smoke test checks the machinery."""
+"""Random-room statistics: every run lands in exactly one class, and the summary counts them.
+The full 200-room measurement is `wallspec sim --campaign 200` (see the README)."""
 
 from __future__ import annotations
 
-import json
-import os
-from collections.abc import Callable
-from pathlib import Path
-
-import pytest
-
-from sim.robot import Controller
-from sim.survey import FAILURE_MODES, summarize, survey_rooms, to_records
-from tests.sim.conftest import paper_robot
+from sim.campaign import Faults, run_campaign
+from sim.survey import FAILURE_MODES
+from tests.conftest import PAPER
 
 
-def test_survey_smoke(rule_controller: Callable[[], Controller]) -> None:
-    rows = survey_rooms(rule_controller, paper_robot(), impl="stand-in", count=3,
-                        first_seed=1000, max_time_s=120.0)
-    assert len(rows) == 3
-    assert all(r.mode == "lap" or r.mode in FAILURE_MODES for r in rows)
-    s = summarize(rows)
-    assert s["rooms"] == 3 and set(s["lap_rate_by_group"]) >= {"all", "with notch"}
-
-
-@pytest.mark.skipif(
-    not os.environ.get("WALLSPEC_SIM_SURVEY"),
-    reason="set WALLSPEC_SIM_SURVEY=<rooms> to run the random-room survey",
-)
-def test_random_room_survey(rule_controller: Callable[[], Controller]) -> None:
-    count = int(os.environ["WALLSPEC_SIM_SURVEY"])
-    rows = survey_rooms(rule_controller, paper_robot(), impl="stand-in", count=count)
-    summary = summarize(rows)
-    out = os.environ.get("WALLSPEC_SIM_SURVEY_OUT")
-    if out:
-        Path(out).write_text(json.dumps({"summary": summary, "rooms": to_records(rows)}, indent=1))
-    print(json.dumps(summary, indent=1))
-    assert summary["rooms"] == count
+def test_campaign_rows_are_classified_and_summarized() -> None:
+    result = run_campaign(str(PAPER), ["reference"], 3, 1000, Faults(), max_time_s=120.0, workers=1)
+    runs = result["runs"]
+    assert len(runs) == 3 and all(r["mode"] == "lap" or r["mode"] in FAILURE_MODES for r in runs)
+    assert all(r["lap_completed"] == (r["mode"] == "lap") for r in runs)
+    summary = result["targets"]["reference"]["survey"]
+    assert summary["rooms"] == 3 and set(summary["lap_rate_by_group"]) >= {"all", "with notch"}
+    assert sum(summary["modes"].values()) == 3
