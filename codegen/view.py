@@ -4,7 +4,8 @@ and the spec origin of each, so templates only format."""
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+import unicodedata
+from dataclasses import dataclass, replace
 from itertools import product
 
 from spec.model import DIRECTIONS, Action, Spec
@@ -13,13 +14,25 @@ from spec.semantics import classify, resolve
 from . import GENERATOR
 
 
+def _visible(ch: str) -> bool:
+    # Control, format (bidi overrides: gcc -Wbidi-chars and rustc reject them in comments),
+    # surrogate, private-use and unassigned characters, and the line/paragraph separators.
+    category = unicodedata.category(ch)
+    return category[0] != "C" and category not in ("Zl", "Zp")
+
+
 def comment_text(text: str) -> str:
-    """Free text made safe for any comment or docstring: one line, no comment closers."""
-    text = re.sub(r"[\x00-\x1f\x7f\u2028\u2029]+", " ", text)
+    """Free text made safe for any comment, docstring or quoted TOML string (Cargo.toml and
+    pyproject.toml quote the title): one line, no comment closers, no double quotes or
+    backslashes, no trigraphs, nothing invisible."""
+    text = "".join(ch if _visible(ch) else " " for ch in text)
     text = re.sub(r"\s+", " ", text).strip()
-    for token, safe in (("*/", "* /"), ("/*", "/ *"), ('"""', "'''"), ("\\", "/")):
+    # Backslashes first: turned into slashes, they could otherwise close a comment ("*\\").
+    for token, safe in (("\\", "/"), ("*/", "* /"), ("/*", "/ *"), ('"', "'")):
         text = text.replace(token, safe)
-    return text
+    # C99 reads ??/ as a backslash, which at the end of a comment line splices the next one
+    # (gcc -Wtrigraphs); no two question marks may touch.
+    return re.sub(r"\?(?=\?)", "? ", text)
 
 
 @dataclass(frozen=True)
@@ -73,6 +86,7 @@ def _line(spec: Spec, line: int) -> str:
 
 def build(spec: Spec) -> View:
     """The view of a spec that passed the well-formedness checks (no holes)."""
+    spec = replace(spec, path=comment_text(spec.path))  # quoted in every header and origin comment
     ids = list(spec.state_ids)
     rows = []
     for k in ids:

@@ -3,7 +3,8 @@
 The new tree is staged beside the output directory and swapped in with one atomic
 ``renameat2(RENAME_EXCHANGE)``, so a reader (or a crash) sees either the complete
 old set or the complete new set. Files the generator does not own (build outputs,
-caches) are carried over. ``MANIFEST`` lists the owned files and their hashes.
+caches) are carried over, hard-linked into the staged tree so that the live one stays
+complete until the swap. ``MANIFEST`` lists the owned files and their hashes.
 """
 
 from __future__ import annotations
@@ -89,6 +90,27 @@ def _foreign(out: Path, owned: set[str]) -> list[str]:
     return found
 
 
+def _carry_over(source: Path, target: Path) -> None:
+    """Give the staged tree the foreign entry ``source`` without taking it from the live one.
+
+    Hard links rather than a move: until the exchange the live tree must stay complete, or
+    a crash in between would lose its build outputs and caches. After the exchange the old
+    names leave with the old tree and the files live on in the new one.
+    """
+    target.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        if source.is_dir() and not source.is_symlink():
+            shutil.copytree(source, target, symlinks=True, copy_function=os.link)
+        else:
+            os.link(source, target, follow_symlinks=False)
+    except OSError:  # no hard links on this file system: move it, and a crash before the exchange loses it
+        if target.is_dir() and not target.is_symlink():
+            shutil.rmtree(target)
+        else:
+            target.unlink(missing_ok=True)
+        os.rename(source, target)
+
+
 def _fsync_write(path: Path, data: bytes) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "wb") as f:
@@ -114,8 +136,7 @@ def write_tree(out: Path, files: dict[str, bytes]) -> list[str]:
                 _fsync_write(staging / rel, data)
             if out.exists():
                 for rel in _foreign(out, _owned(out) | set(files)):
-                    (staging / rel).parent.mkdir(parents=True, exist_ok=True)
-                    os.rename(out / rel, staging / rel)
+                    _carry_over(out / rel, staging / rel)
                 _exchange(staging, out)
             else:
                 os.rename(staging, out)

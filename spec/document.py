@@ -20,9 +20,17 @@ StateId = Annotated[int, Field(ge=1, le=255, description="a state number k")]
 Cube = dict[Identifier, bool]
 
 
+# Physical quantities are rendered as f32 literals and as integer milli-unit macros; past
+# this magnitude the f32 literal is out of range (a Rust compile error) or the macro
+# overflows 32 bits. No robot needs more than a million m, m/s or rad/s.
+MAGNITUDE = 1_000_000
+
+
 def _finite(value: float) -> float:
     if not math.isfinite(value):
         raise ValueError("must be a finite number")
+    if abs(value) > MAGNITUDE:
+        raise ValueError(f"must lie within ±{MAGNITUDE}")
     return value
 
 

@@ -2,7 +2,37 @@
 
 from __future__ import annotations
 
+import unicodedata
 from dataclasses import dataclass
+
+# A message quotes spec text, which may hold anything; these caps keep a problem on one
+# short line (the CLI's stderr wraps lines longer than 400 characters).
+MAX_WHAT = 200
+MAX_FIX = 180
+
+
+def printable(text: str, limit: int | None = None) -> str:
+    """``text`` as one printable line, cut to ``limit`` characters if given.
+
+    Line breaks, other control and format characters (bidi overrides included) and lone
+    surrogates are shown as escapes, so quoted spec text cannot split a message, reorder
+    it on screen, or fail to encode on the way to the terminal.
+    """
+    out = "".join(
+        ch if unicodedata.category(ch)[0] != "C" and unicodedata.category(ch) not in ("Zl", "Zp") else _escape(ch)
+        for ch in text
+    )
+    return out if limit is None or len(out) <= limit else out[: limit - 3] + "..."
+
+
+_NAMED_ESCAPES = {"\n": "\\n", "\r": "\\r", "\t": "\\t"}
+
+
+def _escape(ch: str) -> str:
+    if ch in _NAMED_ESCAPES:
+        return _NAMED_ESCAPES[ch]
+    code = ord(ch)
+    return f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}" if code < 0x10000 else f"\\U{code:08x}"
 
 
 @dataclass(frozen=True)
@@ -14,7 +44,7 @@ class Location:
     col: int
 
     def __str__(self) -> str:
-        return f"{self.file}:{self.line}:{self.col}"
+        return f"{printable(self.file)}:{self.line}:{self.col}"  # escaped, never cut: it names the file
 
 
 @dataclass(frozen=True)
@@ -24,6 +54,11 @@ class Problem:
     location: Location
     what: str
     fix: str
+
+    def __post_init__(self) -> None:
+        # Normalised once here so every consumer (CLI, JSON, tests) sees the same line.
+        object.__setattr__(self, "what", printable(self.what, MAX_WHAT))
+        object.__setattr__(self, "fix", printable(self.fix, MAX_FIX))
 
     def __str__(self) -> str:
         return f"{self.location}: {self.what} — {self.fix}"

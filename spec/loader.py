@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import hashlib
 import os
+import re
 import typing
+import unicodedata
 from pathlib import Path
 from typing import Any
 
@@ -28,6 +30,49 @@ _TYPE_WORDS = {
     "model_attributes_type": "a mapping (key: value)",
     "none_required": "nothing (~)",
 }
+
+
+# Upper-cased action names become bare C macros (`#define FORWARD ...` while the rule table
+# is written) and module constants in Python and Rust, beside the generated ones below; an
+# action that lands on one of these breaks the build or, in Python, silently rebinds it.
+_GENERATED_CONSTANTS = frozenset(
+    "SPEC_SHA256 MOTION THRESHOLD_M SENSORS NUM_STATES STATE_NAMES FX_MIN FX_MAX STATE_OF RULES CODE_MIN CELL".split()
+)
+_C_LIBRARY_MACROS = re.compile(
+    r"^(U?INT(8|16|32|64|MAX|PTR|_LEAST(8|16|32|64)|_FAST(8|16|32|64))_(MIN|MAX|C)"
+    r"|(PTRDIFF|SIG_ATOMIC|SIZE|WCHAR|WINT)_(MIN|MAX)|NULL|PROGMEM|PGM_P|PGM_VOID_P|PSTR)$"
+)
+# Control characters end a line in some target (\x85 and U+2028 too), so a file name with
+# one would split the "from <spec>" comments of generated files and MANIFEST; surrogates
+# (from a file name that is not UTF-8) cannot be written out at all.
+_UNSAFE_IN_FILE_NAME = ("Cc", "Cs", "Zl", "Zp")
+
+
+def _number(value: int) -> str:
+    """An integer for a message: a 4000-digit one would swamp the line."""
+    text = str(value)
+    return text if len(text) <= 24 else f"{text[:12]}... ({len(text)} digits)"
+
+
+def _first_odd_character(name: Any) -> str:
+    """Why a name fails the identifier pattern, when the quoted name does not show it: a
+    look-alike such as Cyrillic U+0430 reads as a valid 'a' unless it is pointed out."""
+    if not isinstance(name, str):
+        return ""
+    for i, ch in enumerate(name):
+        if not (ch.isascii() and (ch.islower() or ch.isdigit() or ch == "_")):
+            if ch.isascii() or unicodedata.category(ch)[0] == "C":
+                return ""  # visible already: plain ASCII, or shown as an escape
+            return f" (character {i + 1} is U+{ord(ch):04X} {unicodedata.name(ch, 'unnamed')})"
+    return ""
+
+
+def _unsafe_file_name(file: str) -> str | None:
+    """What makes a spec's file name unfit for generated comments, or None."""
+    for ch in file:
+        if unicodedata.category(ch) in _UNSAFE_IN_FILE_NAME:
+            return f"U+{ord(ch):04X}"
+    return None
 
 
 def display_path(path: Path) -> str:
@@ -101,7 +146,7 @@ def _problem(data: Any, positions: Positions, err: Any) -> tuple[Path_, Problem]
     value = err.get("input")
     ctx = err.get("ctx") or {}
     name = str(path[-1]) if path else "the document"
-    where = positions.key_of(path) if (is_key or kind == "extra_forbidden") else positions.of(path)
+    where = positions.key_of(path) if (is_key or kind in ("extra_forbidden", "invalid_key")) else positions.of(path)
     if kind == "missing":
         where = positions.of(path[:-1])
         what, fix = f"missing key '{name}'", "add it (see spec/wall_following.yaml for an example)"
@@ -110,12 +155,14 @@ def _problem(data: Any, positions: Positions, err: Any) -> tuple[Path_, Problem]
         allowed = ", ".join(model.model_fields) if model else ""
         what = f"unknown key '{name}'"
         fix = f"remove it or fix its spelling (allowed here: {allowed})" if allowed else "remove it"
+    elif kind == "invalid_key" or (is_key and kind == "string_type"):
+        what, fix = f"key {_describe(value)} must be a name here", "write a name: lower-case letters, digits and '_'"
     elif kind in _TYPE_WORDS:
         what = f"'{name}' must be {_TYPE_WORDS[kind]}, not {_describe(value)}"
         fix = f"write {_TYPE_WORDS[kind]}"
     elif kind == "string_pattern_mismatch":
         what, fix = (
-            f"{_describe(value)} is not a valid name",
+            f"{_describe(value)} is not a valid name{_first_odd_character(value)}",
             (
                 "use lower-case ASCII letters, digits and '_', starting with a letter "
                 "(names become C, Rust and Python identifiers)"
@@ -132,7 +179,8 @@ def _problem(data: Any, positions: Positions, err: Any) -> tuple[Path_, Problem]
         limit = f"at least {ctx.get('min_length')}" if kind == "too_short" else f"at most {ctx.get('max_length')}"
         fix = f"use {limit} entries"
     elif kind == "value_error":
-        what, fix = f"'{name}' is {_describe(value)}: {err['msg'].removeprefix('Value error, ')}", "use a finite number"
+        what = f"'{name}' is {_describe(value)}: {err['msg'].removeprefix('Value error, ')}"
+        fix = f"use a finite number within ±{doc.MAGNITUDE}"
     elif kind == "string_too_long":
         what, fix = f"'{name}' is too long", f"keep it under {ctx.get('max_length')} characters"
     else:
@@ -189,6 +237,38 @@ class _Resolver:
         if reason:
             self.bad(path, f"{what} '{name}' is {reason}", "choose another name")
 
+    def action_name_free(self, path: Path_, name: str) -> None:
+        """An action is also the bare macro and constant NAME in the generated code."""
+        upper = name.upper()
+        prefix = self.d.meta.c_prefix.upper() + "_"
+        if upper in _GENERATED_CONSTANTS:
+            self.bad(
+                path,
+                f"action name '{name}' becomes {upper}, which the generated code defines too",
+                "rename it",
+                key=True,
+            )
+        elif _C_LIBRARY_MACROS.match(upper):
+            self.bad(path, f"action name '{name}' becomes {upper}, a C library macro", "rename it", key=True)
+        elif upper.startswith(prefix):
+            self.bad(
+                path,
+                f"action name '{name}' starts with the C prefix '{prefix.lower()}'",
+                "rename it: its macro could redefine one of the header's",
+                key=True,
+            )
+
+    def sensor_name_free(self, path: Path_, name: str) -> None:
+        """A sensor is also a parameter of the generated C classify, beside its types and tables."""
+        if name.endswith("_t"):
+            self.bad(path, f"sensor name '{name}' ends in '_t', like the C types", "rename it (C reserves *_t names)")
+        elif name.startswith(self.d.meta.c_prefix + "_"):
+            self.bad(
+                path,
+                f"sensor name '{name}' starts with the C prefix '{self.d.meta.c_prefix}_'",
+                "rename it: as a parameter it would hide a generated table or function",
+            )
+
     def cube(self, path: Path_, cube: dict[str, bool]) -> tuple[tuple[str, bool], ...]:
         for s in cube:
             if s not in self.sensor_names:
@@ -204,7 +284,7 @@ class _Resolver:
 
     def state_ref(self, path: Path_, value: int, what: str = "state", key: bool = False) -> bool:
         if value not in self.valid:
-            self.bad(path, f"{what} {value} does not exist", f"use a state number 1..{self.n}", key=key)
+            self.bad(path, f"{what} {_number(value)} does not exist", f"use a state number 1..{self.n}", key=key)
             return False
         return True
 
@@ -217,6 +297,7 @@ class _Resolver:
                 self.bad((*path, "name"), f"duplicate sensor '{s.name}'", "give each sensor its own name")
             seen.add(s.name)
             self.name_free((*path, "name"), s.name, "sensor name")
+            self.sensor_name_free((*path, "name"), s.name)
             if s.from_deg == s.to_deg:
                 self.bad(
                     (*path, "to_deg"),
@@ -266,6 +347,7 @@ class _Resolver:
                     path, "'fx' cannot name an action", "it marks counter-decided cells; rename the action", key=True
                 )
             self.name_free(path, name, "action name")
+            self.action_name_free(path, name)
             if a.code in codes:
                 self.bad(
                     (*path, "code"),
@@ -347,16 +429,22 @@ class _Resolver:
                 f"state(s) {sorted(both)} both increment and decrement",
                 "list each state in one of the two",
             )
-        bounded: tuple[tuple[Path_, int], ...] = (
-            (("counter", "clockwise_when_at_least"), c.clockwise_when_at_least),
-            (("initial", "fx"), self.d.initial.fx),
+        # At the minimum, fx >= it always holds: Table 3 could never apply, and the generated
+        # C compares a narrow counter with a constant it cannot be below (-Wtype-limits).
+        bounded: tuple[tuple[Path_, int, int], ...] = (
+            (("counter", "clockwise_when_at_least"), c.clockwise_when_at_least, counter.min + 1),
+            (("initial", "fx"), self.d.initial.fx, counter.min),
         )
-        for path, value in bounded:
+        for path, value, low in bounded:
             if not counter.min <= value <= counter.max:
                 self.bad(
                     path,
-                    f"{value} does not fit a {c.width_bits}-bit counter",
-                    f"use a value in {counter.min}..{counter.max}",
+                    f"{_number(value)} does not fit a {c.width_bits}-bit counter",
+                    f"use a value in {low}..{counter.max}",
+                )
+            elif value < low:
+                self.bad(
+                    path, f"{value} is the counter minimum: fx is always at least that", f"use {low}..{counter.max}"
                 )
         self.state_ref(("initial", "k1"), self.d.initial.k1)
         self.action_ref(("invalid_input", "action"), self.d.invalid_input.action)
@@ -451,6 +539,17 @@ def load(path: str | Path) -> Spec:
     """Load and cross-reference a spec file; raises SpecError listing every problem."""
     p = Path(path)
     file = display_path(p)
+    unsafe = _unsafe_file_name(file)
+    if unsafe is not None:
+        raise SpecError(
+            [
+                Problem(
+                    Location(file, 1, 1),
+                    f"the file name holds {unsafe}, which would break the generated comments",
+                    "rename the file",
+                )
+            ]
+        )
     document = read(p, file)
     d = _shape(document.data, document.positions)
     return _Resolver(d, document.positions).resolve(file, document.raw)

@@ -8,11 +8,13 @@ duplicate keys are rejected with a position instead of being interpreted.
 from __future__ import annotations
 
 import io
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from ruamel.yaml import YAML
+from ruamel.yaml.composer import MaxDepthExceededError
 from ruamel.yaml.error import MarkedYAMLError, YAMLError
 from ruamel.yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
@@ -21,6 +23,20 @@ from .errors import Location, Problem, SpecError
 MAX_BYTES = 1_000_000
 MAX_DEPTH = 32
 _PLAIN_TAGS = {f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null", "map", "seq")}
+_KIND_OF_TAG: dict[str, type[Node]] = {
+    **{f"tag:yaml.org,2002:{t}": ScalarNode for t in ("str", "int", "float", "bool", "null")},
+    "tag:yaml.org,2002:map": MappingNode,
+    "tag:yaml.org,2002:seq": SequenceNode,
+}
+_KIND_NAME: dict[type[Node], str] = {ScalarNode: "single value", MappingNode: "mapping", SequenceNode: "list"}
+_MERGE = "tag:yaml.org,2002:merge"
+_FLATTEN = "flatten the structure; see spec/wall_following.yaml for the shape"
+_HOW_TO_WRITE = {
+    "int": "write a whole number such as 3",
+    "float": "write a number such as 0.5",
+    "bool": "write true or false",
+}
+_SURROGATE = re.compile("[\ud800-\udfff]")
 
 Path_ = tuple[str | int, ...]
 
@@ -56,54 +72,82 @@ def _loc(file: str, node_or_mark: Any) -> Location:
     return Location(file, mark.line + 1, mark.column + 1)
 
 
+# What YAML accepts as text (ruamel's reader refuses the rest with an unpositioned error).
+_NOT_PRINTABLE = re.compile("[^\x09\x0a\x0d\x20-\x7e\x85\xa0-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
+# Line breaks as ruamel counts them for its marks, so our positions agree with its own.
+_LINE_BREAK = re.compile("\r\n|[\n\r\x85\u2028\u2029]")
+_INDENT = re.compile("[ \t]*")
+
+
+def _position(text: str, index: int) -> tuple[int, int]:
+    """1-based (line, column) of ``text[index]``, counting lines like ruamel's marks."""
+    line, start = 1, 0
+    for brk in _LINE_BREAK.finditer(text, 0, index):
+        line, start = line + 1, brk.end()
+    return line, index - start + 1
+
+
+def _fail(file: str, line: int, col: int, what: str, fix: str) -> SpecError:
+    return SpecError([Problem(Location(file, line, col), what, fix)])
+
+
 def _decode(raw: bytes, file: str) -> str:
     if raw.startswith(b"\xef\xbb\xbf"):
-        raise SpecError(
-            [
-                Problem(
-                    Location(file, 1, 1),
-                    "the file starts with a UTF-8 byte-order mark",
-                    "save it as UTF-8 without a BOM",
-                )
-            ]
-        )
+        raise _fail(file, 1, 1, "the file starts with a UTF-8 byte-order mark", "save it as UTF-8 without a BOM")
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as e:
-        before = raw[: e.start]
-        line = before.count(b"\n") + 1
-        col = e.start - (before.rfind(b"\n") + 1) + 1
-        raise SpecError(
-            [
-                Problem(
-                    Location(file, line, col), f"byte 0x{raw[e.start]:02x} is not valid UTF-8", "save the file as UTF-8"
-                )
-            ]
-        ) from None
-    for n, line_text in enumerate(text.splitlines(), start=1):
-        indent = line_text[: len(line_text) - len(line_text.lstrip(" \t"))]
+        prefix = raw[: e.start].decode("utf-8")  # valid by definition; columns count characters
+        line, col = _position(prefix, len(prefix))
+        what = f"byte 0x{raw[e.start]:02x} is not valid UTF-8"
+        raise _fail(file, line, col, what, "save the file as UTF-8") from None
+    bad = _NOT_PRINTABLE.search(text)
+    if bad is not None:
+        line, col = _position(text, bad.start())
+        raise _fail(
+            file,
+            line,
+            col,
+            f"control character U+{ord(bad.group()):04X} is not allowed in YAML",
+            "remove it; write \\t, \\n or \\u escapes inside double quotes if you need one in text",
+        )
+    starts = [0, *(m.end() for m in _LINE_BREAK.finditer(text))]
+    for n, start in enumerate(starts, start=1):
+        match = _INDENT.match(text, start)  # always matches, if only the empty string
+        indent = match.group() if match else ""
         if "\t" in indent:
-            raise SpecError(
-                [
-                    Problem(
-                        Location(file, n, indent.index("\t") + 1), "tab character in indentation", "indent with spaces"
-                    )
-                ]
-            )
+            raise _fail(file, n, indent.index("\t") + 1, "tab character in indentation", "indent with spaces")
     return text
 
 
 class _Builder:
     """Turns composed nodes into plain data, recording positions and problems."""
 
-    def __init__(self, file: str, constructor: Any) -> None:
+    def __init__(self, file: str, constructor: Any, text: str) -> None:
         self.positions = Positions(file)
         self.problems: list[Problem] = []
         self._constructor = constructor
         self._file = file
+        self._text = text
 
     def _problem(self, node: Node, what: str, fix: str) -> None:
         self.problems.append(Problem(_loc(self._file, node), what, fix))
+
+    def _explicit_tag(self, node: Node) -> bool:
+        """Whether the file writes the tag (``!!x``), rather than the resolver inferring it.
+
+        A node's start mark sits on its tag when it has one, so the source tells them apart.
+        """
+        return self._text.startswith("!", node.start_mark.index)
+
+    def _tag_problem(self, node: Node) -> None:
+        tag = _short_tag(node.tag)
+        if self._explicit_tag(node):
+            self._problem(node, f"YAML tag '{tag}' is not allowed", "a spec holds plain data only; remove the tag")
+        elif node.tag == _MERGE:
+            self._problem(node, "YAML merge key '<<' is not allowed", "write every key out in full")
+        else:  # e.g. a bare 2020-01-01 reads as a timestamp
+            self._problem(node, f"{_quote(node.value)} reads as a YAML {tag[2:]}", "put it in quotes to make it text")
 
     def build(self, node: Node, path: Path_, depth: int = 0) -> Any:
         self.positions.values[path] = _loc(self._file, node)
@@ -113,14 +157,17 @@ class _Builder:
             )
             return None
         if node.tag not in _PLAIN_TAGS:
-            tag = str(node.tag).replace("tag:yaml.org,2002:", "!!")
-            self._problem(node, f"YAML tag '{tag}' is not allowed", "a spec holds plain data only; remove the tag")
+            self._tag_problem(node)
             return None
         if depth > MAX_DEPTH:
+            self._problem(node, f"nesting deeper than {MAX_DEPTH} levels", _FLATTEN)
+            return None
+        kind = _KIND_OF_TAG[node.tag]
+        if not isinstance(node, kind):  # e.g. `!!str {a: 1}` or `!!map text`
             self._problem(
                 node,
-                f"nesting deeper than {MAX_DEPTH} levels",
-                "flatten the structure; see spec/wall_following.yaml for the shape",
+                f"YAML tag '{_short_tag(node.tag)}' does not fit a {_KIND_NAME.get(type(node), 'node')}",
+                "remove the tag",
             )
             return None
         if isinstance(node, ScalarNode):
@@ -134,26 +181,47 @@ class _Builder:
 
     def _scalar(self, node: ScalarNode) -> Any:
         try:
-            return self._constructor.construct_object(node, deep=True)
-        except (YAMLError, ValueError) as e:
-            self._problem(node, f"cannot read scalar {node.value!r} ({e})", "quote it or write a plain number")
+            value = self._constructor.construct_object(node, deep=True)
+        except Exception:  # any constructor failure is the spec's fault, e.g. `!!bool maybe`
+            kind = _short_tag(node.tag)[2:]
+            self._problem(
+                node, f"cannot read {_quote(node.value)} as {kind}", _HOW_TO_WRITE.get(kind, "remove the tag")
+            )
             return None
+        if isinstance(value, str) and _SURROGATE.search(value):
+            self._problem(
+                node,
+                f"{_quote(value)} holds half of a UTF-16 surrogate pair",
+                "write the character itself, or one \\U00XXXXXX escape for it",
+            )
+            return None
+        return value
 
     def _mapping(self, node: MappingNode, path: Path_, depth: int) -> dict[Any, Any]:
         out: dict[Any, Any] = {}
         first_seen: dict[Any, Location] = {}
         for key_node, value_node in node.value:
-            if not isinstance(key_node, ScalarNode) or key_node.tag not in _PLAIN_TAGS:
+            if getattr(key_node, "anchor", None):
+                self._problem(key_node, f"YAML anchor '&{key_node.anchor}' is not allowed in a spec", "remove it")
+                continue
+            if isinstance(key_node, ScalarNode) and key_node.tag not in _PLAIN_TAGS:
+                self._tag_problem(key_node)
+                continue
+            if not isinstance(key_node, ScalarNode):
                 self._problem(key_node, "a mapping key must be a plain scalar", "use a name or a number as the key")
                 continue
             key = self._scalar(key_node)
             if not isinstance(key, str | int) or isinstance(key, bool):
-                self._problem(key_node, f"key {key_node.value!r} must be a name or a whole number", "rename the key")
+                self._problem(
+                    key_node, f"key {_quote(key_node.value)} must be a name or a whole number", "rename the key"
+                )
                 continue
             here = _loc(self._file, key_node)
             if key in first_seen:
                 self._problem(
-                    key_node, f"duplicate key '{key}' (first at line {first_seen[key].line})", "keep one of them"
+                    key_node,
+                    f"duplicate key {_quote(str(key))} (first at line {first_seen[key].line})",
+                    "keep one of them",
                 )
                 continue
             first_seen[key] = here
@@ -162,43 +230,65 @@ class _Builder:
         return out
 
 
+def _short_tag(tag: Any) -> str:
+    return str(tag).replace("tag:yaml.org,2002:", "!!")
+
+
+def _quote(text: str, limit: int = 40) -> str:
+    """Spec text quoted for a message, cut short: a message names the value, it need not repeat it."""
+    return f"'{text}'" if len(text) <= limit else f"'{text[: limit - 3]}...'"
+
+
+def _read_capped(path: Path, file: str) -> bytes:
+    """The file's bytes, refusing anything over MAX_BYTES.
+
+    Reads at most one byte past the cap rather than trusting st_size, which is 0 for
+    /dev/zero, pipes and /proc files and stale for a file that grows while we read it.
+    """
+    try:
+        with path.open("rb") as f:
+            raw = f.read(MAX_BYTES + 1)
+    except OSError as e:
+        raise _fail(file, 1, 1, f"cannot read the file ({e.strerror})", "check the path and its permissions") from None
+    if len(raw) > MAX_BYTES:
+        raise _fail(
+            file,
+            1,
+            1,
+            f"the file is over the {MAX_BYTES}-byte limit",
+            "a rule base is a few kilobytes; check you passed the right file",
+        )
+    return raw
+
+
 def read(path: Path, display: str | None = None) -> Document:
     """Read a YAML file as plain data with positions; raises SpecError on any problem."""
     file = display or str(path)
-    try:
-        size = path.stat().st_size
-        if size > MAX_BYTES:
-            raise SpecError(
-                [
-                    Problem(
-                        Location(file, 1, 1),
-                        f"the file is {size} bytes, over the {MAX_BYTES}-byte limit",
-                        "a rule base is a few kilobytes; check you passed the right file",
-                    )
-                ]
-            )
-        raw = path.read_bytes()[: MAX_BYTES + 1]
-    except OSError as e:
-        raise SpecError(
-            [
-                Problem(
-                    Location(file, 1, 1), f"cannot read the file ({e.strerror})", "check the path and its permissions"
-                )
-            ]
-        ) from None
+    raw = _read_capped(path, file)
     text = _decode(raw, file)
     yaml = YAML(typ="safe", pure=True)
+    # Stop composing at the builder's limit: ruamel's composer recurses per level, and a
+    # few thousand '[' would otherwise take seconds to reach Python's recursion limit.
+    yaml.max_depth = MAX_DEPTH + 1
     try:
         root = yaml.compose(io.StringIO(text))
+    except MaxDepthExceededError as e:
+        where = _loc(file, e.problem_mark) if e.problem_mark is not None else Location(file, 1, 1)
+        raise SpecError([Problem(where, f"nesting deeper than {MAX_DEPTH} levels", _FLATTEN)]) from None
     except MarkedYAMLError as e:
         mark = e.problem_mark or e.context_mark
         where = _loc(file, mark) if mark is not None else Location(file, 1, 1)
         what = (e.problem or e.context or "invalid YAML").strip()
+        if e.problem and e.context and e.context_mark is not None and e.context_mark.line != where.line - 1:
+            # The error surfaces where the parser gives up, often far below an unclosed
+            # bracket or quote; the construct it was reading points back towards the cause.
+            what += f" ({e.context.strip()} from line {e.context_mark.line + 1})"
         raise SpecError([Problem(where, f"YAML syntax error: {what}", "fix the YAML syntax at this point")]) from None
     except RecursionError:
         raise SpecError([Problem(Location(file, 1, 1), "nesting too deep to read", "flatten the structure")]) from None
     except YAMLError as e:
-        raise SpecError([Problem(Location(file, 1, 1), f"YAML error: {e}", "fix the YAML syntax")]) from None
+        first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        raise _fail(file, 1, 1, f"YAML error: {first}", "fix the YAML syntax") from None
     if root is None:
         raise SpecError(
             [
@@ -209,7 +299,7 @@ def read(path: Path, display: str | None = None) -> Document:
                 )
             ]
         )
-    builder = _Builder(file, yaml.constructor)
+    builder = _Builder(file, yaml.constructor, text)
     data = builder.build(root, ())
     if builder.problems:
         raise SpecError(builder.problems)

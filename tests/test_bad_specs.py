@@ -26,19 +26,19 @@ from spec.errors import printable
 from spec.yamlsafe import MAX_BYTES
 from tests.conftest import PAPER, ROOT, run_cli
 from tests.support.cli_server import CliServer
+from verify.targets import C_FLAGS  # -std=c99 -Wall -Wextra -Werror -pedantic
 
 BAD = ROOT / "tests" / "bad_specs"
 TEXT_OK = BAD / "text_ok"
 GENERATED = ROOT / "generated"
-BUILD = ROOT / "build"
 ERROR_LINE = re.compile(r"^(?P<file>.+?):(?P<line>\d+):(?P<col>\d+): (?P<what>.+) — (?P<fix>.+)$")
 SECONDS = re.compile(r"\b\d+\.\d{3}\b")
 MORE = re.compile(r"^\.\.\. and \d+ more problems$")
 CLI_WIDTH = 400  # the CLI's stderr console wraps longer lines, which would split a problem
 MARKER = "bad-spec-executed"  # what the !!python/... specs would `touch` if a tag ever ran
-# Written by other tests or tools beside the generated files; not the generator's output.
+# Written beside the generated files by other tests and tools (mypy, cargo, pip wheel); all
+# git-ignored, none the generator's output.
 CACHES = {".mypy_cache", "__pycache__", "target", "build"}
-C_FLAGS = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"]
 
 # file -> (line, col, words of the expected problem, number of problems reported)
 EXPECTED: dict[str, tuple[int, int, str, int]] = {
@@ -78,9 +78,9 @@ EXPECTED: dict[str, tuple[int, int, str, int]] = {
     "fx_as_action": (30, 3, "'fx' cannot name an action", 3),
     "huge_integer": (66, 7, "cannot read '9999999999999999999999999999999999999...' as int", 1),
     "ident_comment_close": (18, 13, "the text 'left*/wall' is not a valid name", 1),
-    "ident_cyrillic": (29, 3, "the text 'st\u043ep' is not a valid name", 3),
-    "ident_cyrillic_name": (3, 9, "the text 'w\u0430llfollow' is not a valid name", 1),
-    "ident_fullwidth": (18, 13, "the text 'le\uff46t_wall' is not a valid name", 1),
+    "ident_cyrillic": (29, 3, "is not a valid name (character 2 is U+0430 CYRILLIC SMALL LETTER A)", 3),
+    "ident_cyrillic_name": (3, 9, "is not a valid name (character 2 is U+0430 CYRILLIC SMALL LETTER A)", 1),
+    "ident_fullwidth": (18, 13, "(character 3 is U+FF46 FULLWIDTH LATIN SMALL LETTER F)", 1),
     "ident_include": (3, 9, "the text '#include <stdlib.h>' is not a valid name", 1),
     "ident_newline": (13, 14, "the text 'front\\n#define x 1' is not a valid name", 13),
     "ident_quote": (29, 3, "the text 'st\"op' is not a valid name", 3),
@@ -141,6 +141,7 @@ EXPECTED: dict[str, tuple[int, int, str, int]] = {
     "velocity_too_large": (26, 29, "'v_mps' is 1e+300: must lie within ±1000000", 1),
     "wrong_type_bool_code": (29, 16, "'code' must be a whole number, not 'true'", 1),
     "wrong_type_float_code": (29, 16, "'code' must be a whole number, not 1.5", 1),
+    "wrong_type_numeric_name": (29, 3, "key 5 must be a name here", 1),
     "wrong_type_states_list": (17, 3, "'states' must be a mapping (key: value), not a list", 1),
     "wrong_type_threshold": (11, 16, "'threshold_m' must be a number, not the text 'seventy cm'", 1),
     "wrong_type_yes": (17, 34, "'front' must be true or false, not the text 'no'", 1),
@@ -163,7 +164,7 @@ def files(root: Path) -> dict[str, bytes]:
     """Every file under ``root``, by relative path, leaving out tool caches."""
     found: dict[str, bytes] = {}
     for path in sorted(root.iterdir()):
-        if path.name in CACHES:
+        if path.name in CACHES or path.name.endswith(".egg-info"):
             continue
         if path.is_dir():
             found.update({f"{path.name}/{rel}": data for rel, data in files(path).items()})
@@ -291,7 +292,7 @@ def test_file_name_that_would_split_generated_comments_is_refused(cli: CliServer
     for command in ("check", "generate"):
         result = cli.run(command, spec.name, cwd=tmp_path)
         assert result.returncode == 2
-        [problem] = problems(result.stderr, printable(spec.name, len(spec.name) + 8))  # shown escaped
+        [problem] = problems(result.stderr, printable(spec.name))  # shown escaped
         assert "the file name holds" in problem["what"]
     assert sorted(p.name for p in tmp_path.iterdir()) == [spec.name]
 

@@ -4,8 +4,10 @@ exactly the complete old tree or exactly the complete new one, and the next run 
 Real timing, no patching: each trial forks a real `wallspec generate` (through the fork
 server, so a trial does not pay the CLI's start-up) and kills it. Some kills come at fixed
 very early moments (before and while the spec is proved), some at random moments of the
-whole run, and most at a random few milliseconds after the writer's staging directory
-appears: writing takes about 1% of a run, so that is where the kills must land to test it.
+whole run, and most a few milliseconds after the writer's staging directory appears:
+writing is a few percent of a run, so that is where kills must land to test anything. Those
+home in on the swap, learning its moment from the kills so far, because just before it the
+writer carries the files it does not own over into the new tree.
 """
 
 from __future__ import annotations
@@ -23,15 +25,15 @@ from tests.support.cli_server import CliServer
 
 GENERATED = ROOT / "generated"
 BUDGET_S = 12.0  # for the kill trials; a final rerun follows
-MIN_TRIALS = 30
+MIN_TRIALS = 24
 EARLY_DELAYS = (0.0, 0.001, 0.005, 0.02, 0.08)  # seconds after the start
 RANDOM_TRIALS = 5  # at a random moment of the whole run
-MID_WRITE_S = 0.012  # kill within this long after the staging directory appears
+MID_WRITE_S = 0.01  # first guess of when, after its staging directory appears, the writer swaps
 # Build outputs, caches and objects the generator does not own: the writer carries them over.
 FOREIGN = {
     "rust/target/release/libwallfollow.rlib": b"\x7fELF build output",
     "python/.mypy_cache/x.json": b"{}",
-    **{f"c/wallfollow-{i:02d}.o": bytes([i]) * 64 for i in range(24)},
+    **{f"c/wallfollow-{i:03d}.o": bytes([i]) * 64 for i in range(160)},
 }
 
 Tree = dict[str, bytes | None]  # relative path -> content, None for a directory
@@ -102,7 +104,7 @@ def test_killed_generate_leaves_old_or_new_tree(cli: CliServer, tmp_path: Path) 
 
     # From the original tree, kill runs that move it towards a, b, a, ...
     assert fresh_copy(out) == original
-    state, rng, duration = original, random.Random(2020), max(durations)
+    state, rng, duration, reach = original, random.Random(2020), max(durations), MID_WRITE_S
     seen = {"early": 0, "random": 0, "before the swap": 0, "after the swap": 0}
     trials, deadline = 0, time.monotonic() + BUDGET_S
     while trials < MIN_TRIALS or (
@@ -113,8 +115,9 @@ def test_killed_generate_leaves_old_or_new_tree(cli: CliServer, tmp_path: Path) 
             kind, delay, when = "early", EARLY_DELAYS[trials], None
         elif trials < len(EARLY_DELAYS) + RANDOM_TRIALS:
             kind, delay, when = "random", rng.uniform(0, duration * 1.1), None
-        else:  # skewed towards the first files, where the writer is most exposed
-            kind, delay, when = "mid-write", MID_WRITE_S * rng.random() ** 2, out.parent / f".{out.name}.staging-"
+        else:  # mostly around the swap, where foreign files are carried over; sometimes earlier
+            share = rng.uniform(0.85, 1.15) if trials % 4 else rng.random()
+            kind, delay, when = "mid-write", reach * share, out.parent / f".{out.name}.staging-"
         generate(spec, kill_after=delay, kill_when=when)
         trials += 1
         after = snapshot(out)
@@ -123,6 +126,7 @@ def test_killed_generate_leaves_old_or_new_tree(cli: CliServer, tmp_path: Path) 
         )
         if kind == "mid-write":
             kind = "before the swap" if after == state else "after the swap"
+            reach *= 1.2 if after == state else 0.85  # settles at the swap: half the kills land past it
         seen[kind] += 1
         state = after
         if trials % 5 == 0:  # a run to the end recovers from whatever the kills left

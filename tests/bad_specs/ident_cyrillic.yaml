@@ -1,4 +1,4 @@
-# bad spec: Cyrillic 'о' (U+043E) in the action name 'stop'
+# bad spec: Cyrillic 'а' (U+0430) in an action name: 'hаlt' replaces 'stop'
 meta:
   name: wallfollow
   c_prefix: wf
@@ -26,7 +26,7 @@ actions:
   forward: {code: 0, v_mps: 0.2, omega_radps: 0.0}
   right: {code: -1, v_mps: 0.0, omega_radps: -0.3}
   left: {code: -2, v_mps: 0.0, omega_radps: 0.3}
-  stоp: {code: 1, v_mps: 0.0, omega_radps: 0.0}
+  hаlt: {code: 1, v_mps: 0.0, omega_radps: 0.0}
 table:
   columns: [1, 2, 3, 4, 5, 6, 7, 8]
   rows:
@@ -65,7 +65,7 @@ initial:
   k1: 1
   fx: 0
 invalid_input:
-  action: stоp
+  action: hаlt
   history: keep
 properties:
   invariants:
@@ -85,7 +85,7 @@ properties:
       forbid: [right]
   mirror:
     sensors: {front: front, left: right, right: left}
-    actions: {forward: forward, left: right, right: left, stоp: stоp}
+    actions: {forward: forward, left: right, right: left, hаlt: hаlt}
 examples:
   - {ref: "§1.3 Fig. 3", k: 2, k1: 1, action: forward}
   - {ref: "§1.3 Fig. 4", k: 2, k1: 2, action: forward}

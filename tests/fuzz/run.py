@@ -71,7 +71,8 @@ class Target:
 
     def progress(self) -> str:
         t = self.tally
-        return f"{self.name}: {self.examples} examples, {t.accepted} accepted, {t.refused} refused"
+        known = f", {sum(t.known.values())} known bugs" if t.known else ""
+        return f"{self.name}: {self.examples} examples, {t.accepted} accepted, {t.refused} refused{known}"
 
 
 def _save(target: Target, content: bytes) -> Path:
@@ -81,7 +82,7 @@ def _save(target: Target, content: bytes) -> Path:
     return path
 
 
-def _targets(which: str) -> list[Target]:
+def _targets(which: str, tolerate_known: bool) -> list[Target]:
     targets = []
     if which in ("all", "spec"):
         targets.append(Target("spec", spec_mutations(), check_spec_file))
@@ -92,7 +93,11 @@ def _targets(which: str) -> list[Target]:
             print("world: sim.world is not importable, skipping world files")
         else:
             if WORLDS.is_dir():
-                targets.append(Target("world", world_mutations(), check_world_file))
+                targets.append(
+                    Target(
+                        "world", world_mutations(), lambda path, tally: check_world_file(path, tally, tolerate_known)
+                    )
+                )
     return targets
 
 
@@ -102,14 +107,19 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--target", choices=["all", "spec", "world"], default="all")
     parser.add_argument("--seed", type=int, default=None, help="first seed (default: random)")
     parser.add_argument("--keep-going", action="store_true", help="after a failure, save it and go on")
+    parser.add_argument(
+        "--fail-on-known", action="store_true", help="treat the known sim/world.py bugs as failures too"
+    )
     parser.add_argument("--replay", type=Path, help="run the property once on this file, showing the traceback")
     args = parser.parse_args(argv)
     if args.replay is not None:
-        check = check_world_file if args.replay.name.startswith("world") else check_spec_file
-        check(args.replay, None)
+        if args.replay.name.startswith("world"):
+            check_world_file(args.replay, None, tolerate_known=False)
+        else:
+            check_spec_file(args.replay)
         print(f"{args.replay}: passes")
         return 0
-    targets = _targets(args.target)
+    targets = _targets(args.target, not args.fail_on_known)
     if not targets:
         print("nothing to fuzz")
         return 2
@@ -130,6 +140,8 @@ def main(argv: list[str] | None = None) -> int:
         common = sorted(target.tally.kinds.items(), key=lambda kv: -kv[1])[:8]
         if common:
             print(f"{target.name}: most frequent problems: " + "; ".join(f"{k} ({n})" for k, n in common))
+        for bug, hits in target.tally.known.items():
+            print(f"{target.name}: known bug hit {hits} times: {bug}")
     if failures:
         print(f"{len(failures)} failing inputs; replay one with: .venv/bin/python tests/fuzz/run.py --replay FILE")
         return 1

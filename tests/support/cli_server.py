@@ -54,23 +54,29 @@ def _child(args: list[str], cwd: str, timeout: float, out: int, err: int) -> Non
         os._exit(code)
 
 
-def _await_entry(pid: int, directory: str, prefix: str) -> None:
-    """Wait until an entry named ``prefix*`` appears in ``directory`` (or the child exits)."""
-    while not any(entry.name.startswith(prefix) for entry in os.scandir(directory)):
+def _entries(directory: str, prefix: str) -> set[str]:
+    return {entry.name for entry in os.scandir(directory) if entry.name.startswith(prefix)}
+
+
+def _await_new_entry(pid: int, directory: str, prefix: str, before: set[str]) -> None:
+    """Wait until an entry ``prefix*`` not in ``before`` appears in ``directory``, or the child exits."""
+    while not _entries(directory, prefix) - before:
         if os.waitid(os.P_PID, pid, os.WEXITED | os.WNOHANG | os.WNOWAIT) is not None:
-            return  # exited without creating it; left unreaped for the caller
+            return  # exited without creating one; left unreaped for the caller
         time.sleep(0.00002)
 
 
 def _handle(request: dict[str, Any]) -> dict[str, Any]:
     with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
+        when = request.get("kill_when")
+        before = _entries(*when) if when else set()  # e.g. leftovers of an earlier killed run
         sys.stdout.flush()
         pid = os.fork()
         if pid == 0:
             _child(request["args"], request["cwd"], request.get("timeout", 60), out.fileno(), err.fileno())
         if request.get("kill_after") is not None:
-            if request.get("kill_when") is not None:
-                _await_entry(pid, *request["kill_when"])
+            if when:
+                _await_new_entry(pid, when[0], when[1], before)
             time.sleep(request["kill_after"])
             os.kill(pid, signal.SIGKILL)  # a child that already exited is a zombie until reaped: no error
         _, status = os.waitpid(pid, 0)
@@ -119,7 +125,7 @@ class CliServer:
         kill_when: Path | None = None,
     ) -> subprocess.CompletedProcess[str]:
         """Run ``wallspec ARGS`` in ``cwd``. With ``kill_after``, SIGKILL it that many seconds
-        after it starts or, with ``kill_when``, after an entry whose name starts with
+        after it starts or, with ``kill_when``, after a new entry whose name starts with
         ``kill_when.name`` appears beside it (the return code is then -9, unless it had
         finished)."""
         to_server, from_server = self._pipes()
