@@ -162,8 +162,11 @@ def test_a_rule_edit_regenerates_only_that_cells_lines(tmp_path: Path) -> None:
         assert old.replace("LEFT, LEFT", "RIGHT, RIGHT", 1)[1:] == new[1:]
 
 
-def test_editing_in_a_copy_keeps_generated_untouched(edited_spec: Callable[..., Path], tmp_path: Path) -> None:
-    before = tree(ROOT / "generated")
+def test_editing_in_a_copy_keeps_generated_untouched(
+    edited_spec: Callable[..., Path], tmp_path: Path, paper: Spec
+) -> None:
+    owned = set(render_all(paper))  # other tests may leave caches beside the generated files
+    before = {p: v for p, v in tree(ROOT / "generated").items() if p in owned}
     spec = edited_spec(
         (
             "    1: [forward, left, fx, right, left, right, fx, fx]",
@@ -172,4 +175,4 @@ def test_editing_in_a_copy_keeps_generated_untouched(edited_spec: Callable[..., 
     )
     result = run_cli("generate", str(spec), "--out", str(tmp_path / "gen"), "--allow-failed-proofs")
     assert result.returncode == 0
-    assert tree(ROOT / "generated") == before
+    assert {p: v for p, v in tree(ROOT / "generated").items() if p in owned} == before

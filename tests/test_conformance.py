@@ -97,7 +97,7 @@ def test_rust_has_no_dependencies_and_unsafe_only_in_ffi() -> None:
     assert not re.search(r"\bunsafe\s*(fn|\{|impl|extern)", lib[:ffi] + lib[end:])
     assert lib.count("#[allow(unsafe_code)]") == 1
     assert "#![deny(unsafe_code)]" in lib  # the compiler enforces it
-    assert "#![cfg_attr(not(test), no_std)]" in lib
+    assert '#![cfg_attr(not(any(test, feature = "std")), no_std)]' in lib
 
 
 @pytest.mark.skipif(not HAS_CARGO, reason="cargo is not installed")
@@ -157,9 +157,9 @@ def test_c_conforms_under_address_and_undefined_sanitizers(tmp_path: Path, vecto
     assert re.search(r"^\d+ checked, 0 failed$", run.stdout, re.M)
 
 
-def test_python_module_is_mypy_strict_clean() -> None:
+def test_python_module_is_mypy_strict_clean(tmp_path: Path) -> None:
     result = subprocess.run(
-        [sys.executable, "-m", "mypy", "--strict", "-p", "wallfollow"],
+        [sys.executable, "-m", "mypy", "--strict", "--cache-dir", str(tmp_path / "cache"), "-p", "wallfollow"],
         cwd=GENERATED / "python",
         capture_output=True,
         text=True,
@@ -169,6 +169,7 @@ def test_python_module_is_mypy_strict_clean() -> None:
 
 
 def test_python_module_is_pip_installable(tmp_path: Path) -> None:
+    source = shutil.copytree(GENERATED / "python", tmp_path / "src")  # builds write beside the sources
     result = subprocess.run(
         [
             sys.executable,
@@ -179,18 +180,15 @@ def test_python_module_is_pip_installable(tmp_path: Path) -> None:
             "--no-build-isolation",
             "--quiet",
             "-w",
-            str(tmp_path),
-            str(GENERATED / "python"),
+            str(tmp_path / "dist"),
+            str(source),
         ],
         capture_output=True,
         text=True,
         check=False,
     )
     assert result.returncode == 0, result.stderr
-    assert [p.name for p in tmp_path.glob("*.whl")] == ["wallfollow-0.1.0-py3-none-any.whl"]
-    shutil.rmtree(GENERATED / "python" / "build", ignore_errors=True)
-    for egg in (GENERATED / "python").glob("*.egg-info"):
-        shutil.rmtree(egg)
+    assert [p.name for p in (tmp_path / "dist").glob("*.whl")] == ["wallfollow-0.1.0-py3-none-any.whl"]
 
 
 # -- every target, random input ------------------------------------------------------------

@@ -159,7 +159,6 @@ def rust_fuzzer() -> Path:
         pytest.skip("cargo is not installed")
     target = BUILD / "cargo" / "rust-overflow-fuzz"
     env = {**os.environ, "CARGO_TARGET_DIR": str(target)}
-    env.pop("RUSTFLAGS", None)  # would replace the --cfg test of .cargo/config.toml
     build = subprocess.run(
         ["cargo", "build", "--offline", "--quiet"], cwd=RUST_FUZZ, env=env, capture_output=True, text=True
     )

@@ -5,7 +5,7 @@
 //! DO NOT EDIT: change the spec and run `wallspec generate`.
 //!
 //! Source: Jiang L., Zhang Y.-F., Zhu J.-Y., Lei B., Wang H., Gao X.-M. Research on efficient algorithm of robot along the wall combined with historical motion state. Acta Automatica Sinica, 2020, 46(6): 1166-1177. DOI 10.16383/j.aas.c190365
-#![cfg_attr(not(test), no_std)]
+#![cfg_attr(not(any(test, feature = "std")), no_std)]
 #![deny(unsafe_code)]
 
 pub const SPEC_SHA256: &str = "28f2f5e0835aaa23dd1f8fad7919c828700318dbcbe0165a8ceab2c14af32f10";
@@ -181,7 +181,7 @@ pub mod ffi {
     }
 }
 
-#[cfg(not(test))]
+#[cfg(not(any(test, feature = "std")))]
 #[panic_handler]
 fn panic(_: &core::panic::PanicInfo) -> ! {
     loop {
