@@ -22,7 +22,6 @@ robot radius.  Obstacles may overlap each other.
 
 from __future__ import annotations
 
-import io
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
@@ -31,9 +30,6 @@ from typing import Annotated, Any
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
-from ruamel.yaml import YAML
-from ruamel.yaml.error import MarkedYAMLError, YAMLError
-from ruamel.yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from sim.geometry import (
     FloatArray,
@@ -46,6 +42,9 @@ from sim.geometry import (
     self_intersection,
 )
 from sim.robot import DEFAULT_ROBOT_RADIUS_M
+from spec import yamlsafe
+from spec.errors import Location, Problem, SpecError
+from spec.yamlsafe import Positions
 
 #: Half-thickness of every wall (walls are 4 cm thick, centred on the polygon edges).
 WALL_RADIUS_M = 0.02
@@ -59,12 +58,10 @@ class WorldError(ValueError):
     """An invalid world.  ``str(err)`` is one line: ``file:line:col: what — how to fix``."""
 
     def __init__(self, source: str, line: int, col: int, what: str, fix: str) -> None:
-        self.source = source
-        self.line = line
-        self.col = col
-        self.what = what
-        self.fix = fix
-        super().__init__(f"{source}:{line}:{col}: {what} — {fix}")
+        problem = Problem(Location(source, line, col), what, fix)  # escaped onto one short line
+        self.source, self.line, self.col = source, line, col
+        self.what, self.fix = problem.what, problem.fix
+        super().__init__(str(problem))
 
 
 @dataclass(frozen=True)
@@ -113,77 +110,28 @@ _Loc = tuple[int | str, ...]
 
 @dataclass
 class _Marks:
+    """Positions of a world document's nodes (from the shared safe YAML reader)."""
+
     source: str
-    value: dict[_Loc, tuple[int, int]] = field(default_factory=dict)
-    key: dict[_Loc, tuple[int, int]] = field(default_factory=dict)
+    positions: Positions
 
     def at(self, loc: Sequence[int | str], *, key: bool = False) -> tuple[int, int]:
         """1-based (line, col) of the node at ``loc``; for a key, of the key itself; falls
         back to the closest enclosing node."""
-        loc = tuple(loc)
-        if key and loc in self.key:
-            return self.key[loc]
-        while loc not in self.value and loc:
-            loc = loc[:-1]
-        return self.value.get(loc, (1, 1))
+        where = self.positions.key_of(tuple(loc)) if key else self.positions.of(tuple(loc))
+        return where.line, where.col
 
     def error(self, loc: Sequence[int | str], what: str, fix: str, *, key: bool = False) -> WorldError:
         line, col = self.at(loc, key=key)
         return WorldError(self.source, line, col, what, fix)
 
 
-def _mark(node: Node) -> tuple[int, int]:
-    return node.start_mark.line + 1, node.start_mark.column + 1
-
-
-def _to_plain(yaml: YAML, node: Node, loc: _Loc, marks: _Marks) -> Any:
-    marks.value[loc] = _mark(node)
-    if isinstance(node, MappingNode):
-        out: dict[str, Any] = {}
-        for knode, vnode in node.value:
-            if not isinstance(knode, ScalarNode) or knode.tag != "tag:yaml.org,2002:str":
-                line, col = _mark(knode)
-                raise WorldError(
-                    marks.source,
-                    line,
-                    col,
-                    "keys must be plain strings",
-                    "write the key as a bare word such as `name`",
-                )
-            k = str(knode.value)
-            if k in out:
-                line, col = _mark(knode)
-                first = marks.key[(*loc, k)]
-                raise WorldError(
-                    marks.source,
-                    line,
-                    col,
-                    f"duplicate key '{k}' (first given at line {first[0]})",
-                    "keep only one of them",
-                )
-            marks.key[(*loc, k)] = _mark(knode)
-            out[k] = _to_plain(yaml, vnode, (*loc, k), marks)
-        return out
-    if isinstance(node, SequenceNode):
-        return [_to_plain(yaml, v, (*loc, i), marks) for i, v in enumerate(node.value)]
-    if isinstance(node, ScalarNode):
-        if node.tag in (
-            "tag:yaml.org,2002:int",
-            "tag:yaml.org,2002:float",
-            "tag:yaml.org,2002:bool",
-            "tag:yaml.org,2002:null",
-            "tag:yaml.org,2002:str",
-        ):
-            return yaml.constructor.construct_object(node, deep=True)
-        return str(node.value)
-    line, col = _mark(node)
-    raise WorldError(marks.source, line, col, "unsupported YAML node", "use plain maps, lists and numbers")
-
-
 # --------------------------------------------------------------------------------------------
 # Schema (types only; geometry is checked afterwards)
 
-_Num = Annotated[float, Field(allow_inf_nan=False)]
+# Rooms are metres across; a bound keeps the geometry's arithmetic far from overflow.
+MAX_COORDINATE_M = 10_000.0
+_Num = Annotated[float, Field(allow_inf_nan=False, ge=-MAX_COORDINATE_M, le=MAX_COORDINATE_M)]
 _PointModel = Annotated[list[_Num], Field(min_length=2, max_length=2)]
 
 
@@ -251,6 +199,12 @@ def _pydantic_error(err: ValidationError, marks: _Marks) -> WorldError:
             f"unknown key '{loc[-1]}' in {_where(parent)}",
             f"remove it or fix its spelling (allowed: {_ALLOWED.get(parent, '?')})",
             key=True,
+        )
+    if kind in ("greater_than_equal", "less_than_equal"):
+        return marks.error(
+            loc,
+            f"{where} is {got!r}, beyond ±{MAX_COORDINATE_M:g} m",
+            "give coordinates in metres, as a room is drawn",
         )
     if kind in ("float_type", "finite_number", "float_parsing"):
         what = "a non-finite number" if kind == "finite_number" else f"{got!r}"
@@ -439,22 +393,17 @@ def _check_start(world: World, marks: _Marks, robot_radius_m: float) -> None:
 
 def parse_world(text: str, source: str = "<string>", *, robot_radius_m: float = DEFAULT_ROBOT_RADIUS_M) -> World:
     """Parse and validate a world from YAML text; ``source`` names it in error messages."""
-    yaml = YAML(typ="safe", pure=True)
-    marks = _Marks(source)
+    return _parse(text.encode("utf-8", "surrogatepass"), source, robot_radius_m)
+
+
+def _parse(raw: bytes, source: str, robot_radius_m: float) -> World:
     try:
-        node = yaml.compose(io.StringIO(text))
-    except MarkedYAMLError as exc:
-        m = exc.problem_mark or exc.context_mark
-        line, col = (m.line + 1, m.column + 1) if m is not None else (1, 1)
-        problem = (exc.problem or exc.context or "invalid YAML").replace("\n", " ")
-        raise WorldError(
-            source, line, col, f"YAML syntax error: {problem}", "fix the YAML syntax (indentation, brackets, colons)"
-        ) from None
-    except YAMLError as exc:
-        raise WorldError(source, 1, 1, f"YAML error: {str(exc).splitlines()[0]}", "fix the YAML syntax") from None
-    if node is None:
-        raise WorldError(source, 1, 1, "the world file is empty", "write a mapping with name, walls and start")
-    data = _to_plain(yaml, node, (), marks)
+        document = yamlsafe.parse(raw, source, example="sim/worlds/simple_room.yaml")
+    except SpecError as e:  # the reader's problems, in the world's error type
+        first = e.problems[0]
+        raise WorldError(source, first.location.line, first.location.col, first.what, first.fix) from None
+    marks = _Marks(source, document.positions)
+    data = document.data
     if not isinstance(data, dict):
         raise marks.error(
             (),
@@ -472,12 +421,11 @@ def load_world(path: str | Path, *, robot_radius_m: float = DEFAULT_ROBOT_RADIUS
     """Load and validate a world file."""
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise WorldError(str(p), 1, 1, f"cannot read the world file ({exc.strerror})", "check the path") from None
-    except UnicodeDecodeError:
-        raise WorldError(str(p), 1, 1, "the world file is not UTF-8 text", "save it as UTF-8") from None
-    return parse_world(text, str(p), robot_radius_m=robot_radius_m)
+        raw = yamlsafe.read_capped(p, str(p))
+    except SpecError as e:
+        first = e.problems[0]
+        raise WorldError(str(p), first.location.line, first.location.col, first.what, first.fix) from None
+    return _parse(raw, str(p), robot_radius_m)
 
 
 def builtin_world_names() -> tuple[str, ...]:

@@ -30,7 +30,7 @@ _KIND_OF_TAG: dict[str, type[Node]] = {
 }
 _KIND_NAME: dict[type[Node], str] = {ScalarNode: "single value", MappingNode: "mapping", SequenceNode: "list"}
 _MERGE = "tag:yaml.org,2002:merge"
-_FLATTEN = "flatten the structure; see spec/wall_following.yaml for the shape"
+_FLATTEN = "flatten the structure"
 _HOW_TO_WRITE = {
     "int": "write a whole number such as 3",
     "float": "write a number such as 0.5",
@@ -143,7 +143,7 @@ class _Builder:
     def _tag_problem(self, node: Node) -> None:
         tag = _short_tag(node.tag)
         if self._explicit_tag(node):
-            self._problem(node, f"YAML tag '{tag}' is not allowed", "a spec holds plain data only; remove the tag")
+            self._problem(node, f"YAML tag '{tag}' is not allowed", "only plain data is read; remove the tag")
         elif node.tag == _MERGE:
             self._problem(node, "YAML merge key '<<' is not allowed", "write every key out in full")
         else:  # e.g. a bare 2020-01-01 reads as a timestamp
@@ -153,7 +153,7 @@ class _Builder:
         self.positions.values[path] = _loc(self._file, node)
         if getattr(node, "anchor", None):
             self._problem(
-                node, f"YAML anchor '&{node.anchor}' is not allowed in a spec", "write every value out in full"
+                node, f"YAML anchor '&{node.anchor}' is not allowed", "write every value out in full"
             )
             return None
         if node.tag not in _PLAIN_TAGS:
@@ -202,7 +202,7 @@ class _Builder:
         first_seen: dict[Any, Location] = {}
         for key_node, value_node in node.value:
             if getattr(key_node, "anchor", None):
-                self._problem(key_node, f"YAML anchor '&{key_node.anchor}' is not allowed in a spec", "remove it")
+                self._problem(key_node, f"YAML anchor '&{key_node.anchor}' is not allowed", "remove it")
                 continue
             if isinstance(key_node, ScalarNode) and key_node.tag not in _PLAIN_TAGS:
                 self._tag_problem(key_node)
@@ -239,7 +239,7 @@ def _quote(text: str, limit: int = 40) -> str:
     return f"'{text}'" if len(text) <= limit else f"'{text[: limit - 3]}...'"
 
 
-def _read_capped(path: Path, file: str) -> bytes:
+def read_capped(path: Path, file: str) -> bytes:
     """The file's bytes, refusing anything over MAX_BYTES.
 
     Reads at most one byte past the cap rather than trusting st_size, which is 0 for
@@ -256,15 +256,22 @@ def _read_capped(path: Path, file: str) -> bytes:
             1,
             1,
             f"the file is over the {MAX_BYTES}-byte limit",
-            "a rule base is a few kilobytes; check you passed the right file",
+            "check you passed the right file",
         )
     return raw
 
 
-def read(path: Path, display: str | None = None) -> Document:
+def read(path: Path, display: str | None = None, example: str = "spec/wall_following.yaml") -> Document:
     """Read a YAML file as plain data with positions; raises SpecError on any problem."""
     file = display or str(path)
-    raw = _read_capped(path, file)
+    return parse(read_capped(path, file), file, example)
+
+
+def parse(raw: bytes, file: str, example: str = "spec/wall_following.yaml") -> Document:
+    """Plain data with positions from YAML bytes (at most MAX_BYTES); ``file`` names them,
+    ``example`` is the file a fix suggests starting from."""
+    if len(raw) > MAX_BYTES:
+        raise _fail(file, 1, 1, f"the text is over the {MAX_BYTES}-byte limit", "check you passed the right file")
     text = _decode(raw, file)
     yaml = YAML(typ="safe", pure=True)
     # Stop composing at the builder's limit: ruamel's composer recurses per level, and a
@@ -295,7 +302,7 @@ def read(path: Path, display: str | None = None) -> Document:
                 Problem(
                     Location(file, 1, 1),
                     "the file holds no YAML document",
-                    "start from a copy of spec/wall_following.yaml",
+                    f"start from a copy of {example}",
                 )
             ]
         )

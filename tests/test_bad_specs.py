@@ -42,9 +42,9 @@ CACHES = {".mypy_cache", "__pycache__", "target", "build"}
 
 # file -> (line, col, words of the expected problem, number of problems reported)
 EXPECTED: dict[str, tuple[int, int, str, int]] = {
-    "anchor_alias": (33, 8, "YAML anchor '&row' is not allowed in a spec", 1),
+    "anchor_alias": (33, 8, "YAML anchor '&row' is not allowed", 1),
     "angle_out_of_range": (14, 42, "'to_deg' is 400, out of range", 1),
-    "billion_laughs": (2, 5, "YAML anchor '&a0' is not allowed in a spec", 10),
+    "billion_laughs": (2, 5, "YAML anchor '&a0' is not allowed", 10),
     "binary_tag": (5, 10, "YAML tag '!!binary' is not allowed", 1),
     "bom": (1, 1, "the file starts with a UTF-8 byte-order mark", 1),
     "bool_tag_not_bool": (60, 13, "cannot read 'maybe' as bool", 1),

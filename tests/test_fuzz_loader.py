@@ -9,7 +9,15 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, given, settings
 
-from tests.fuzz.mutations import WORLDS, check_spec_file, check_world_file, spec_mutations, world_mutations
+from sim.world import WorldError, load_world
+from tests.fuzz.mutations import (
+    ERROR_LINE,
+    WORLDS,
+    check_spec_file,
+    check_world_file,
+    spec_mutations,
+    world_mutations,
+)
 
 FUZZ = settings(
     max_examples=150,
@@ -17,8 +25,8 @@ FUZZ = settings(
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
 )
 HAS_WORLDS = WORLDS.is_dir()
-# Reproducers of the sim/world.py bugs that check_world_file tolerates (see _known_world_bug).
-KNOWN_WORLD_BUGS = {
+# Inputs that once broke the world loader (found by the world fuzzing): now clean errors.
+FORMER_WORLD_BUGS = {
     "overflow_on_huge_coordinate": (
         b"name: r\nwalls:\n  - [[1e300, 0], [9, 0], [10, 8], [0, 6]]\nstart: {x: 5, y: 3, heading_deg: 0}\n"
     ),
@@ -51,11 +59,20 @@ def test_mutated_world_is_accepted_or_refused_cleanly(scratch: Path, content: by
 
 
 @pytest.mark.skipif(not HAS_WORLDS, reason="no sim/worlds")
-@pytest.mark.xfail(strict=True, raises=(OverflowError, AssertionError), reason="a known sim/world.py bug")
-@pytest.mark.parametrize("name", sorted(KNOWN_WORLD_BUGS))
-def test_known_world_bug_still_reproduces(tmp_path: Path, name: str) -> None:
-    """Fails while the bug is there; once sim/world.py is fixed this XPASSes, which strict
-    makes a failure: then remove the reproducer here and its entry in _known_world_bug."""
+@pytest.mark.parametrize("name", sorted(FORMER_WORLD_BUGS))
+def test_former_world_bug_is_a_clean_error(tmp_path: Path, name: str) -> None:
     path = tmp_path / "world.yaml"
-    path.write_bytes(KNOWN_WORLD_BUGS[name])
-    check_world_file(path, tolerate_known=False)
+    path.write_bytes(FORMER_WORLD_BUGS[name])
+    with pytest.raises(WorldError) as caught:
+        load_world(path)
+    assert len(str(caught.value).splitlines()) == 1 and ERROR_LINE.match(str(caught.value))
+
+
+def test_world_alias_bomb_is_refused_quickly(tmp_path: Path) -> None:
+    levels = ["a0: &a0 [[0, 0], [1, 0], [1, 1]]"] + [
+        f"a{i}: &a{i} [{', '.join([f'*a{i - 1}'] * 9)}]" for i in range(1, 9)
+    ]
+    path = tmp_path / "bomb.yaml"
+    path.write_text("\n".join(levels) + "\n")
+    with pytest.raises(WorldError, match="anchor"):
+        load_world(path)

@@ -13,7 +13,6 @@ import copy
 import io
 import math
 import re
-import traceback
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -187,7 +186,6 @@ class Tally:
     accepted: int = 0
     refused: int = 0
     kinds: dict[str, int] = field(default_factory=dict)  # problem wording, numbers stripped -> count
-    known: dict[str, int] = field(default_factory=dict)  # known bug -> times hit
 
     def refusal(self, problems: list[Problem]) -> None:
         self.refused += 1
@@ -228,40 +226,18 @@ def world_mutations() -> st.SearchStrategy[bytes]:
     return st.sampled_from(worlds).flatmap(lambda w: mutated_file(w.read_bytes(), plain(w)))
 
 
-# Bugs of sim/world.py the world fuzzing finds (sim/ is not ours to change): counted, not
-# failed, so that the fuzzing still catches anything new. tests/test_fuzz_loader.py holds a
-# reproducer of each as a strict xfail, which starts failing once the bug is fixed: then
-# delete the entry here and the xfail there.
-def _known_world_bug(error: BaseException) -> str | None:
-    frames = traceback.extract_tb(error.__traceback__)
-    if isinstance(error, OverflowError) and frames and frames[-1].filename.endswith("sim/geometry.py"):
-        return "geometry overflows on huge coordinates"
-    text = str(error)
-    if type(error).__name__ == "WorldError" and len(text.splitlines()) > 1 and not re.search(r"[\n\r]", text):
-        return "WorldError quotes a U+2028-like line break unescaped"
-    return None
-
-
-def check_world_file(path: Path, tally: Tally | None = None, tolerate_known: bool = True) -> None:
+def check_world_file(path: Path, tally: Tally | None = None) -> None:
     """The property for worlds: load_world returns a World or raises a one-line WorldError."""
     from sim.world import WorldError, load_world
 
     try:
-        try:
-            load_world(path)
-        except WorldError as e:
-            text = str(e)
-            if len(text.splitlines()) != 1 or not ERROR_LINE.match(text):
-                raise AssertionError(f"malformed WorldError: {text!r}") from e
-            if tally is not None:
-                tally.refused += 1
-            return
-    except (OverflowError, AssertionError) as e:
-        known = _known_world_bug(e.__cause__ or e) if tolerate_known else None
-        if known is None:
-            raise
+        load_world(path)
+    except WorldError as e:
+        text = str(e)
+        if len(text.splitlines()) != 1 or not ERROR_LINE.match(text):
+            raise AssertionError(f"malformed WorldError: {text!r}") from e
         if tally is not None:
-            tally.known[known] = tally.known.get(known, 0) + 1
+            tally.refused += 1
         return
     if tally is not None:
         tally.accepted += 1

@@ -71,8 +71,7 @@ class Target:
 
     def progress(self) -> str:
         t = self.tally
-        known = f", {sum(t.known.values())} known bugs" if t.known else ""
-        return f"{self.name}: {self.examples} examples, {t.accepted} accepted, {t.refused} refused{known}"
+        return f"{self.name}: {self.examples} examples, {t.accepted} accepted, {t.refused} refused"
 
 
 def _save(target: Target, content: bytes) -> Path:
@@ -82,7 +81,7 @@ def _save(target: Target, content: bytes) -> Path:
     return path
 
 
-def _targets(which: str, tolerate_known: bool) -> list[Target]:
+def _targets(which: str) -> list[Target]:
     targets = []
     if which in ("all", "spec"):
         targets.append(Target("spec", spec_mutations(), check_spec_file))
@@ -93,11 +92,7 @@ def _targets(which: str, tolerate_known: bool) -> list[Target]:
             print("world: sim.world is not importable, skipping world files")
         else:
             if WORLDS.is_dir():
-                targets.append(
-                    Target(
-                        "world", world_mutations(), lambda path, tally: check_world_file(path, tally, tolerate_known)
-                    )
-                )
+                targets.append(Target("world", world_mutations(), check_world_file))
     return targets
 
 
@@ -107,19 +102,16 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--target", choices=["all", "spec", "world"], default="all")
     parser.add_argument("--seed", type=int, default=None, help="first seed (default: random)")
     parser.add_argument("--keep-going", action="store_true", help="after a failure, save it and go on")
-    parser.add_argument(
-        "--fail-on-known", action="store_true", help="treat the known sim/world.py bugs as failures too"
-    )
     parser.add_argument("--replay", type=Path, help="run the property once on this file, showing the traceback")
     args = parser.parse_args(argv)
     if args.replay is not None:
         if args.replay.name.startswith("world"):
-            check_world_file(args.replay, None, tolerate_known=False)
+            check_world_file(args.replay)
         else:
             check_spec_file(args.replay)
         print(f"{args.replay}: passes")
         return 0
-    targets = _targets(args.target, not args.fail_on_known)
+    targets = _targets(args.target)
     if not targets:
         print("nothing to fuzz")
         return 2
@@ -140,8 +132,6 @@ def main(argv: list[str] | None = None) -> int:
         common = sorted(target.tally.kinds.items(), key=lambda kv: -kv[1])[:8]
         if common:
             print(f"{target.name}: most frequent problems: " + "; ".join(f"{k} ({n})" for k, n in common))
-        for bug, hits in target.tally.known.items():
-            print(f"{target.name}: known bug hit {hits} times: {bug}")
     if failures:
         print(f"{len(failures)} failing inputs; replay one with: .venv/bin/python tests/fuzz/run.py --replay FILE")
         return 1

@@ -67,7 +67,7 @@ def test_yaml_syntax_error() -> None:
 
 
 def test_empty_file() -> None:
-    check("", 1, 1, "empty")
+    check("", 1, 1, "no YAML document")
 
 
 def test_document_not_a_mapping() -> None:
