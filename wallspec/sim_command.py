@@ -24,35 +24,10 @@ out = Console(highlight=False, width=None if sys.stdout.isatty() else 160)
 err = Console(stderr=True, highlight=False)
 
 SIM_IMPLS = ("reference", "python", "c", "rust")
-JSON_KEYS = (
-    "world",
-    "impl",
-    "spec_sha256",
-    "seed",
-    "lap_completed",
-    "paper_lap_completed",
-    "lap_time_s",
-    "paper_lap_time_s",
-    "collisions",
-    "path_length_m",
-    "min_clearance_m",
-    "wall_coverage",
-    "repeated_path",
-    "sim_time_s",
-    "wall_time_s",
-    "real_time_factor",
-    "steps",
-    "scans",
-    "actions_sha256",
-    "time_physics_s",
-    "time_lidar_s",
-    "time_controller_s",
-)
 
 
 def _summary(result: Any, spec: Spec) -> dict[str, Any]:
-    data = {**result.summary(), "spec_sha256": spec.sha256, "spec": spec.path}
-    summary: dict[str, Any] = finite({key: data[key] for key in (*JSON_KEYS, "spec")})
+    summary: dict[str, Any] = finite({**result.summary(), "spec_sha256": spec.sha256, "spec": spec.path})
     return summary
 
 
