@@ -116,7 +116,7 @@ def bench_host() -> None:
         c_rate = _native_rate([str(GENERATED / "c" / "wallfollow.c")], tmp, "generated_c")
         record("host", "C wf_decide", c_rate / 1e6, "M calls/s", baseline / 1e6, ">= 200", c_rate >= 200e6)
         lib = build_rust(spec, GENERATED, BUILD)
-        rust_rate = _native_rate([], tmp, "rust", [f"-L{lib.parent}", f"-l{spec.name}", f"-Wl,-rpath,{lib.parent}"])
+        rust_rate = _native_rate([str(lib.absolute())], tmp, "rust")  # no soname: linked by its full path
         record("host", "Rust wf_decide (cdylib)", rust_rate / 1e6, "M calls/s", baseline / 1e6, ">= 200",
                rust_rate >= 200e6)
     module = load_python(spec, GENERATED)
