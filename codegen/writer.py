@@ -59,11 +59,16 @@ def _exchange(a: Path, b: Path) -> None:
         errno = ctypes.get_errno()
         if errno not in (22, 38, 95):  # EINVAL, ENOSYS, EOPNOTSUPP: no exchange here
             raise OSError(errno, os.strerror(errno), str(b))
-    # Portable fallback: two renames; a crash between them leaves the old tree in `a`.
-    backup = a.with_name(a.name + ".old")
+    # Portable fallback: two renames. A crash between them leaves no `b` but its old tree
+    # in `.<b>.previous`, which the next write_tree puts back before anything else.
+    backup = _previous(b)
     os.rename(b, backup)
     os.rename(a, b)
     os.rename(backup, a)
+
+
+def _previous(out: Path) -> Path:
+    return out.with_name(f".{out.name}.previous")
 
 
 @contextlib.contextmanager
@@ -119,18 +124,46 @@ def _fsync_write(path: Path, data: bytes) -> None:
         os.fsync(f.fileno())
 
 
+class Refused(Exception):
+    """The output directory is not one this writer may replace; nothing was written."""
+
+
+def _check_target(out: Path, manifest_owner: bool) -> None:
+    if out.exists() and not out.is_dir():
+        raise Refused(f"{out} exists and is not a directory — choose a directory")
+    if not out.is_dir() or not any(out.iterdir()):
+        return
+    has_manifest = (out / MANIFEST).is_file()
+    if manifest_owner and not has_manifest:
+        raise Refused(f"{out} holds files but no {MANIFEST}: it is not a generated tree — choose a new or empty "
+                      "directory")
+    if not manifest_owner and has_manifest:
+        raise Refused(f"{out} is a generated tree ({MANIFEST}) — choose another directory")
+
+
 def write_tree(out: Path, files: dict[str, bytes]) -> list[str]:
-    """Make ``out`` hold exactly ``files`` (plus foreign entries); returns the changed paths."""
+    """Make ``out`` hold exactly ``files`` (plus foreign entries); returns the changed paths.
+
+    A tree with a MANIFEST among its files is a generated tree: it only replaces an empty
+    directory or another generated tree. Any other tree (a report) never replaces one."""
     out = out.absolute()
     out.parent.mkdir(parents=True, exist_ok=True)
     prefix = f".{out.name}.staging-"
     with _locked(out.parent):
+        previous = _previous(out)
+        if previous.is_dir() and not out.exists():  # a fallback swap was cut short
+            os.rename(previous, out)
+        _check_target(out, MANIFEST in files)
         for leftover in out.parent.glob(prefix + "*"):  # from a killed run; we hold the lock
             shutil.rmtree(leftover, ignore_errors=True)
         changed = stale(out, files) if out.exists() else sorted(files)
         if not changed:
             return []
         staging = Path(tempfile.mkdtemp(prefix=prefix, dir=out.parent))
+        # mkdtemp makes it private; the tree gets the mode a new directory would get.
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(staging, (out.stat().st_mode & 0o7777) if out.exists() else 0o777 & ~umask)
         try:
             for rel, data in files.items():
                 _fsync_write(staging / rel, data)

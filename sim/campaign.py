@@ -23,6 +23,7 @@ from sim.run import Blind, SimConfig, simulate
 from sim.survey import RoomRun, room_run, summarize
 from sim.world import dump_world
 from spec import load
+from spec.jsonable import finite
 
 
 @dataclass(frozen=True)
@@ -149,5 +150,6 @@ def run_campaign(
     }
     if out_dir is not None:
         out_dir.mkdir(parents=True, exist_ok=True)
-        (out_dir / "campaign.json").write_text(json.dumps(result, indent=2, default=str) + "\n", encoding="utf-8")
+        text = json.dumps(finite(result), indent=2, default=str, allow_nan=False)
+        (out_dir / "campaign.json").write_text(text + "\n", encoding="utf-8")
     return result

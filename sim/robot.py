@@ -27,6 +27,9 @@ DEFAULT_ROBOT_RADIUS_M = 0.18
 LIDAR_NOISE_M = 0.01
 LIDAR_DROPOUT = 0.01
 
+#: Simulated seconds a run may take to lap before it counts as no lap.
+MAX_LAP_TIME_S = 900.0
+
 
 @dataclass(frozen=True)
 class Sector:

@@ -86,7 +86,12 @@ def brute_force(spec: Spec) -> dict[str, bool]:
         ),
     }
     c = spec.counter
-    verdict["counter_safety"] = c.saturate or not (c.increment_when_k1 or c.decrement_when_k1)
+    # Wrapping arithmetic overflows when some counter value and k1 step out of the width.
+    verdict["counter_safety"] = c.saturate or all(
+        c.min <= fx + (k1 in c.increment_when_k1) - (k1 in c.decrement_when_k1) <= c.max
+        for fx in range(c.min, c.max + 1)
+        for k1 in IDS
+    )
     if not all(verdict.values()) and not (verdict["encoding"] and verdict["completeness"] and verdict["disjointness"]):
         return verdict
     fxs = range(c.min, c.max + 1)

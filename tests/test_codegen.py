@@ -176,3 +176,24 @@ def test_editing_in_a_copy_keeps_generated_untouched(
     result = run_cli("generate", str(spec), "--out", str(tmp_path / "gen"), "--allow-failed-proofs")
     assert result.returncode == 0
     assert {p: v for p, v in tree(ROOT / "generated").items() if p in owned} == before
+
+
+def test_generate_refuses_to_replace_a_file(tmp_path: Path) -> None:
+    target = tmp_path / "notes.txt"
+    target.write_text("keep me")
+    result = run_cli("generate", "--out", str(target))
+    assert result.returncode == 2 and "is not a directory" in result.stderr
+    assert target.read_text() == "keep me"
+
+
+def test_generate_refuses_a_directory_that_is_not_a_generated_tree(tmp_path: Path) -> None:
+    (tmp_path / "src").mkdir()
+    (tmp_path / "src" / "main.c").write_text("int main(void) { return 0; }\n")
+    result = run_cli("generate", "--out", str(tmp_path / "src"))
+    assert result.returncode == 2 and "not a generated tree" in result.stderr
+    assert sorted(p.name for p in (tmp_path / "src").iterdir()) == ["main.c"]
+
+
+def test_a_generated_tree_is_readable_by_others(tmp_path: Path) -> None:
+    assert run_cli("generate", "--out", str(tmp_path / "gen")).returncode == 0
+    assert (tmp_path / "gen").stat().st_mode & 0o055 == 0o055  # not the private mode of a temp dir

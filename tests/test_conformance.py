@@ -54,6 +54,8 @@ def test_vectors_come_from_the_paper_spec(vectors: dict[str, Any], paper: Spec) 
 
 @pytest.mark.parametrize("impl", IMPLEMENTATIONS)
 def test_target_passes_every_vector(targets: dict[str, Target], vectors: dict[str, Any], impl: str) -> None:
+    # For the reference this checks the committed vectors.json against the semantics it was
+    # made from: a hand-edited or stale vector file fails here.
     if impl not in targets:
         pytest.skip("cargo is not installed")
     assert run_vectors(targets[impl], vectors) == []

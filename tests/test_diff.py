@@ -59,3 +59,13 @@ def test_parameter_changes_are_listed(edited_spec: Callable[..., Path]) -> None:
 def test_invalid_input_exits_2() -> None:
     result = run_cli("diff", "spec/wall_following.yaml", "tests/fixtures/invalid/unknown_action.yaml")
     assert result.returncode == 2 and "unknown action 'forwrd'" in result.stderr
+
+
+def test_a_spec_with_holes_is_invalid_input() -> None:
+    result = run_cli("diff", "spec/wall_following.yaml", "tests/fixtures/broken/completeness_missing_tiebreak.yaml")
+    assert result.returncode == 2 and "completeness failed" in result.stderr
+
+
+def test_table_refuses_a_broken_encoding() -> None:
+    result = run_cli("table", "tests/fixtures/broken/encoding_overlap.yaml")
+    assert result.returncode == 2 and "encoding failed" in result.stderr

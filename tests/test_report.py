@@ -80,3 +80,13 @@ def test_an_invalid_spec_exits_2_without_writing(tmp_path: Path) -> None:
 def test_bad_options_exit_2(tmp_path: Path, bad: tuple[str, str]) -> None:
     result = run_cli("report", "--out", str(tmp_path / "r"), *bad)
     assert result.returncode == 2 and "Traceback" not in result.stderr
+
+
+def test_report_never_overwrites_a_generated_tree(tmp_path: Path) -> None:
+    import shutil
+
+    target = shutil.copytree(Path("generated"), tmp_path / "gen")
+    before = sorted(p.relative_to(target).as_posix() for p in target.rglob("*"))
+    result = run_cli("report", "--out", str(target), *FAST)
+    assert result.returncode == 2 and "is a generated tree" in result.stderr
+    assert sorted(p.relative_to(target).as_posix() for p in target.rglob("*")) == before

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import sys
 from collections.abc import Callable
 from functools import partial
@@ -10,12 +11,13 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
-from rich.console import Console
 from rich.table import Table
 
+from sim.robot import MAX_LAP_TIME_S
 from spec import DEFAULT_SPEC, Spec, SpecError, load
 from spec.model import DIRECTIONS
 from spec.semantics import resolve
+from wallspec.console import err, out
 
 app = typer.Typer(
     add_completion=False,
@@ -24,12 +26,10 @@ app = typer.Typer(
     help="Keep a wall-following rule base in one checked YAML spec; prove it, "
     "generate C, Python and Rust from it, and simulate it.",
 )
-# Wide enough for the 8-column grids when output goes to a CI log rather than a terminal.
-out = Console(highlight=False, width=None if sys.stdout.isatty() else 160)
-err = Console(stderr=True, highlight=False, width=None if sys.stderr.isatty() else 400)
 
 SpecArg = Annotated[Path, typer.Argument(help="the spec file", show_default=True)]
 JsonOpt = Annotated[bool, typer.Option("--json", help="machine-readable output on stdout")]
+WELL_FORMEDNESS = {"encoding", "completeness", "disjointness"}  # a spec failing these is invalid
 
 
 def load_or_exit(path: Path) -> Spec:
@@ -88,7 +88,7 @@ def table(spec: SpecArg = Path(DEFAULT_SPEC), as_json: JsonOpt = False) -> None:
     from verify.checks import run_checks
     from verify.verdict import problem_lines
 
-    broken = problem_lines([r for r in run_checks(model, {"completeness", "disjointness"})])
+    broken = problem_lines([r for r in run_checks(model, WELL_FORMEDNESS)])
     if broken:
         for line in broken:
             err.print(line, markup=False)
@@ -129,7 +129,7 @@ def generate(
 ) -> None:
     """Prove the spec, then render C, Python, Rust and the conformance vectors."""
     from codegen.generate import render_all
-    from codegen.writer import stale, write_tree
+    from codegen.writer import Refused, stale, write_tree
     from verify.checks import run_checks
     from verify.verdict import exit_code, problem_lines
 
@@ -151,6 +151,9 @@ def generate(
         raise typer.Exit(1 if wrong else 0)
     try:
         changed = write_tree(out_dir, files)
+    except Refused as e:
+        err.print(f"{out_dir}: {e}; nothing was changed", markup=False)
+        raise typer.Exit(2) from None
     except OSError as e:
         err.print(
             f"{out_dir}: cannot write ({e.strerror}) — check the directory and its permissions; nothing was changed",
@@ -173,6 +176,14 @@ def diff_specs(
     from verify.diff import diff, render
 
     before, after = load_or_exit(old), load_or_exit(new)
+    from verify.checks import run_checks
+    from verify.verdict import problem_lines
+
+    broken = [line for spec in (before, after) for line in problem_lines(run_checks(spec, WELL_FORMEDNESS))]
+    if broken:
+        for line in broken:
+            err.print(line, markup=False)
+        raise typer.Exit(2)
     result = diff(before, after)
     if as_json:
         emit_json(result.as_json())
@@ -186,12 +197,13 @@ def report(
     spec: SpecArg = Path(DEFAULT_SPEC),
     out_dir: Annotated[Path, typer.Option("--out", help="where the four report files go")] = Path("reports"),
     worlds: Annotated[str, typer.Option(help="comma-separated built-in worlds (default: all)")] = "",
-    max_time: Annotated[float, typer.Option("--max-time", help="simulated seconds per lap run")] = 900.0,
+    max_time: Annotated[float, typer.Option("--max-time", help="simulated seconds per lap run")] = MAX_LAP_TIME_S,
 ) -> None:
     """Run every verification stage and write report.md, report.html, junit.xml, report.json.
     Exit 0 if everything passes, 1 if anything fails, 2 on invalid input."""
     from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
+    from codegen.writer import Refused
     from sim.world import builtin_world_names
     from wallspec.report.collect import Options, collect
     from wallspec.report.render import write
@@ -202,7 +214,7 @@ def report(
     if unknown:
         err.print(f"--worlds: unknown world {', '.join(unknown)} — use {', '.join(builtin_world_names())}")
         raise typer.Exit(2)
-    if not max_time > 0:
+    if not (math.isfinite(max_time) and max_time > 0):
         err.print(f"--max-time: {max_time} is not a positive number of seconds — e.g. --max-time 900")
         raise typer.Exit(2)
     options = Options(generated=Path("generated"), build=Path("build"), worlds=chosen, max_time_s=max_time)
@@ -214,6 +226,9 @@ def report(
         bar.update(task, description="report: writing")
     try:
         paths = write(result, out_dir)
+    except Refused as e:
+        err.print(f"--out {out_dir}: {e}; the report was not written", markup=False)
+        raise typer.Exit(2) from None
     except OSError as e:
         err.print(f"{out_dir}: cannot write the report ({e.strerror}) — check the directory", markup=False)
         raise typer.Exit(2) from None
@@ -225,8 +240,10 @@ def report(
     raise typer.Exit(0 if result.passed else 1)
 
 
-def main() -> None:
-    from .sim_command import sim
+from wallspec.sim_command import sim  # noqa: E402  (it needs load_or_exit above)
 
-    app.command()(sim)
+app.command()(sim)
+
+
+def main() -> None:
     app()

@@ -3,27 +3,27 @@
 from __future__ import annotations
 
 import json
+import math
 import sys
 from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
-from rich.console import Console
 from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
-from sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M
+from sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, MAX_LAP_TIME_S
 from spec import DEFAULT_SPEC, Spec
-from wallspec.jsonable import finite
+from spec.jsonable import finite
+from verify.targets import IMPLEMENTATIONS
+from wallspec.console import err, out
 
 if TYPE_CHECKING:
     from sim.campaign import Faults
 
-out = Console(highlight=False, width=None if sys.stdout.isatty() else 160)
-err = Console(stderr=True, highlight=False)
 
-SIM_IMPLS = ("reference", "python", "c", "rust")
+SIM_IMPLS = IMPLEMENTATIONS
 
 
 def _summary(result: Any, spec: Spec) -> dict[str, Any]:
@@ -40,7 +40,7 @@ def sim(
     impl: Annotated[str, typer.Option("--impl", help="reference | python | c | rust")] = "",
     spec_path: Annotated[Path, typer.Option("--spec", help="the rule base")] = Path(DEFAULT_SPEC),
     seed: Annotated[int, typer.Option("--seed", help="seed for the lidar noise and faults")] = 0,
-    max_time: Annotated[float, typer.Option("--max-time", help="simulated seconds before giving up")] = 900.0,
+    max_time: Annotated[float, typer.Option("--max-time", help="simulated seconds before giving up")] = MAX_LAP_TIME_S,
     plot: Annotated[Path | None, typer.Option("--plot", help="write PNG and SVG plots into DIR")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="machine-readable output on stdout")] = False,
     run_all: Annotated[bool, typer.Option("--all", help="every built-in world x implementation")] = False,
@@ -65,6 +65,15 @@ def sim(
     from wallspec.cli import load_or_exit
 
     model = load_or_exit(spec_path)
+    for bad, message in (
+        (not (math.isfinite(max_time) and max_time > 0), f"--max-time {max_time}: use a positive number of seconds"),
+        (seed < 0, f"--seed {seed}: use a whole number >= 0"),
+        (campaign < 0, f"--campaign {campaign}: use a number of rooms >= 1"),
+        (bool(campaign) and bool(world), "--world does not go with --campaign, which draws its own rooms"),
+    ):
+        if bad:
+            err.print(f"sim: {message}")
+            raise typer.Exit(2)
     faults = faults_or_exit(model, noise, dropout, blind, latency)
     if campaign:
         run_campaign_command(model, campaign, seed, "" if run_all else impl, faults, max_time, out_dir)

@@ -15,16 +15,34 @@ from sim.world import builtin_world, builtin_world_names, load_world
 from tests.conftest import run_cli
 from tests.sim.conftest import paper_robot, paper_spec
 
-JSON_KEYS = {"world", "impl", "spec_sha256", "lap_completed", "paper_lap_completed", "lap_time_s", "collisions",
-             "path_length_m", "min_clearance_m", "wall_coverage", "sim_time_s", "wall_time_s", "real_time_factor",
-             "steps", "actions_sha256"}
+JSON_KEYS = {
+    "world",
+    "impl",
+    "spec_sha256",
+    "lap_completed",
+    "paper_lap_completed",
+    "lap_time_s",
+    "collisions",
+    "path_length_m",
+    "min_clearance_m",
+    "wall_coverage",
+    "sim_time_s",
+    "wall_time_s",
+    "real_time_factor",
+    "steps",
+    "actions_sha256",
+}
 
 
 @pytest.mark.sim_lap
 @pytest.mark.parametrize("world", builtin_world_names())
 def test_python_c_and_rust_lap_with_identical_actions(world: str) -> None:
-    runs = {impl: simulate(builtin_world(world), paper_robot(), controller(impl, paper_spec()), impl=impl, seed=0,
-                           max_time_s=900.0) for impl in ("python", "c", "rust")}
+    runs = {
+        impl: simulate(
+            builtin_world(world), paper_robot(), controller(impl, paper_spec()), impl=impl, seed=0, max_time_s=900.0
+        )
+        for impl in ("python", "c", "rust")
+    }
     for impl, r in runs.items():
         assert r.lap_completed and r.collisions == 0, (impl, r.summary())
     assert len({r.actions_sha256 for r in runs.values()}) == 1
@@ -45,12 +63,31 @@ def test_sim_without_a_lap_exits_1() -> None:
 
 @pytest.mark.parametrize(
     ("args", "words"),
-    [(("--world", "atlantis", "--impl", "c"), "atlantis"), (("--world", "corners", "--impl", "java"), "java"),
-     (("--world", "corners"), "--impl is required"), (("--impl", "c"), "--world is required")],
+    [
+        (("--world", "atlantis", "--impl", "c"), "atlantis"),
+        (("--world", "corners", "--impl", "java"), "java"),
+        (("--world", "corners"), "--impl is required"),
+        (("--impl", "c"), "--world is required"),
+        (("--world", "corners", "--impl", "c", "--max-time", "nan"), "--max-time"),
+        (("--world", "corners", "--impl", "c", "--max-time", "inf"), "--max-time"),
+        (("--world", "corners", "--impl", "c", "--max-time", "-1"), "--max-time"),
+        (("--world", "corners", "--impl", "c", "--seed", "-1"), "--seed"),
+        (("--campaign", "-3"), "--campaign"),
+        (("--campaign", "2", "--world", "corners"), "--world does not go"),
+    ],
 )
 def test_sim_bad_input_exits_2(args: tuple[str, ...], words: str) -> None:
     result = run_cli("sim", *args)
     assert result.returncode == 2 and words in result.stderr and "Traceback" not in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1, result.stderr
+
+
+def test_an_invalid_world_file_is_one_line(tmp_path: Path) -> None:
+    world = tmp_path / "bow-tie.yaml"
+    world.write_text("name: bow\nwalls:\n  - [[0, 0], [4, 4], [4, 0], [0, 4]]\nstart: {x: 1, y: 2, heading_deg: 0}\n")
+    result = run_cli("sim", "--world", str(world), "--impl", "c")
+    assert result.returncode == 2 and len(result.stderr.strip().splitlines()) == 1, result.stderr
+    assert result.stderr.startswith(f"{world}:3:")
 
 
 def test_sim_plots_are_written(tmp_path: Path) -> None:
@@ -64,8 +101,15 @@ def test_sim_plots_are_written(tmp_path: Path) -> None:
 def test_blinded_sector_reads_as_blocked_for_one_second() -> None:
     world = builtin_world("simple_room")
     blind = Blind("front", at_s=2.0, duration_s=1.0)
-    r = simulate(world, paper_robot(), controller("reference", paper_spec()), impl="reference", seed=0,
-                 max_time_s=5.0, config=SimConfig(blind=blind))
+    r = simulate(
+        world,
+        paper_robot(),
+        controller("reference", paper_spec()),
+        impl="reference",
+        seed=0,
+        max_time_s=5.0,
+        config=SimConfig(blind=blind),
+    )
     window = (r.t >= 2.0) & (r.t < 3.0)
     assert r.flags[window, 0].all()  # no valid front beam: treated as blocked
     assert not r.flags[(r.t < 2.0), 0].all()
@@ -73,10 +117,24 @@ def test_blinded_sector_reads_as_blocked_for_one_second() -> None:
 
 def test_latency_delays_the_flags_by_one_scan() -> None:
     world = builtin_world("simple_room")
-    a = simulate(world, paper_robot(), controller("reference", paper_spec()), impl="r", seed=0, max_time_s=3.0,
-                 config=SimConfig(stop_at_lap=False))
-    b = simulate(world, paper_robot(), controller("reference", paper_spec()), impl="r", seed=0, max_time_s=3.0,
-                 config=SimConfig(stop_at_lap=False, latency_scans=1))
+    a = simulate(
+        world,
+        paper_robot(),
+        controller("reference", paper_spec()),
+        impl="r",
+        seed=0,
+        max_time_s=3.0,
+        config=SimConfig(stop_at_lap=False),
+    )
+    b = simulate(
+        world,
+        paper_robot(),
+        controller("reference", paper_spec()),
+        impl="r",
+        seed=0,
+        max_time_s=3.0,
+        config=SimConfig(stop_at_lap=False, latency_scans=1),
+    )
     # Until the delayed actions change the path, the late run sees what the prompt one saw a scan earlier.
     same = int(np.argmax(np.any(a.pose[1:] != b.pose[1:], axis=1))) or len(a.t) - 1
     assert np.array_equal(b.flags[1:same], a.flags[: same - 1])
@@ -89,14 +147,33 @@ def test_faults_are_validated() -> None:
 
 
 def test_campaign_saves_failures_as_replayable_worlds(tmp_path: Path) -> None:
-    result = run_cli("sim", "--campaign", "3", "--seed", "2", "--impl", "c", "--noise", "0.02", "--dropout", "0.05",
-                     "--blind", "left", "--latency", "1", "--max-time", "200", "--out", str(tmp_path))
+    result = run_cli(
+        "sim",
+        "--campaign",
+        "3",
+        "--seed",
+        "2",
+        "--impl",
+        "c",
+        "--noise",
+        "0.02",
+        "--dropout",
+        "0.05",
+        "--blind",
+        "left",
+        "--latency",
+        "1",
+        "--max-time",
+        "30",
+        "--out",
+        str(tmp_path),
+    )
     assert result.returncode == 0, result.stderr
     data = json.loads((tmp_path / "campaign.json").read_text())
     assert data["targets"]["c"]["rooms"] == 3 and data["targets"]["c"]["collisions"] == 0
     assert data["faults"] == {"noise_std_m": 0.02, "dropout": 0.05, "blind_sector": "left", "latency_scans": 1}
     failed = [run for run in data["runs"] if not run["lap_completed"]]
-    assert failed  # rooms 2-4 within 200 s: two do not lap (the saved files are the point)
+    assert len(failed) == 3  # 30 s is too short for any lap: every room is saved
     for run in failed:
         replay = load_world(run["world_file"])
         assert replay.name == f"room-{run['seed']}"

@@ -21,17 +21,17 @@ from codegen import GENERATOR
 from codegen.generate import render_all
 from codegen.vectors import expand, vectors
 from codegen.writer import stale
+from sim.robot import MAX_LAP_TIME_S
 from spec import Spec, load
+from spec.jsonable import finite
 from verify.checks import run_checks
 from verify.conformance import run_vectors
 from verify.targets import BuildError, generated_for, load_target
-from wallspec.jsonable import finite
 
 LAP_IMPLS = ("python", "c", "rust")
 CONFORMANCE_IMPLS = ("reference", "python", "c", "rust")
 FIRMWARE_TARGETS = {"cycles_mean": 60.0, "flash_bytes": 320, "ram_bytes": 5}
 BASELINE_SPEC = Path("spec/current_only.yaml")
-MAX_LAP_TIME_S = 900.0
 
 Progress = Callable[[str], None]
 
@@ -217,7 +217,7 @@ def _lap_job(job: LapJob) -> tuple[dict[str, Any], str | None]:
         result = simulate(world, robot_from_spec(spec), ctl, impl=job.impl, seed=0, max_time_s=job.max_time_s)
     except (BuildError, OSError, ValueError) as e:
         return {"world": job.world, "impl": job.impl, "verdict": "fail", "error": str(e)}, None
-    summary = result.summary()
+    summary = {**result.summary(), "spec_sha256": spec.sha256, "spec": spec.path}
     summary["verdict"] = "pass" if result.lap_completed else "fail"
     png = None
     if job.plot:
@@ -265,7 +265,8 @@ def baseline_stage(spec: Spec, options: Options, progress: Progress) -> dict[str
             progress(f"baseline {summary['world']} with {label}")
             items.append({"world": summary["world"], "rule_base": label, **{k: summary.get(k) for k in keys}})
     items.sort(key=lambda i: i["world"])  # each world's two rule bases side by side
-    return {"verdict": "pass", "items": items, "baseline_spec": str(BASELINE_SPEC)}
+    errors = [i for i in items if i.get("error")]
+    return {"verdict": "fail" if errors else "pass", "items": items, "baseline_spec": str(BASELINE_SPEC)}
 
 
 @dataclass(frozen=True)
