@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import subprocess
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
 
 from spec import Spec, load
+from tests.support.cli_server import CliServer
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "spec" / "wall_following.yaml"
@@ -26,6 +27,14 @@ def paper() -> Spec:
 def run_cli(*args: str, cwd: Path = ROOT, timeout: float = 300) -> subprocess.CompletedProcess[str]:
     """Run ``wallspec`` as a user would, in a subprocess."""
     return subprocess.run([*WALLSPEC, *args], cwd=cwd, capture_output=True, text=True, timeout=timeout, check=False)
+
+
+@pytest.fixture(scope="module")
+def cli() -> Iterator[CliServer]:
+    """A fork server that runs CLI commands without paying the start-up each time."""
+    server = CliServer()
+    yield server
+    server.close()
 
 
 @pytest.fixture

@@ -13,7 +13,6 @@ import shutil
 import subprocess
 import tomllib
 import unicodedata
-from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -176,13 +175,6 @@ def files(root: Path) -> dict[str, bytes]:
 def staging_dirs() -> list[Path]:
     """Leftovers of the atomic writer beside generated/ (its parent is the repo root)."""
     return sorted(GENERATED.parent.glob(f".{GENERATED.name}.staging-*"))
-
-
-@pytest.fixture(scope="module")
-def cli() -> Iterator[CliServer]:
-    server = CliServer()
-    yield server
-    server.close()
 
 
 def problems(stderr: str, file: str) -> list[re.Match[str]]:

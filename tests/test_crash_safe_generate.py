@@ -15,10 +15,7 @@ from __future__ import annotations
 import random
 import shutil
 import time
-from collections.abc import Iterator
 from pathlib import Path
-
-import pytest
 
 from tests.conftest import PAPER, ROOT
 from tests.support.cli_server import CliServer
@@ -67,13 +64,6 @@ def mixed(tree: Tree, old: Tree, new: Tree) -> str:
 
 def staging(out: Path) -> list[Path]:
     return sorted(out.parent.glob(f".{out.name}.staging-*"))
-
-
-@pytest.fixture(scope="module")
-def cli() -> Iterator[CliServer]:
-    server = CliServer()
-    yield server
-    server.close()
 
 
 def test_killed_generate_leaves_old_or_new_tree(cli: CliServer, tmp_path: Path) -> None:
