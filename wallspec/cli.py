@@ -5,7 +5,8 @@ from __future__ import annotations
 import json
 import math
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from functools import partial
 from pathlib import Path
 from typing import Annotated, Any
@@ -41,6 +42,25 @@ def load_or_exit(path: Path) -> Spec:
             err.print(str(problem), markup=False)
         if len(e.problems) > 20:
             err.print(f"... and {len(e.problems) - 20} more problems", markup=False)
+        raise typer.Exit(2) from None
+
+
+@contextmanager
+def writes_or_exit(out_dir: Path) -> Iterator[None]:
+    """Writing an output tree: a refused or failed write is one line and exit 2."""
+    from codegen.writer import Refused
+
+    try:
+        yield
+    except Refused as e:
+        err.print(f"--out {out_dir}: {e}; nothing was written", markup=False)
+        raise typer.Exit(2) from None
+    except OSError as e:
+        err.print(
+            f"--out {out_dir}: cannot write ({e.strerror}) — check the directory and its permissions; "
+            "nothing was written",
+            markup=False,
+        )
         raise typer.Exit(2) from None
 
 
@@ -129,7 +149,7 @@ def generate(
 ) -> None:
     """Prove the spec, then render C, Python, Rust and the conformance vectors."""
     from codegen.generate import render_all
-    from codegen.writer import Refused, stale, write_tree
+    from codegen.writer import stale, write_tree
     from verify.checks import run_checks
     from verify.verdict import exit_code, problem_lines
 
@@ -149,17 +169,8 @@ def generate(
         if not wrong:
             out.print(f"{out_dir}: up to date with {model.path} ({len(files)} files)")
         raise typer.Exit(1 if wrong else 0)
-    try:
+    with writes_or_exit(out_dir):
         changed = write_tree(out_dir, files)
-    except Refused as e:
-        err.print(f"{out_dir}: {e}; nothing was changed", markup=False)
-        raise typer.Exit(2) from None
-    except OSError as e:
-        err.print(
-            f"{out_dir}: cannot write ({e.strerror}) — check the directory and its permissions; nothing was changed",
-            markup=False,
-        )
-        raise typer.Exit(2) from None
     out.print(
         f"{out_dir}: {len(changed)} of {len(files)} files changed" + (f": {', '.join(changed)}" if changed else "")
     )
@@ -203,7 +214,6 @@ def report(
     Exit 0 if everything passes, 1 if anything fails, 2 on invalid input."""
     from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
-    from codegen.writer import Refused
     from sim.world import builtin_world_names
     from wallspec.report.collect import Options, collect
     from wallspec.report.render import write
@@ -224,14 +234,8 @@ def report(
         task = bar.add_task("report", total=None)
         result = collect(model, options, lambda what: bar.update(task, description=f"report: {what}"))
         bar.update(task, description="report: writing")
-    try:
+    with writes_or_exit(out_dir):
         paths = write(result, out_dir)
-    except Refused as e:
-        err.print(f"--out {out_dir}: {e}; the report was not written", markup=False)
-        raise typer.Exit(2) from None
-    except OSError as e:
-        err.print(f"{out_dir}: cannot write the report ({e.strerror}) — check the directory", markup=False)
-        raise typer.Exit(2) from None
     out.print(f"report {'PASS' if result.passed else 'FAIL'}: wrote {', '.join(str(p) for p in paths)}")
     from wallspec.report.collect import junit_counts
 

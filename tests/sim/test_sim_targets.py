@@ -10,7 +10,7 @@ import pytest
 
 from sim.campaign import Faults
 from sim.controllers import controller
-from sim.run import Blind, SimConfig, simulate
+from sim.run import Blind, RunResult, SimConfig, simulate
 from sim.world import builtin_world, builtin_world_names, load_world
 from tests.conftest import run_cli
 from tests.sim.conftest import paper_robot, paper_spec
@@ -98,43 +98,29 @@ def test_sim_plots_are_written(tmp_path: Path) -> None:
         assert {f"simple_room_rust_{figure}.png", f"simple_room_rust_{figure}.svg"} <= names
 
 
-def test_blinded_sector_reads_as_blocked_for_one_second() -> None:
-    world = builtin_world("simple_room")
-    blind = Blind("front", at_s=2.0, duration_s=1.0)
-    r = simulate(
-        world,
+def run_reference(max_time_s: float, config: SimConfig) -> RunResult:
+    """The paper spec's reference controller in simple_room, from seed 0."""
+    return simulate(
+        builtin_world("simple_room"),
         paper_robot(),
         controller("reference", paper_spec()),
         impl="reference",
         seed=0,
-        max_time_s=5.0,
-        config=SimConfig(blind=blind),
+        max_time_s=max_time_s,
+        config=config,
     )
+
+
+def test_blinded_sector_reads_as_blocked_for_one_second() -> None:
+    r = run_reference(5.0, SimConfig(blind=Blind("front", at_s=2.0, duration_s=1.0)))
     window = (r.t >= 2.0) & (r.t < 3.0)
     assert r.flags[window, 0].all()  # no valid front beam: treated as blocked
     assert not r.flags[(r.t < 2.0), 0].all()
 
 
 def test_latency_delays_the_flags_by_one_scan() -> None:
-    world = builtin_world("simple_room")
-    a = simulate(
-        world,
-        paper_robot(),
-        controller("reference", paper_spec()),
-        impl="r",
-        seed=0,
-        max_time_s=3.0,
-        config=SimConfig(stop_at_lap=False),
-    )
-    b = simulate(
-        world,
-        paper_robot(),
-        controller("reference", paper_spec()),
-        impl="r",
-        seed=0,
-        max_time_s=3.0,
-        config=SimConfig(stop_at_lap=False, latency_scans=1),
-    )
+    a = run_reference(3.0, SimConfig(stop_at_lap=False))
+    b = run_reference(3.0, SimConfig(stop_at_lap=False, latency_scans=1))
     # Until the delayed actions change the path, the late run sees what the prompt one saw a scan earlier.
     same = int(np.argmax(np.any(a.pose[1:] != b.pose[1:], axis=1))) or len(a.t) - 1
     assert np.array_equal(b.flags[1:same], a.flags[: same - 1])
