@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from spec.model import Spec
+from wallspec.spec.model import Spec
 
 from . import GENERATOR, __version__, c, python, rust
 from .vectors import render as render_vectors

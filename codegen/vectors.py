@@ -13,8 +13,8 @@ from collections.abc import Iterable, Sequence
 from itertools import product
 from typing import Any
 
-from spec.model import Spec
-from spec.semantics import Controller, classify, decide
+from wallspec.spec.model import Spec
+from wallspec.spec.semantics import Controller, classify, decide
 
 from . import GENERATOR
 

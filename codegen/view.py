@@ -8,8 +8,8 @@ import unicodedata
 from dataclasses import dataclass, replace
 from itertools import product
 
-from spec.model import DIRECTIONS, Action, Spec
-from spec.semantics import classify, resolve
+from wallspec.spec.model import DIRECTIONS, Action, Spec
+from wallspec.spec.semantics import classify, resolve
 
 from . import GENERATOR
 

@@ -14,16 +14,16 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from sim.controllers import controller, robot_from_spec
-from sim.lidar import LidarConfig
-from sim.plots import plot_run
-from sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M
-from sim.rooms import random_room_info
-from sim.run import Blind, SimConfig, simulate
-from sim.survey import RoomRun, room_run, summarize
-from sim.world import dump_world
-from spec import load
-from spec.jsonable import finite
+from wallspec.sim.controllers import controller, robot_from_spec
+from wallspec.sim.lidar import LidarConfig
+from wallspec.sim.plots import plot_run
+from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M
+from wallspec.sim.rooms import random_room_info
+from wallspec.sim.run import Blind, SimConfig, simulate
+from wallspec.sim.survey import RoomRun, room_run, summarize
+from wallspec.sim.world import dump_world
+from wallspec.spec import load
+from wallspec.spec.jsonable import finite
 
 
 @dataclass(frozen=True)

@@ -10,8 +10,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from spec.model import Spec
-from verify.targets import Stepper, Target, load_target
+from wallspec.spec.model import Spec
+from wallspec.verify.targets import Stepper, Target, load_target
 
 from .robot import DEFAULT_ROBOT_RADIUS_M, RobotConfig, Sector
 

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from sim.geometry import FloatArray, Point, closed_edges
+from wallspec.sim.geometry import FloatArray, Point, closed_edges
 
 
 @dataclass(frozen=True)

@@ -34,9 +34,9 @@ import numpy as np
 import pymunk
 from numpy.typing import NDArray
 
-from sim.geometry import FloatArray, closed_edges, open_edges, signed_area
-from sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, Sector
-from sim.world import World
+from wallspec.sim.geometry import FloatArray, closed_edges, open_edges, signed_area
+from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, Sector
+from wallspec.sim.world import World
 
 BoolArray = NDArray[np.bool_]
 

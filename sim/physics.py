@@ -15,7 +15,7 @@ from typing import Any
 
 import pymunk
 
-from sim.geometry import FloatArray
+from wallspec.sim.geometry import FloatArray
 
 
 # pymunk 7 routes attribute assignment through a Python-level ``__setattr__`` (a typing aid);

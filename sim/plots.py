@@ -17,8 +17,8 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon as PolygonPatch
 
-from sim.run import RunResult
-from sim.world import World
+from wallspec.sim.run import RunResult
+from wallspec.sim.world import World
 
 FORMATS = ("png", "svg")
 

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from sim.geometry import (
+from wallspec.sim.geometry import (
     Point,
     closed_edges,
     point_in_polygon,
@@ -33,8 +33,8 @@ from sim.geometry import (
     self_intersection,
     signed_area,
 )
-from sim.robot import DEFAULT_ROBOT_RADIUS_M
-from sim.world import Pose, World, WorldError, validate_world
+from wallspec.sim.robot import DEFAULT_ROBOT_RADIUS_M
+from wallspec.sim.world import Pose, World, WorldError, validate_world
 
 CORRIDOR_WIDTH_M = (0.8, 1.35)  # narrower than twice the 0.7 m follow distance
 START_OFFSET_M = 0.45

@@ -22,8 +22,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from sim.geometry import FloatArray, point_segment_distances
-from sim.laps import (
+from wallspec.sim.geometry import FloatArray, point_segment_distances
+from wallspec.sim.laps import (
     DEFAULT_CRITERIA,
     LapCriteria,
     StrictLapDetector,
@@ -32,10 +32,10 @@ from sim.laps import (
     repeated_path,
     wall_coverage,
 )
-from sim.lidar import Lidar, LidarConfig, Perception, RayCaster
-from sim.physics import PhysicsWorld
-from sim.robot import Controller, RobotConfig
-from sim.world import WALL_RADIUS_M, World
+from wallspec.sim.lidar import Lidar, LidarConfig, Perception, RayCaster
+from wallspec.sim.physics import PhysicsWorld
+from wallspec.sim.robot import Controller, RobotConfig
+from wallspec.sim.world import WALL_RADIUS_M, World
 
 IntArray = NDArray[np.int64]
 

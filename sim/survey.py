@@ -24,8 +24,8 @@ from typing import Any
 
 import numpy as np
 
-from sim.rooms import RoomInfo
-from sim.run import RunResult
+from wallspec.sim.rooms import RoomInfo
+from wallspec.sim.run import RunResult
 
 FAILURE_MODES = ("collision", "stuck", "back-wrong-heading", "never-back")
 

@@ -31,7 +31,7 @@ from typing import Annotated, Any
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from sim.geometry import (
+from wallspec.sim.geometry import (
     FloatArray,
     Point,
     closed_edges,
@@ -41,10 +41,10 @@ from sim.geometry import (
     segments_touch,
     self_intersection,
 )
-from sim.robot import DEFAULT_ROBOT_RADIUS_M
-from spec import yamlsafe
-from spec.errors import Location, Problem, SpecError
-from spec.yamlsafe import Positions
+from wallspec.sim.robot import DEFAULT_ROBOT_RADIUS_M
+from wallspec.spec import yamlsafe
+from wallspec.spec.errors import Location, Problem, SpecError
+from wallspec.spec.yamlsafe import Positions
 
 #: Half-thickness of every wall (walls are 4 cm thick, centred on the polygon edges).
 WALL_RADIUS_M = 0.02

@@ -1,7 +1,7 @@
 """The spec file's shape, as pydantic models.
 
 These models are the one definition of the format: the loader validates with them
-and ``spec/schema.json`` is generated from them (``python -m spec.schema``).
+and ``spec/schema.json`` is generated from them (``python -m wallspec.spec.schema``).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""spec/schema.json, derived from the pydantic models (``python -m spec.schema`` rewrites it)."""
+"""spec/schema.json, derived from the pydantic models (``python -m wallspec.spec.schema`` rewrites it)."""
 
 from __future__ import annotations
 

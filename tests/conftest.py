@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from spec import Spec, load
 from tests.support.cli_server import CliServer
+from wallspec.spec import Spec, load
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "spec" / "wall_following.yaml"

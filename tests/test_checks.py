@@ -9,10 +9,10 @@ from typing import Any
 
 import pytest
 
-from spec import Spec, load
 from tests.conftest import FIXTURES, run_cli
 from tests.support.specgen import synthetic, write
-from verify.checks import CHECKS, run_checks
+from wallspec.spec import Spec, load
+from wallspec.verify.checks import CHECKS, run_checks
 
 BROKEN: dict[str, tuple[str, dict[str, Any], list[int]]] = {
     # fixture -> (check that fails, counterexample subset, spec lines it must point at)

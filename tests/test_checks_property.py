@@ -9,11 +9,11 @@ from typing import Any
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from spec import Spec, load
-from spec.model import DIRECTIONS
-from spec.semantics import IncompleteSpec, classify, decide, resolve, update_counter
 from tests.support.specgen import PAPER_INVARIANTS, PAPER_SENSORS, document, write
-from verify.checks import run_checks
+from wallspec.spec import Spec, load
+from wallspec.spec.model import DIRECTIONS
+from wallspec.spec.semantics import IncompleteSpec, classify, decide, resolve, update_counter
+from wallspec.verify.checks import run_checks
 
 PAPER_STATES = {
     1: {"name": "clear", "when": {"front": False, "left": False, "right": False}},

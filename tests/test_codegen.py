@@ -10,11 +10,11 @@ from pathlib import Path
 
 import pytest
 
-from codegen import GENERATOR
-from codegen.generate import render_all
-from codegen.writer import MANIFEST, write_tree
-from spec import Spec, load
 from tests.conftest import FIXTURES, PAPER, ROOT, run_cli
+from wallspec.codegen import GENERATOR
+from wallspec.codegen.generate import render_all
+from wallspec.codegen.writer import MANIFEST, write_tree
+from wallspec.spec import Spec, load
 
 SOURCES = ["c/wallfollow.h", "c/wallfollow.c", "python/wallfollow/__init__.py", "rust/src/lib.rs"]
 

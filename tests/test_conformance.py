@@ -16,10 +16,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from spec import Spec
 from tests.conftest import ROOT
-from verify.conformance import c_header, read_vectors, run_vectors
-from verify.targets import (
+from wallspec.spec import Spec
+from wallspec.verify.conformance import c_header, read_vectors, run_vectors
+from wallspec.verify.targets import (
     C_FLAGS,
     IMPLEMENTATIONS,
     SANITIZE,

@@ -8,10 +8,10 @@ from typing import Any
 
 import pytest
 
-from codegen.vectors import expand
 from tests.conftest import ROOT
-from verify.conformance import read_vectors
-from verify.firmware import FirmwareResult, run_firmware, toolchain_missing
+from wallspec.codegen.vectors import expand
+from wallspec.verify.conformance import read_vectors
+from wallspec.verify.firmware import FirmwareResult, run_firmware, toolchain_missing
 
 MISSING = toolchain_missing()
 pytestmark = pytest.mark.skipif(MISSING is not None, reason=MISSING or "")

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from verify.firmware import FirmwareError, FirmwareResult, run_firmware, toolchain_missing
+from wallspec.verify.firmware import FirmwareError, FirmwareResult, run_firmware, toolchain_missing
 
 ROOT = Path(__file__).resolve().parents[1]
 NESTED_IF = ROOT / "verify" / "firmware" / "nested_if.c"

@@ -9,7 +9,6 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, given, settings
 
-from sim.world import WorldError, load_world
 from tests.fuzz.mutations import (
     ERROR_LINE,
     WORLDS,
@@ -18,6 +17,7 @@ from tests.fuzz.mutations import (
     spec_mutations,
     world_mutations,
 )
+from wallspec.sim.world import WorldError, load_world
 
 FUZZ = settings(
     max_examples=150,

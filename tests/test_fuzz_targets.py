@@ -15,10 +15,10 @@ from pathlib import Path
 
 import pytest
 
-from spec import Spec
-from spec.semantics import Controller, decide, resolve
 from tests.conftest import ROOT
-from verify.targets import C_FLAGS, IMPLEMENTATIONS, SANITIZE, Target, load_target
+from wallspec.spec import Spec
+from wallspec.spec.semantics import Controller, decide, resolve
+from wallspec.verify.targets import C_FLAGS, IMPLEMENTATIONS, SANITIZE, Target, load_target
 
 GENERATED = ROOT / "generated"
 BUILD = ROOT / "build"

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from spec import SpecError, load
 from tests.conftest import FIXTURES, run_cli
+from wallspec.spec import SpecError, load
 
 ERROR_LINE = re.compile(r"^(?P<file>[^:]+):(?P<line>\d+):(?P<col>\d+): (?P<what>.+) — (?P<fix>.+)$")
 

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import json
 
-from spec import Spec
-from spec.model import DIRECTIONS
 from tests.conftest import run_cli
+from wallspec.spec import Spec
+from wallspec.spec.model import DIRECTIONS
 
 # Table 1, rows k = 1..8, columns k1 = 1..8 (前进 F, 右转 R, 左转 L, f_x 决定 X).
 TABLE_1 = """

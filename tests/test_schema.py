@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import json
 
-from spec.schema import SCHEMA_PATH, render
 from tests.conftest import PAPER, ROOT
+from wallspec.spec.schema import SCHEMA_PATH, render
 
 
 def test_schema_file_matches_the_models() -> None:
-    assert SCHEMA_PATH.read_text(encoding="utf-8") == render(), "run `python -m spec.schema`"
+    assert SCHEMA_PATH.read_text(encoding="utf-8") == render(), "run `python -m wallspec.spec.schema`"
 
 
 def test_specs_point_editors_at_the_schema() -> None:

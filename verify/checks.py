@@ -15,9 +15,9 @@ from typing import Any, Literal
 
 import z3
 
-from spec.errors import Location
-from spec.model import DIRECTIONS, Direction, Spec
-from spec.semantics import direction
+from wallspec.spec.errors import Location
+from wallspec.spec.model import DIRECTIONS, Direction, Spec
+from wallspec.spec.semantics import direction
 
 from .encoding import HOLE, Encoding
 

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from codegen.vectors import expand
+from wallspec.codegen.vectors import expand
 
 from .targets import Target
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from spec.model import DIRECTIONS, Direction, Spec
-from spec.semantics import IncompleteSpec, resolve
+from wallspec.spec.model import DIRECTIONS, Direction, Spec
+from wallspec.spec.semantics import IncompleteSpec, resolve
 
 from .checks import run_checks
 

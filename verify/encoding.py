@@ -10,7 +10,7 @@ from collections.abc import Iterable
 
 import z3
 
-from spec.model import FX, Direction, Spec
+from wallspec.spec.model import FX, Direction, Spec
 
 HOLE = 1000  # no code can be this: codes fit in 4 bits
 

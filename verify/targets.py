@@ -18,8 +18,8 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any, Protocol
 
-from spec import semantics
-from spec.model import Spec
+from wallspec.spec import semantics
+from wallspec.spec.model import Spec
 
 IMPLEMENTATIONS = ("reference", "python", "c", "rust")
 SANITIZE = ("-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer")
@@ -210,8 +210,8 @@ def generated_for(spec: Spec, generated: Path, build: Path) -> Path:
     vectors = generated / "vectors.json"
     if vectors.exists() and f'"sha256": "{spec.sha256}"' in vectors.read_text(encoding="utf-8"):
         return generated
-    from codegen.generate import render_all
-    from codegen.writer import write_tree
+    from wallspec.codegen.generate import render_all
+    from wallspec.codegen.writer import write_tree
 
     tree = build / f"generated-{spec.name}-{spec.sha256[:12]}"
     write_tree(tree, render_all(spec))

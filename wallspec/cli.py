@@ -14,11 +14,11 @@ from typing import Annotated, Any
 import typer
 from rich.table import Table
 
-from sim.robot import MAX_LAP_TIME_S
-from spec import DEFAULT_SPEC, Spec, SpecError, load
-from spec.model import DIRECTIONS
-from spec.semantics import resolve
 from wallspec.console import err, out
+from wallspec.sim.robot import MAX_LAP_TIME_S
+from wallspec.spec import DEFAULT_SPEC, Spec, SpecError, load
+from wallspec.spec.model import DIRECTIONS
+from wallspec.spec.semantics import resolve
 
 app = typer.Typer(
     add_completion=False,
@@ -48,7 +48,7 @@ def load_or_exit(path: Path) -> Spec:
 @contextmanager
 def writes_or_exit(out_dir: Path) -> Iterator[None]:
     """Writing an output tree: a refused or failed write is one line and exit 2."""
-    from codegen.writer import Refused
+    from wallspec.codegen.writer import Refused
 
     try:
         yield
@@ -71,8 +71,8 @@ def emit_json(data: Any) -> None:
 @app.command()
 def check(spec: SpecArg = Path(DEFAULT_SPEC), as_json: JsonOpt = False) -> None:
     """Prove the spec's well-formedness and properties with z3."""
-    from verify.checks import run_checks
-    from verify.verdict import exit_code, problem_lines
+    from wallspec.verify.checks import run_checks
+    from wallspec.verify.verdict import exit_code, problem_lines
 
     model = load_or_exit(spec)
     results = run_checks(model)
@@ -86,7 +86,7 @@ def check(spec: SpecArg = Path(DEFAULT_SPEC), as_json: JsonOpt = False) -> None:
         for r in results:
             grid.add_row(r.name, f"[{colours[r.status]}]{r.status}[/]", f"{r.seconds:.3f}", r.message)
         out.print(grid)
-        from verify.checks import CHECKS
+        from wallspec.verify.checks import CHECKS
 
         for c in CHECKS:
             if c.name not in {r.name for r in results}:
@@ -105,8 +105,8 @@ def check(spec: SpecArg = Path(DEFAULT_SPEC), as_json: JsonOpt = False) -> None:
 def table(spec: SpecArg = Path(DEFAULT_SPEC), as_json: JsonOpt = False) -> None:
     """Print the fully resolved table: Table 1 and its cw and ccw resolutions."""
     model = load_or_exit(spec)
-    from verify.checks import run_checks
-    from verify.verdict import problem_lines
+    from wallspec.verify.checks import run_checks
+    from wallspec.verify.verdict import problem_lines
 
     broken = problem_lines([r for r in run_checks(model, WELL_FORMEDNESS)])
     if broken:
@@ -148,10 +148,10 @@ def generate(
     ] = False,
 ) -> None:
     """Prove the spec, then render C, Python, Rust and the conformance vectors."""
-    from codegen.generate import render_all
-    from codegen.writer import stale, write_tree
-    from verify.checks import run_checks
-    from verify.verdict import exit_code, problem_lines
+    from wallspec.codegen.generate import render_all
+    from wallspec.codegen.writer import stale, write_tree
+    from wallspec.verify.checks import run_checks
+    from wallspec.verify.verdict import exit_code, problem_lines
 
     model = load_or_exit(spec)
     results = run_checks(model)
@@ -184,11 +184,11 @@ def diff_specs(
 ) -> None:
     """Semantic diff: changed (k, k1, direction) actions, property verdicts and parameters.
     Exit 0 without behavioural change, 1 with changes, 2 on invalid input."""
-    from verify.diff import diff, render
+    from wallspec.verify.diff import diff, render
 
     before, after = load_or_exit(old), load_or_exit(new)
-    from verify.checks import run_checks
-    from verify.verdict import problem_lines
+    from wallspec.verify.checks import run_checks
+    from wallspec.verify.verdict import problem_lines
 
     broken = [line for spec in (before, after) for line in problem_lines(run_checks(spec, WELL_FORMEDNESS))]
     if broken:
@@ -214,9 +214,9 @@ def report(
     Exit 0 if everything passes, 1 if anything fails, 2 on invalid input."""
     from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
-    from sim.world import builtin_world_names
     from wallspec.report.collect import Options, collect
     from wallspec.report.render import write
+    from wallspec.sim.world import builtin_world_names
 
     model = load_or_exit(spec)
     chosen = tuple(w.strip() for w in worlds.split(",") if w.strip()) or builtin_world_names()

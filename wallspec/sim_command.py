@@ -13,14 +13,14 @@ import typer
 from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
-from sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, MAX_LAP_TIME_S
-from spec import DEFAULT_SPEC, Spec
-from spec.jsonable import finite
-from verify.targets import IMPLEMENTATIONS
 from wallspec.console import err, out
+from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, MAX_LAP_TIME_S
+from wallspec.spec import DEFAULT_SPEC, Spec
+from wallspec.spec.jsonable import finite
+from wallspec.verify.targets import IMPLEMENTATIONS
 
 if TYPE_CHECKING:
-    from sim.campaign import Faults
+    from wallspec.sim.campaign import Faults
 
 
 SIM_IMPLS = IMPLEMENTATIONS
@@ -57,12 +57,12 @@ def sim(
     Exit 0 on a strict lap (all of them with --all), 1 otherwise, 2 on bad input.
     With --campaign N: N random rooms for each target (--impl, or python, c and rust with
     --all or by default), with the given faults; exit 1 on any collision or disagreement."""
-    from sim.controllers import controller, robot_from_spec
-    from sim.plots import plot_run
-    from sim.run import simulate
-    from sim.world import WorldError, builtin_world_names, resolve_world
-    from verify.targets import BuildError
     from wallspec.cli import load_or_exit
+    from wallspec.sim.controllers import controller, robot_from_spec
+    from wallspec.sim.plots import plot_run
+    from wallspec.sim.run import simulate
+    from wallspec.sim.world import WorldError, builtin_world_names, resolve_world
+    from wallspec.verify.targets import BuildError
 
     model = load_or_exit(spec_path)
     for bad, message in (
@@ -161,7 +161,7 @@ def sim(
 
 
 def faults_or_exit(model: Spec, noise: float, dropout: float, blind: str, latency: int) -> Faults:
-    from sim.campaign import Faults
+    from wallspec.sim.campaign import Faults
 
     try:
         faults = Faults(noise_std_m=noise, dropout=dropout, blind_sector=blind or None, latency_scans=latency)
@@ -177,8 +177,8 @@ def faults_or_exit(model: Spec, noise: float, dropout: float, blind: str, latenc
 def run_campaign_command(
     model: Spec, count: int, seed: int, impl: str, faults: Faults, max_time: float, out_dir: Path
 ) -> None:
-    from sim.campaign import run_campaign
-    from verify.targets import BuildError
+    from wallspec.sim.campaign import run_campaign
+    from wallspec.verify.targets import BuildError
 
     if impl and impl not in SIM_IMPLS:
         err.print(f"--impl: unknown implementation '{impl}' — use one of {', '.join(SIM_IMPLS)}")

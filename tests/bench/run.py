@@ -32,11 +32,11 @@ from rich.table import Table
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
-from spec import load  # noqa: E402
 from tests.support.specgen import synthetic, write  # noqa: E402
-from verify.checks import run_checks  # noqa: E402
-from verify.firmware import run_firmware, toolchain_missing  # noqa: E402
-from verify.targets import build_rust, load_python  # noqa: E402
+from wallspec.spec import load  # noqa: E402
+from wallspec.verify.checks import run_checks  # noqa: E402
+from wallspec.verify.firmware import run_firmware, toolchain_missing  # noqa: E402
+from wallspec.verify.targets import build_rust, load_python  # noqa: E402
 
 GENERATED = ROOT / "generated"
 BUILD = ROOT / "build"
@@ -120,7 +120,7 @@ def bench_host() -> None:
         record("host", "Rust wf_decide (cdylib)", rust_rate / 1e6, "M calls/s", baseline / 1e6, ">= 200",
                rust_rate >= 200e6)
     module = load_python(spec, GENERATED)
-    from spec.semantics import decide as reference_decide
+    from wallspec.spec.semantics import decide as reference_decide
 
     rng = random.Random(2020)
     inputs = [(rng.randint(1, 8), rng.randint(1, 8), rng.randint(-128, 127)) for _ in range(1000)]
@@ -142,10 +142,10 @@ def bench_sim() -> None:
     import numpy as np
     import pymunk
 
-    from sim.controllers import controller, robot_from_spec
-    from sim.lidar import RayCaster, pymunk_scan
-    from sim.run import simulate
-    from sim.world import WALL_RADIUS_M, builtin_world, builtin_world_names
+    from wallspec.sim.controllers import controller, robot_from_spec
+    from wallspec.sim.lidar import RayCaster, pymunk_scan
+    from wallspec.sim.run import simulate
+    from wallspec.sim.world import WALL_RADIUS_M, builtin_world, builtin_world_names
 
     spec = load(ROOT / "spec" / "wall_following.yaml")
     robot = robot_from_spec(spec)

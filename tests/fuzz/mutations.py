@@ -20,10 +20,10 @@ from typing import Any
 from hypothesis import strategies as st
 from ruamel.yaml import YAML
 
-from spec import SpecError, load
-from spec.errors import Location, Problem, printable
-from spec.loader import display_path
-from spec.yamlsafe import read
+from wallspec.spec import SpecError, load
+from wallspec.spec.errors import Location, Problem, printable
+from wallspec.spec.loader import display_path
+from wallspec.spec.yamlsafe import read
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "spec" / "wall_following.yaml"
@@ -197,7 +197,7 @@ class Tally:
 def check_spec_file(path: Path, tally: Tally | None = None, render: bool = True) -> None:
     """The property: load, check (and render, when the tables are well-formed) without any
     exception but SpecError, whose problems are all well-formed lines."""
-    from verify.checks import run_checks
+    from wallspec.verify.checks import run_checks
 
     try:
         spec = load(path)
@@ -215,7 +215,7 @@ def check_spec_file(path: Path, tally: Tally | None = None, render: bool = True)
     if tally is not None:
         tally.accepted += 1
     if render and all(r.status == "proved" for r in results if r.wellformedness):
-        from codegen.generate import render_all
+        from wallspec.codegen.generate import render_all
 
         assert render_all(spec)
 
@@ -228,7 +228,7 @@ def world_mutations() -> st.SearchStrategy[bytes]:
 
 def check_world_file(path: Path, tally: Tally | None = None) -> None:
     """The property for worlds: load_world returns a World or raises a one-line WorldError."""
-    from sim.world import WorldError, load_world
+    from wallspec.sim.world import WorldError, load_world
 
     try:
         load_world(path)

@@ -87,9 +87,9 @@ def _targets(which: str) -> list[Target]:
         targets.append(Target("spec", spec_mutations(), check_spec_file))
     if which in ("all", "world"):
         try:
-            import sim.world  # noqa: F401
+            import wallspec.sim.world  # noqa: F401
         except ImportError:
-            print("world: sim.world is not importable, skipping world files")
+            print("world: wallspec.sim.world is not importable, skipping world files")
         else:
             if WORLDS.is_dir():
                 targets.append(Target("world", world_mutations(), check_world_file))

@@ -12,11 +12,11 @@ from functools import cache
 
 import pytest
 
-from sim.controllers import TargetController, controller, robot_from_spec
-from sim.robot import RobotConfig
-from spec import Spec, load
-from spec.semantics import classify
 from tests.conftest import PAPER
+from wallspec.sim.controllers import TargetController, controller, robot_from_spec
+from wallspec.sim.robot import RobotConfig
+from wallspec.spec import Spec, load
+from wallspec.spec.semantics import classify
 
 
 @cache

@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sim.laps import (
+from wallspec.sim.laps import (
     StrictLapDetector,
     lap_completed,
     paper_lap_completed,

@@ -10,12 +10,12 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from sim.geometry import point_in_polygon, point_segment_distances
-from sim.lidar import Lidar, LidarConfig, Perception, RayCaster, beam_angles_deg, sector_masks
-from sim.lidar import pymunk_scan as lidar_pymunk_scan
-from sim.robot import Sector
-from sim.world import WALL_RADIUS_M, World, builtin_world, parse_world
 from tests.sim.conftest import paper_robot
+from wallspec.sim.geometry import point_in_polygon, point_segment_distances
+from wallspec.sim.lidar import Lidar, LidarConfig, Perception, RayCaster, beam_angles_deg, sector_masks
+from wallspec.sim.lidar import pymunk_scan as lidar_pymunk_scan
+from wallspec.sim.robot import Sector
+from wallspec.sim.world import WALL_RADIUS_M, World, builtin_world, parse_world
 
 PAPER_SECTORS = paper_robot().sectors
 

@@ -9,11 +9,11 @@ import numpy as np
 import pymunk
 import pytest
 
-from sim.physics import PhysicsWorld
-from sim.robot import Controller
-from sim.run import simulate
-from sim.world import WALL_RADIUS_M, builtin_world, parse_world
 from tests.sim.conftest import FORWARD, LEFT, RIGHT, paper_robot
+from wallspec.sim.physics import PhysicsWorld
+from wallspec.sim.robot import Controller
+from wallspec.sim.run import simulate
+from wallspec.sim.world import WALL_RADIUS_M, builtin_world, parse_world
 
 ROOM = parse_world(
     "name: box\nwalls:\n  - [[0, 0], [6, 0], [6, 4], [0, 4]]\n"

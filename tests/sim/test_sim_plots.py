@@ -5,11 +5,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
-from sim.plots import plot_decisions, plot_k, plot_run, plot_trajectory
-from sim.robot import Controller
-from sim.run import simulate
-from sim.world import builtin_world
 from tests.sim.conftest import paper_robot
+from wallspec.sim.plots import plot_decisions, plot_k, plot_run, plot_trajectory
+from wallspec.sim.robot import Controller
+from wallspec.sim.run import simulate
+from wallspec.sim.world import builtin_world
 
 
 def test_plots(tmp_path: Path, rule_controller: Callable[[], Controller]) -> None:

@@ -6,9 +6,9 @@ import math
 
 import numpy as np
 
-from sim.geometry import closed_edges, point_segment_distances
-from sim.rooms import CORRIDOR_WIDTH_M, random_room, random_room_info
-from sim.world import dump_world, parse_world, validate_world
+from wallspec.sim.geometry import closed_edges, point_segment_distances
+from wallspec.sim.rooms import CORRIDOR_WIDTH_M, random_room, random_room_info
+from wallspec.sim.world import dump_world, parse_world, validate_world
 
 
 def test_same_seed_same_room() -> None:

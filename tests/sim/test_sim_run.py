@@ -8,11 +8,11 @@ from collections.abc import Callable, Sequence
 import numpy as np
 import pytest
 
-from sim.lidar import LidarConfig
-from sim.robot import Controller, RobotConfig
-from sim.run import RunResult, SimConfig, actions_digest, simulate
-from sim.world import builtin_world, builtin_world_names
 from tests.sim.conftest import paper_robot
+from wallspec.sim.lidar import LidarConfig
+from wallspec.sim.robot import Controller, RobotConfig
+from wallspec.sim.run import RunResult, SimConfig, actions_digest, simulate
+from wallspec.sim.world import builtin_world, builtin_world_names
 
 
 class Recorder:

@@ -3,9 +3,9 @@ The full 200-room measurement is `wallspec sim --campaign 200` (see the README).
 
 from __future__ import annotations
 
-from sim.campaign import Faults, run_campaign
-from sim.survey import FAILURE_MODES
 from tests.conftest import PAPER
+from wallspec.sim.campaign import Faults, run_campaign
+from wallspec.sim.survey import FAILURE_MODES
 
 
 def test_campaign_rows_are_classified_and_summarized() -> None:

@@ -8,12 +8,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sim.campaign import Faults
-from sim.controllers import controller
-from sim.run import Blind, RunResult, SimConfig, simulate
-from sim.world import builtin_world, builtin_world_names, load_world
 from tests.conftest import run_cli
 from tests.sim.conftest import paper_robot, paper_spec
+from wallspec.sim.campaign import Faults
+from wallspec.sim.controllers import controller
+from wallspec.sim.run import Blind, RunResult, SimConfig, simulate
+from wallspec.sim.world import builtin_world, builtin_world_names, load_world
 
 JSON_KEYS = {
     "world",

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from sim.robot import DEFAULT_ROBOT_RADIUS_M
-from sim.world import (
+from wallspec.sim.robot import DEFAULT_ROBOT_RADIUS_M
+from wallspec.sim.world import (
     WorldError,
     builtin_world,
     builtin_world_names,

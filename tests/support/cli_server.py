@@ -89,7 +89,13 @@ def _handle(request: dict[str, Any]) -> dict[str, Any]:
 
 # Imported once, before any fork (the point of the server): the CLI and what its commands
 # import lazily.
-PRELOAD = ("wallspec.cli", "verify.checks", "verify.verdict", "codegen.generate", "codegen.writer")
+PRELOAD = (
+    "wallspec.cli",
+    "wallspec.verify.checks",
+    "wallspec.verify.verdict",
+    "wallspec.codegen.generate",
+    "wallspec.codegen.writer",
+)
 
 
 def serve() -> None:

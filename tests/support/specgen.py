@@ -9,8 +9,8 @@ from typing import Any
 
 from ruamel.yaml import YAML
 
-from spec import load
-from spec.semantics import classify, resolve
+from wallspec.spec import load
+from wallspec.spec.semantics import classify, resolve
 
 PAPER = Path(__file__).resolve().parents[2] / "spec" / "wall_following.yaml"
 ACTIONS = {

@@ -17,16 +17,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from codegen import GENERATOR
-from codegen.generate import render_all
-from codegen.vectors import expand, vectors
-from codegen.writer import stale
-from sim.robot import MAX_LAP_TIME_S
-from spec import Spec, load
-from spec.jsonable import finite
-from verify.checks import run_checks
-from verify.conformance import run_vectors
-from verify.targets import BuildError, generated_for, load_target
+from wallspec.codegen import GENERATOR
+from wallspec.codegen.generate import render_all
+from wallspec.codegen.vectors import expand, vectors
+from wallspec.codegen.writer import stale
+from wallspec.sim.robot import MAX_LAP_TIME_S
+from wallspec.spec import Spec, load
+from wallspec.spec.jsonable import finite
+from wallspec.verify.checks import run_checks
+from wallspec.verify.conformance import run_vectors
+from wallspec.verify.targets import BuildError, generated_for, load_target
 
 LAP_IMPLS = ("python", "c", "rust")
 CONFORMANCE_IMPLS = ("reference", "python", "c", "rust")
@@ -152,7 +152,7 @@ def conformance_stage(spec: Spec, generated: Path, build: Path) -> dict[str, Any
 
 
 def firmware_conformance(spec: Spec, generated: Path, build: Path, data: dict[str, Any]) -> dict[str, Any]:
-    from verify.firmware import FirmwareError, run_firmware, toolchain_missing
+    from wallspec.verify.firmware import FirmwareError, run_firmware, toolchain_missing
 
     start = time.perf_counter()
     item: dict[str, Any] = {"target": "firmware (atmega2560, simavr)", "mismatches": [], "mismatch_count": 0}
@@ -205,10 +205,10 @@ class LapJob:
 
 def _lap_job(job: LapJob) -> tuple[dict[str, Any], str | None]:
     """One closed-loop run (in a worker process): its summary and, if asked, the trajectory PNG."""
-    from sim.controllers import controller, robot_from_spec
-    from sim.plots import plot_trajectory
-    from sim.run import simulate
-    from sim.world import builtin_world
+    from wallspec.sim.controllers import controller, robot_from_spec
+    from wallspec.sim.plots import plot_trajectory
+    from wallspec.sim.run import simulate
+    from wallspec.sim.world import builtin_world
 
     spec = load(job.spec_path)
     world = builtin_world(job.world)

@@ -11,7 +11,7 @@ from typing import Any
 
 import jinja2
 
-from codegen.writer import write_tree
+from wallspec.codegen.writer import write_tree
 
 from .collect import Report, testcases
 
