@@ -19,6 +19,12 @@ sensing:
     - {name: front, from_deg: -30, to_deg: 30}
     - {name: left, from_deg: 30, to_deg: 120}
     - {name: right, from_deg: -120, to_deg: -30}
+  # How one reading counts; the C API's 16-bit millimetre codes in brackets.
+  beams:
+    no_return: clear        # inf, or 65.5345 m and beyond [0xFFFF]: nothing within range
+    invalid: ignore         # 0, negative or NaN [0]: a dropout, ignored
+    empty_sector: blocked   # no valid beam in a sector: blind counts as blocked, so a blind
+                            # front never lets the robot drive on (`wallspec check` proves it)
 
 states:
   1: {name: clear, when: {front: false, left: false, right: false}}
@@ -73,6 +79,24 @@ initial:
 invalid_input:
   action: stop
   history: keep
+
+# §3 "沿墙的距离设置为 0.7 m": forward follows the wall at 0.7 m. Turns stay in place
+# (v = 0, omega = ±0.3 rad/s): arcs (v = 0.2 m/s with omega = ±0.3) collide (issue 11).
+# The law prototyped in issue 11, on the nearest return in the followed side's sector,
+# d its distance and psi its bearing minus `bearing_deg`:
+#   omega = gain_distance * (d - follow_distance_m) + gain_bearing * psi, capped at ±omega_max
+# mirrored for a wall on the right. Without the bearing term it oscillates.
+motion:
+  follow_action: forward    # the action whose omega the law replaces; v stays 0.2 m/s
+  follow_distance_m: 0.7    # §3
+  engage_below_m: 1.5       # the nearest return is farther: straight ahead
+  centre_below_m: 1.4       # both walls nearer than this in sum: keep to the middle
+  gain_distance: 1.25       # rad/s per m of distance error
+  gain_bearing: 1.0         # rad/s per rad of bearing error
+  omega_max_radps: 0.3      # the turn rate of `left` and `right`
+  sides:                    # §3 "顺时针… k 值一直为 2": clockwise (f_x >= 0) keeps the wall on the left
+    cw: {sensor: left, bearing_deg: 90}
+    ccw: {sensor: right, bearing_deg: -90}
 
 # The same safety invariants as the paper spec. No mirror property: the fixed right
 # turn for states 3 and 8 is exactly the asymmetry that history removes.

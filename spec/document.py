@@ -55,9 +55,55 @@ class Sensor(_Strict):
     to_deg: Finite = Field(ge=-180, le=180, description="sector end, CCW from heading")
 
 
+class BeamPolicy(_Strict):
+    """How one lidar reading counts (the C range codes in brackets)."""
+
+    no_return: Literal["clear"] = Field(
+        default="clear", description="inf or beyond the range code [0xFFFF]: nothing within range"
+    )
+    invalid: Literal["ignore"] = Field(default="ignore", description="0, negative or NaN [0]: a dropout, ignored")
+    empty_sector: Literal["blocked", "clear"] = Field(
+        default="blocked", description="a sector with no valid beam: blind counts as blocked, or as clear"
+    )
+
+
 class Sensing(_Strict):
     threshold_m: Positive = Field(description="an obstacle closer than this is 'present'")
     sensors: list[Sensor] = Field(min_length=1, max_length=7)
+    beams: BeamPolicy = Field(default_factory=BeamPolicy, description="the invalid-beam policy")
+
+
+# Range codes are 16-bit millimetres: distances of the motion layer stay below 65 m.
+Distance = Annotated[float, AfterValidator(_finite), Field(gt=0, lt=65)]
+
+
+class Side(_Strict):
+    sensor: Identifier = Field(description="the sector whose nearest return is the followed wall")
+    bearing_deg: Finite = Field(ge=-180, le=180, description="bearing of that return when parallel, CCW")
+
+
+class Sides(_Strict):
+    cw: Side = Field(description="the counter says clockwise")
+    ccw: Side = Field(description="the counter says counter-clockwise")
+
+
+class Motion(_Strict):
+    """Forward as wall following: omega = gain_distance*(d - target) + gain_bearing*psi, capped."""
+
+    follow_action: Identifier = Field(description="the action whose command wall following steers")
+    follow_distance_m: Distance = Field(description="distance kept from the followed wall")
+    engage_below_m: Distance = Field(description="steer only when the wall's nearest return is closer")
+    centre_below_m: Distance = Field(description="both walls nearer in sum than this: keep to the middle")
+    gain_distance: Annotated[float, AfterValidator(_finite), Field(ge=0, le=100)] = Field(
+        description="rad/s per m of distance error"
+    )
+    gain_bearing: Annotated[float, AfterValidator(_finite), Field(ge=0, le=100)] = Field(
+        description="rad/s per rad of bearing error"
+    )
+    omega_max_radps: Annotated[float, AfterValidator(_finite), Field(gt=0, le=30)] = Field(
+        description="the steering command is capped at +-this"
+    )
+    sides: Sides = Field(description="which wall is followed, by the counter's direction")
 
 
 class State(_Strict):
@@ -151,5 +197,6 @@ class SpecDocument(_Strict):
     counter: Counter
     initial: Initial
     invalid_input: InvalidInput
+    motion: Motion | None = Field(default=None, description="forward as wall following; absent: straight ahead")
     properties: Properties = Field(default_factory=Properties)
     examples: list[Example] = Field(default_factory=list)

@@ -14,7 +14,23 @@ from pydantic import BaseModel, ValidationError
 
 from . import document as doc
 from .errors import Location, Problem, SpecError
-from .model import DIRECTIONS, FX, Action, Cell, Counter, Direction, Example, Invariant, Mirror, Sensor, Spec, State
+from .model import (
+    DIRECTIONS,
+    FX,
+    Action,
+    BeamPolicy,
+    Cell,
+    Counter,
+    Direction,
+    Example,
+    Invariant,
+    Mirror,
+    Motion,
+    Sensor,
+    Side,
+    Spec,
+    State,
+)
 from .reserved import clash
 from .yamlsafe import Path_, Positions, read
 
@@ -487,6 +503,33 @@ class _Resolver:
                 )
         return Mirror(dict(m.sensors), dict(m.actions), self.pos.of(("properties", "mirror")))
 
+    def motion(self) -> Motion | None:
+        m = self.d.motion
+        if m is None:
+            return None
+        self.action_ref(("motion", "follow_action"), m.follow_action)
+        sides: dict[Direction, doc.Side] = {"cw": m.sides.cw, "ccw": m.sides.ccw}
+        for way, side in sides.items():
+            if side.sensor not in self.sensor_names:
+                self.bad(
+                    ("motion", "sides", way, "sensor"),
+                    f"unknown sensor '{side.sensor}'",
+                    f"use one of {', '.join(sorted(self.sensor_names))}",
+                )
+        if m.sides.cw.sensor == m.sides.ccw.sensor:
+            self.bad(("motion", "sides", "ccw", "sensor"), "both directions follow the same sector", "name two sectors")
+        return Motion(
+            follow_action=m.follow_action,
+            follow_distance_m=m.follow_distance_m,
+            engage_below_m=m.engage_below_m,
+            centre_below_m=m.centre_below_m,
+            gain_distance=m.gain_distance,
+            gain_bearing=m.gain_bearing,
+            omega_max_radps=m.omega_max_radps,
+            sides={way: Side(side.sensor, side.bearing_deg) for way, side in sides.items()},
+            location=self.pos.key_of(("motion",)),
+        )
+
     def examples(self) -> tuple[Example, ...]:
         examples: list[Example] = []
         for i, ex in enumerate(self.d.examples):
@@ -506,6 +549,7 @@ class _Resolver:
         tiebreak, tiebreak_rows = self.tiebreak()
         counter = self.counter()
         invariants, mirror, examples = self.invariants(), self.mirror(), self.examples()
+        motion = self.motion()
         if self.problems:
             raise SpecError(self.problems)
         return Spec(
@@ -532,6 +576,8 @@ class _Resolver:
             mirror=mirror,
             examples=examples,
             locations={section: self.pos.key_of((section,)) for section in d.model_fields_set},
+            beams=BeamPolicy(empty_sector_blocked=d.sensing.beams.empty_sector == "blocked"),
+            motion=motion,
         )
 
 

@@ -99,6 +99,37 @@ class Example:
 
 
 @dataclass(frozen=True)
+class BeamPolicy:
+    """How one lidar reading counts: no return is clear, a dropout is ignored, and a sector
+    without a valid beam is blocked (``empty_sector_blocked``) or clear."""
+
+    empty_sector_blocked: bool = True
+
+
+@dataclass(frozen=True)
+class Side:
+    """The followed wall for one counter direction: its sector and its bearing when parallel."""
+
+    sensor: str
+    bearing_deg: float
+
+
+@dataclass(frozen=True)
+class Motion:
+    """Forward as wall following (the ``motion`` block)."""
+
+    follow_action: str
+    follow_distance_m: float
+    engage_below_m: float
+    centre_below_m: float
+    gain_distance: float  # rad/s per m
+    gain_bearing: float  # rad/s per rad
+    omega_max_radps: float
+    sides: dict[Direction, Side]
+    location: Location
+
+
+@dataclass(frozen=True)
 class Spec:
     """A loaded, cross-referenced spec. Tables may still have holes: checks find them."""
 
@@ -125,6 +156,8 @@ class Spec:
     mirror: Mirror | None
     examples: tuple[Example, ...]
     locations: dict[str, Location] = field(default_factory=dict)  # section -> position
+    beams: BeamPolicy = BeamPolicy()
+    motion: Motion | None = None
 
     @property
     def state_ids(self) -> range:

@@ -6,9 +6,11 @@ directly and favour obviousness over speed.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 
-from .model import FX, Direction, Spec
+from .model import DIRECTIONS, FX, Direction, Sensor, Spec
 
 
 class IncompleteSpec(Exception):
@@ -80,3 +82,174 @@ class Controller:
         self.fx = update_counter(spec, self.fx, self.k1)
         self.k1 = k
         return action
+
+
+# -- perception and motion: integer millimetres and millidegrees, as the C ABI ------------
+
+RANGE_INVALID = 0  # a range code: 0, negative or NaN reading (a dropout)
+RANGE_NONE = 0xFFFF  # a range code: inf or beyond 65.5345 m (no return within range)
+FULL_TURN_MDEG = 360_000
+HALF_TURN_MDEG = 180_000
+Q = 16  # the command's fixed point: gains carry 16 fractional bits
+INT32_MIN, INT32_MAX = -(2**31), 2**31 - 1
+INT16_MIN, INT16_MAX = -(2**15), 2**15 - 1
+MDEG_PER_RAD = 180_000.0 / math.pi
+
+
+def milli(value: float) -> int:
+    """A quantity in milli-units, rounded half up: 0.7 m -> 700 mm, -30 deg -> -30000 mdeg."""
+    return math.floor(value * 1000.0 + 0.5)
+
+
+def milli16(value: float) -> int:
+    """A command in milli-units, saturated to int16 (the C ABI's v_mmps and omega_mradps)."""
+    return max(INT16_MIN, min(INT16_MAX, milli(value)))
+
+
+def range_code(r: float) -> int:
+    """A float range in metres as the C API's uint16 millimetre code: NaN, 0 and negative ->
+    RANGE_INVALID; inf and 65.5345 m or more -> RANGE_NONE; else mm rounded half up, at least 1."""
+    if math.isnan(r) or r <= 0.0:
+        return RANGE_INVALID
+    mm = r * 1000.0
+    if not mm < RANGE_NONE - 0.5:
+        return RANGE_NONE
+    return max(1, math.floor(mm + 0.5))
+
+
+def angle_code(rad: float) -> int:
+    """A float angle in radians as int32 millidegrees, rounded half up (NaN -> 0, saturated)."""
+    if math.isnan(rad):
+        return 0
+    mdeg = rad * MDEG_PER_RAD + 0.5
+    if not mdeg < INT32_MAX:
+        return INT32_MAX
+    if not mdeg >= INT32_MIN:
+        return INT32_MIN
+    return math.floor(mdeg)
+
+
+def wrap_mdeg(a: int) -> int:
+    """An angle in millidegrees into [-180000, 180000)."""
+    return (a + HALF_TURN_MDEG) % FULL_TURN_MDEG - HALF_TURN_MDEG
+
+
+def arc(sensor: Sensor) -> tuple[int, int]:
+    """A sector as the half-open arc [start, start + span) in millidegrees, counter-clockwise
+    from the heading: start in [-180000, 180000), span in (0, 360000]; from > to wraps."""
+    start, end = milli(sensor.from_deg), milli(sensor.to_deg)
+    span = end - start
+    return wrap_mdeg(start), span if span > 0 else span + FULL_TURN_MDEG
+
+
+def in_arc(a: int, start: int, span: int) -> bool:
+    """Whether angle a (in [-180000, 180000)) lies in the half-open arc [start, start + span)."""
+    rel = a - start
+    if rel < 0:
+        rel += FULL_TURN_MDEG
+    return rel < span
+
+
+@dataclass(frozen=True)
+class Percept:
+    """One scan seen through the sectors: k, and per followed side the nearest valid return's
+    distance (mm, RANGE_NONE when there is none) and bearing (mdeg, 0 when none)."""
+
+    k: int
+    flags: tuple[bool, ...]
+    side_mm: dict[str, int]
+    side_mdeg: dict[str, int]
+
+
+def side_sensors(spec: Spec) -> tuple[str, ...]:
+    """The sectors whose nearest return perception reports: the motion's cw then ccw side."""
+    return () if spec.motion is None else tuple(spec.motion.sides[way].sensor for way in DIRECTIONS)
+
+
+def perceive(spec: Spec, ranges_mm: Sequence[int], angle_min_mdeg: int, angle_increment_mdeg: int) -> Percept:
+    """Beam i at angle_min + i * angle_increment; each beam counts in every sector its angle
+    lies in. A sector is blocked when a valid beam is nearer than the threshold, or (by the
+    declared policy) when it has no valid beam at all."""
+    arcs = [arc(s) for s in spec.sensors]
+    threshold = milli(spec.threshold_m)
+    valid = [False] * len(arcs)
+    near = [False] * len(arcs)
+    sides = {name: next(s.index for s in spec.sensors if s.name == name) for name in side_sensors(spec)}
+    best = {name: (RANGE_NONE, 0) for name in sides}
+    for i, r in enumerate(ranges_mm):
+        a = wrap_mdeg(angle_min_mdeg + i * (angle_increment_mdeg % FULL_TURN_MDEG))
+        if r == RANGE_INVALID:
+            continue
+        for j, (start, span) in enumerate(arcs):
+            if in_arc(a, start, span):
+                valid[j] = True
+                near[j] = near[j] or r < threshold
+        for name, j in sides.items():
+            if r != RANGE_NONE and r < best[name][0] and in_arc(a, *arcs[j]):
+                best[name] = (r, a)
+    blind = spec.beams.empty_sector_blocked
+    flags = tuple(n or (blind and not v) for n, v in zip(near, valid, strict=True))
+    return Percept(
+        classify(spec, flags), flags, {n: d for n, (d, _) in best.items()}, {n: b for n, (_, b) in best.items()}
+    )
+
+
+def perceive_scan(spec: Spec, ranges_m: Sequence[float], angle_min: float, angle_increment: float) -> Percept:
+    """The float API every target offers (sensor_msgs/LaserScan units): a thin conversion."""
+    return perceive(spec, [range_code(r) for r in ranges_m], angle_code(angle_min), angle_code(angle_increment))
+
+
+@dataclass(frozen=True)
+class Gains:
+    """The motion law in integers: distances in mm, angles in mdeg, gains in Q16 mrad/s."""
+
+    follow_mm: int
+    engage_mm: int
+    centre_mm: int
+    k_half_distance: int  # (mrad/s per mm of doubled error) << Q
+    k_bearing: int  # (mrad/s per mdeg) << Q
+    omega_max: int  # mrad/s
+    bearing_mdeg: dict[Direction, int]
+
+
+def gains(spec: Spec) -> Gains | None:
+    m = spec.motion
+    if m is None:
+        return None
+    return Gains(
+        follow_mm=milli(m.follow_distance_m),
+        engage_mm=milli(m.engage_below_m),
+        centre_mm=milli(m.centre_below_m),
+        k_half_distance=math.floor(m.gain_distance * (1 << Q) / 2 + 0.5),
+        k_bearing=math.floor(m.gain_bearing * math.pi / 180.0 * (1 << Q) + 0.5),
+        omega_max=milli(m.omega_max_radps),
+        bearing_mdeg={way: milli(side.bearing_deg) for way, side in m.sides.items()},
+    )
+
+
+def command(spec: Spec, fx: int, action: int, percept: Percept) -> tuple[int, int]:
+    """(v mm/s, omega mrad/s) for an action code: the action's declared motion, except that
+    the follow action steers by the wall of the counter's side when it is near enough."""
+    chosen = next((a for a in spec.actions if a.code == action), spec.action(spec.invalid_action))
+    v, omega = milli16(chosen.v_mps), milli16(chosen.omega_radps)
+    g = gains(spec)
+    if spec.motion is None or g is None or chosen.name != spec.motion.follow_action:
+        return v, omega
+    way = direction(spec, fx)
+    other: Direction = "ccw" if way == "cw" else "cw"
+    d = percept.side_mm[spec.motion.sides[way].sensor]
+    if d == RANGE_NONE or d >= g.engage_mm:
+        return v, omega
+    target2 = 2 * g.follow_mm
+    od = percept.side_mm[spec.motion.sides[other].sensor]
+    if od != RANGE_NONE and d + od < g.centre_mm:
+        target2 = d + od  # a narrow corridor: keep to the middle
+    sign = 1 if g.bearing_mdeg[way] >= 0 else -1
+    psi = wrap_mdeg(percept.side_mdeg[spec.motion.sides[way].sensor] - g.bearing_mdeg[way])
+    acc = sign * g.k_half_distance * (2 * d - target2) + g.k_bearing * psi
+    limit = g.omega_max << Q
+    if acc >= limit:
+        return v, g.omega_max
+    if acc <= -limit:
+        return v, -g.omega_max
+    return v, (acc + (1 << (Q - 1))) >> Q

@@ -152,9 +152,7 @@ class _Builder:
     def build(self, node: Node, path: Path_, depth: int = 0) -> Any:
         self.positions.values[path] = _loc(self._file, node)
         if getattr(node, "anchor", None):
-            self._problem(
-                node, f"YAML anchor '&{node.anchor}' is not allowed", "write every value out in full"
-            )
+            self._problem(node, f"YAML anchor '&{node.anchor}' is not allowed", "write every value out in full")
             return None
         if node.tag not in _PLAIN_TAGS:
             self._tag_problem(node)
