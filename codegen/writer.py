@@ -135,8 +135,9 @@ def _check_target(out: Path, manifest_owner: bool) -> None:
         return
     has_manifest = (out / MANIFEST).is_file()
     if manifest_owner and not has_manifest:
-        raise Refused(f"{out} holds files but no {MANIFEST}: it is not a generated tree — choose a new or empty "
-                      "directory")
+        raise Refused(
+            f"{out} holds files but no {MANIFEST}: it is not a generated tree — choose a new or empty directory"
+        )
     if not manifest_owner and has_manifest:
         raise Refused(f"{out} is a generated tree ({MANIFEST}) — choose another directory")
 

@@ -171,7 +171,7 @@ def perceive(spec: Spec, ranges_mm: Sequence[int], angle_min_mdeg: int, angle_in
     lies in. A sector is blocked when a valid beam is nearer than the threshold, or (by the
     declared policy) when it has no valid beam at all."""
     arcs = [arc(s) for s in spec.sensors]
-    threshold = milli(spec.threshold_m)
+    threshold = min(milli(spec.threshold_m), RANGE_NONE)  # "no return" is never near
     valid = [False] * len(arcs)
     near = [False] * len(arcs)
     sides = {name: next(s.index for s in spec.sensors if s.name == name) for name in side_sensors(spec)}

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from .. import motion_view
 from ..render import environment
 from ..view import View
 
@@ -17,6 +18,7 @@ def emit(view: View) -> dict[str, str]:
     fx_type, ufx_type = _FX_TYPES[width]
     context = {
         "v": view,
+        "m": motion_view.build(view.spec),
         "p": view.spec.c_prefix,
         "P": view.spec.c_prefix.upper(),
         "guard": f"{view.spec.name.upper()}_H",
