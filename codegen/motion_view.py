@@ -62,7 +62,7 @@ class MotionView:
 
 def build(spec: Spec) -> MotionView:
     sensing = spec.locations.get("sensing")
-    arcs = tuple(Arc(s.name, s.index, *semantics.arc(s), s.from_deg, s.to_deg) for s in spec.sensors)
+    arcs = tuple(Arc(s.name, s.index, *semantics.sensor_arc(s), s.from_deg, s.to_deg) for s in spec.sensors)
     bits = {a.name: a.bit for a in arcs}
     g = semantics.gains(spec)
     sides: tuple[SideView, ...] = ()

@@ -134,12 +134,16 @@ def wrap_mdeg(a: int) -> int:
     return (a + HALF_TURN_MDEG) % FULL_TURN_MDEG - HALF_TURN_MDEG
 
 
-def arc(sensor: Sensor) -> tuple[int, int]:
+def arc(from_deg: float, to_deg: float) -> tuple[int, int]:
     """A sector as the half-open arc [start, start + span) in millidegrees, counter-clockwise
-    from the heading: start in [-180000, 180000), span in (0, 360000]; from > to wraps."""
-    start, end = milli(sensor.from_deg), milli(sensor.to_deg)
+    from the heading: start in [-180000, 180000), span in (0, 360000]; from >= to wraps."""
+    start, end = milli(from_deg), milli(to_deg)
     span = end - start
     return wrap_mdeg(start), span if span > 0 else span + FULL_TURN_MDEG
+
+
+def sensor_arc(sensor: Sensor) -> tuple[int, int]:
+    return arc(sensor.from_deg, sensor.to_deg)
 
 
 def in_arc(a: int, start: int, span: int) -> bool:
@@ -170,7 +174,7 @@ def perceive(spec: Spec, ranges_mm: Sequence[int], angle_min_mdeg: int, angle_in
     """Beam i at angle_min + i * angle_increment; each beam counts in every sector its angle
     lies in. A sector is blocked when a valid beam is nearer than the threshold, or (by the
     declared policy) when it has no valid beam at all."""
-    arcs = [arc(s) for s in spec.sensors]
+    arcs = [sensor_arc(s) for s in spec.sensors]
     threshold = min(milli(spec.threshold_m), RANGE_NONE)  # "no return" is never near
     valid = [False] * len(arcs)
     near = [False] * len(arcs)

@@ -109,7 +109,7 @@ def test_rust_cdylib_exports_exactly_the_c_abi(targets: dict[str, Target]) -> No
     library = rust.path
     result = subprocess.run(["nm", "-D", "--defined-only", str(library)], capture_output=True, text=True, check=True)
     exported = {line.split()[-1] for line in result.stdout.splitlines() if " T " in line}
-    assert exported == {"wf_init", "wf_classify", "wf_decide", "wf_step"}
+    assert exported == {"wf_init", "wf_classify", "wf_decide", "wf_step", "wf_perceive", "wf_perceive_ex", "wf_command"}
 
 
 @pytest.mark.parametrize("compiler", ["gcc", "avr-gcc"])

@@ -30,12 +30,19 @@ class BuildError(Exception):
     """A generated target failed to build; the message carries the compiler's output."""
 
 
+PerceptTuple = tuple[int, ...]
+"""A percept in every target's terms: (k, then per followed side, cw side first: mm, mdeg)."""
+
+
 class Stepper(Protocol):
     @property
     def k1(self) -> int: ...
     @property
     def fx(self) -> int: ...
     def step(self, k: int) -> int: ...
+    def command(self, action: int, percept: PerceptTuple) -> tuple[int, int]:
+        """(v mm/s, omega mrad/s) for the action just returned by ``step``."""
+        ...
 
 
 class Target(Protocol):
@@ -45,6 +52,30 @@ class Target(Protocol):
     def classify(self, flags: Sequence[bool]) -> int: ...
     def decide(self, k: int, k1: int, fx: int) -> int: ...
     def controller(self) -> Stepper: ...
+    def perceive(self, ranges_mm: Sequence[int], angle_min_mdeg: int, angle_increment_mdeg: int) -> PerceptTuple:
+        """The integer perception (the C ABI's units)."""
+        ...
+
+    def perceive_scan(self, ranges_m: Sequence[float], angle_min: float, angle_increment: float) -> PerceptTuple:
+        """The float perception (sensor_msgs/LaserScan units)."""
+        ...
+
+
+def _as_tuple(spec: Spec, p: semantics.Percept) -> PerceptTuple:
+    sides = semantics.side_sensors(spec)
+    return (p.k, *[v for name in sides for v in (p.side_mm[name], p.side_mdeg[name])])
+
+
+def _as_percept(spec: Spec, t: PerceptTuple) -> semantics.Percept:
+    sides = semantics.side_sensors(spec)
+    return semantics.Percept(
+        t[0], (), {n: t[1 + 2 * i] for i, n in enumerate(sides)}, {n: t[2 + 2 * i] for i, n in enumerate(sides)}
+    )
+
+
+class _ReferenceStepper(semantics.Controller):
+    def command(self, action: int, percept: PerceptTuple) -> tuple[int, int]:
+        return semantics.command(self.spec, self.fx, action, _as_percept(self.spec, percept))
 
 
 @dataclass(frozen=True)
@@ -59,7 +90,13 @@ class Reference:
         return semantics.decide(self.spec, k, k1, fx)
 
     def controller(self) -> Stepper:
-        return semantics.Controller(self.spec)
+        return _ReferenceStepper(self.spec)
+
+    def perceive(self, ranges_mm: Sequence[int], angle_min_mdeg: int, angle_increment_mdeg: int) -> PerceptTuple:
+        return _as_tuple(self.spec, semantics.perceive(self.spec, ranges_mm, angle_min_mdeg, angle_increment_mdeg))
+
+    def perceive_scan(self, ranges_m: Sequence[float], angle_min: float, angle_increment: float) -> PerceptTuple:
+        return _as_tuple(self.spec, semantics.perceive_scan(self.spec, ranges_m, angle_min, angle_increment))
 
 
 @dataclass(frozen=True)
@@ -74,8 +111,36 @@ class PythonModule:
         return int(self.module.decide(k, k1, fx))
 
     def controller(self) -> Stepper:
-        ctl: Stepper = self.module.Controller()
-        return ctl
+        return _PythonStepper(self.module)
+
+    def perceive(self, ranges_mm: Sequence[int], angle_min_mdeg: int, angle_increment_mdeg: int) -> PerceptTuple:
+        return tuple(self.module.perceive_mm(ranges_mm, angle_min_mdeg, angle_increment_mdeg))
+
+    def perceive_scan(self, ranges_m: Sequence[float], angle_min: float, angle_increment: float) -> PerceptTuple:
+        return tuple(self.module.perceive_ex(ranges_m, angle_min, angle_increment))
+
+
+class _PythonStepper:
+    """The generated Controller, with the module's command_mm bound to it."""
+
+    def __init__(self, module: ModuleType) -> None:
+        self._module = module
+        self._ctl = module.Controller()
+
+    @property
+    def k1(self) -> int:
+        return int(self._ctl.k1)
+
+    @property
+    def fx(self) -> int:
+        return int(self._ctl.fx)
+
+    def step(self, k: int) -> int:
+        return int(self._ctl.step(k))
+
+    def command(self, action: int, percept: PerceptTuple) -> tuple[int, int]:
+        v, omega = self._module.command_mm(self._ctl, action, self._module.Percept(*percept))
+        return int(v), int(omega)
 
 
 class _CController:
@@ -97,6 +162,14 @@ class _CController:
     def step(self, k: int) -> int:
         return int(self._lib.fn("step")(ctypes.byref(self._state), k))
 
+    def command(self, action: int, percept: PerceptTuple) -> tuple[int, int]:
+        v, omega = ctypes.c_int16(), ctypes.c_int16()
+        p = self._lib.percept_type(*percept)
+        self._lib.fn("command")(
+            ctypes.byref(self._state), action, ctypes.byref(p), ctypes.byref(v), ctypes.byref(omega)
+        )
+        return v.value, omega.value
+
 
 class NativeLibrary:
     """A shared library exporting the pinned C ABI with the spec's prefix."""
@@ -110,12 +183,28 @@ class NativeLibrary:
             "State", (ctypes.Structure,), {"_fields_": [("k1", ctypes.c_uint8), ("fx", fx_type)]}
         )
         self._prefix = spec.c_prefix
+        self._spec = spec
+        side_fields = [
+            (f"{name}_{unit}", ctype)
+            for name in semantics.side_sensors(spec)
+            for unit, ctype in (("mm", ctypes.c_uint16), ("mdeg", ctypes.c_int32))
+        ]
+        self.percept_type: type[ctypes.Structure] = type(
+            "Percept", (ctypes.Structure,), {"_fields_": [("k", ctypes.c_uint8), *side_fields]}
+        )
         pointer = ctypes.POINTER(self.state_type)
+        percept = ctypes.POINTER(self.percept_type)
+        ranges = ctypes.POINTER(ctypes.c_uint16)
+        scan = [ranges, ctypes.c_uint16, ctypes.c_int32, ctypes.c_int32]
+        i16 = ctypes.POINTER(ctypes.c_int16)
         signatures: dict[str, tuple[Any, list[Any]]] = {
             "init": (None, [pointer]),
             "classify": (ctypes.c_uint8, [ctypes.c_uint8] * len(spec.sensors)),
             "decide": (ctypes.c_int8, [ctypes.c_uint8, ctypes.c_uint8, ctypes.c_int32]),
             "step": (ctypes.c_int8, [pointer, ctypes.c_uint8]),
+            "perceive": (ctypes.c_uint8, scan),
+            "perceive_ex": (None, [*scan, percept]),
+            "command": (None, [pointer, ctypes.c_int8, percept, i16, i16]),
         }
         for short, (restype, argtypes) in signatures.items():
             fn = self.fn(short)
@@ -133,6 +222,24 @@ class NativeLibrary:
 
     def controller(self) -> Stepper:
         return _CController(self)
+
+    def perceive(self, ranges_mm: Sequence[int], angle_min_mdeg: int, angle_increment_mdeg: int) -> PerceptTuple:
+        """wf_perceive_ex; also checks that wf_perceive returns the same k."""
+        n = len(ranges_mm)
+        if n > 0xFFFF:
+            raise ValueError(f"a scan has at most 65535 beams, got {n}")
+        buf = (ctypes.c_uint16 * max(n, 1))(*ranges_mm)
+        out = self.percept_type()
+        self.fn("perceive_ex")(buf, n, angle_min_mdeg, angle_increment_mdeg, ctypes.byref(out))
+        k = int(self.fn("perceive")(buf, n, angle_min_mdeg, angle_increment_mdeg))
+        if k != out.k:
+            raise BuildError(f"{self.name}: {self._prefix}_perceive gave k={k} but _perceive_ex k={out.k}")
+        return tuple(int(getattr(out, field[0])) for field in out._fields_)
+
+    def perceive_scan(self, ranges_m: Sequence[float], angle_min: float, angle_increment: float) -> PerceptTuple:
+        """The C ABI has integers only: the reference's conversion, then perceive."""
+        codes = [semantics.range_code(float(r)) for r in ranges_m]
+        return self.perceive(codes, semantics.angle_code(angle_min), semantics.angle_code(angle_increment))
 
 
 def _digest(paths: Sequence[Path], *extra: str) -> str:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .. import __version__
+from .. import __version__, motion_view
 from ..render import environment
 from ..view import View
 
@@ -16,6 +16,7 @@ def emit(view: View) -> dict[str, str]:
     """Relative path -> text of every Rust file."""
     context = {
         "v": view,
+        "m": motion_view.build(view.spec),
         "p": view.spec.c_prefix,
         "version": __version__,
         "fx_type": _FX_TYPES[view.spec.counter.width_bits],

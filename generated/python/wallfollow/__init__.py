@@ -9,7 +9,9 @@ Source: Jiang L., Zhang Y.-F., Zhu J.-Y., Lei B., Wang H., Gao X.-M. Research on
 
 from __future__ import annotations
 
-from typing import Final
+import math
+from collections.abc import Sequence
+from typing import Final, NamedTuple
 
 SPEC_SHA256: Final = "fdf8d5d6d56f6f5387b210293395236b0465c16471939a4511165bd185bc42c3"
 
@@ -112,3 +114,142 @@ class Controller:
         self.fx = _count(self.fx, self.k1)
         self.k1 = k
         return action
+
+
+# Perception (spec/wall_following.yaml:20): integer millimetres and millidegrees, as the C ABI; the
+# float functions are a thin conversion (range_code, angle_code) in front of the integer ones.
+RANGE_INVALID: Final = 0  # 0, negative or NaN reading: a dropout, ignored
+RANGE_NONE: Final = 0xFFFF  # inf, or 65.5345 m and beyond: no return, clear
+THRESHOLD_MM: Final = 700
+_FULL_TURN: Final = 360000
+_HALF_TURN: Final = 180000
+_MDEG_PER_RAD: Final = 180000.0 / math.pi
+
+# Sector arcs [start, start + span) in millidegrees counter-clockwise from the heading, in sensor order.
+_ARCS: Final = (
+    (-30000, 60000),  # front [-30.0, 30.0) deg
+    (30000, 90000),  # left [30.0, 120.0) deg
+    (-120000, 90000),  # right [-120.0, -30.0) deg
+)
+
+
+class Percept(NamedTuple):
+    """k, and per followed side the nearest valid return's distance (mm, RANGE_NONE if none)
+    and bearing (mdeg in [-180000, 180000), 0 if none)."""
+
+    k: int
+    left_mm: int = RANGE_NONE
+    left_mdeg: int = 0
+    right_mm: int = RANGE_NONE
+    right_mdeg: int = 0
+
+
+def range_code(r: float) -> int:
+    """A range in metres as a uint16 millimetre code, rounded half up (at least 1 mm)."""
+    if math.isnan(r) or r <= 0.0:
+        return RANGE_INVALID
+    mm = r * 1000.0
+    if not mm < RANGE_NONE - 0.5:
+        return RANGE_NONE
+    return max(1, math.floor(mm + 0.5))
+
+
+def angle_code(rad: float) -> int:
+    """An angle in radians as int32 millidegrees, rounded half up (NaN -> 0, saturated)."""
+    if math.isnan(rad):
+        return 0
+    mdeg = rad * _MDEG_PER_RAD + 0.5
+    if not mdeg < 2147483647:
+        return 2147483647
+    if not mdeg >= -2147483648:
+        return -2147483648
+    return math.floor(mdeg)
+
+
+def _wrap(a: int) -> int:
+    return (a + _HALF_TURN) % _FULL_TURN - _HALF_TURN
+
+
+def _in_arc(a: int, start: int, span: int) -> bool:
+    rel = a - start
+    if rel < 0:
+        rel += _FULL_TURN
+    return rel < span
+
+
+def perceive_mm(ranges_mm: Sequence[int], angle_min_mdeg: int, angle_increment_mdeg: int) -> Percept:
+    """The integer perception: beam i at angle_min + i * angle_increment (mdeg)."""
+    a = _wrap(angle_min_mdeg)
+    step = angle_increment_mdeg % _FULL_TURN
+    valid = near = 0
+    left_mm, left_mdeg = RANGE_NONE, 0
+    right_mm, right_mdeg = RANGE_NONE, 0
+    for r in ranges_mm:
+        if r != RANGE_INVALID:
+            inside = 0
+            for bit, (start, span) in enumerate(_ARCS):
+                if _in_arc(a, start, span):
+                    inside |= 1 << bit
+            valid |= inside
+            if r < THRESHOLD_MM:
+                near |= inside
+            if inside & 2 and r < left_mm:
+                left_mm, left_mdeg = r, a
+            if inside & 4 and r < right_mm:
+                right_mm, right_mdeg = r, a
+        a += step
+        if a >= _HALF_TURN:
+            a -= _FULL_TURN
+    flags = near | (~valid & 7)  # spec/wall_following.yaml:20: a sector with no valid beam is blocked
+    return Percept(_STATE_OF[flags], left_mm, left_mdeg, right_mm, right_mdeg)
+
+
+def perceive_ex(ranges: Sequence[float], angle_min: float, angle_increment: float) -> Percept:
+    """Perception of a scan in metres and radians, as sensor_msgs/LaserScan carries it."""
+    return perceive_mm([range_code(float(r)) for r in ranges], angle_code(angle_min), angle_code(angle_increment))
+
+
+def perceive(ranges: Sequence[float], angle_min: float, angle_increment: float) -> int:
+    """The state k of a scan in metres and radians."""
+    return perceive_ex(ranges, angle_min, angle_increment).k
+
+
+def command_mm(state: Controller, action: int, percept: Percept) -> tuple[int, int]:
+    """(v mm/s, omega mrad/s) for an action after state.step: the action's declared motion; forward steers along the wall."""
+    v, omega = {
+        FORWARD: (200, 0),
+        RIGHT: (0, -300),
+        LEFT: (0, 300),
+        STOP: (0, 0),
+    }.get(action, (0, 0))  # spec/wall_following.yaml:103: unknown -> stop
+    if action != FORWARD:
+        return v, omega
+    # spec/wall_following.yaml:113: wall following
+    clockwise = state.fx >= 0
+    if clockwise:
+        d, other = percept.left_mm, percept.right_mm
+    else:
+        d, other = percept.right_mm, percept.left_mm
+    if d == RANGE_NONE or d >= 1500:  # engage below 1500 mm
+        return v, omega
+    target2 = 1400  # twice the follow distance
+    if other != RANGE_NONE and d + other < 1400:
+        target2 = d + other  # a corridor narrower than 1400 mm: keep to the middle
+    if clockwise:
+        psi = _wrap(percept.left_mdeg - (90000))
+        acc = 40960 * (2 * d - target2) + 1144 * psi
+    else:
+        psi = _wrap(percept.right_mdeg - (-90000))
+        acc = -40960 * (2 * d - target2) + 1144 * psi
+    limit = 300 << 16
+    if acc >= limit:
+        return v, 300
+    if acc <= -limit:
+        return v, -300
+    return v, (acc + 32768) >> 16
+
+
+def command(state: Controller, action: int, percept: Percept) -> tuple[float, float]:
+    """(v m/s, omega rad/s): command_mm in SI units."""
+    v, omega = command_mm(state, action, percept)
+    return v / 1000.0, omega / 1000.0

@@ -149,7 +149,7 @@ impl Controller {
 /// The C ABI of `wallfollow.h`: the one module allowed raw pointers.
 #[allow(unsafe_code)]
 pub mod ffi {
-    use super::Controller;
+    use super::{Controller, Percept};
 
     /// # Safety
     /// `s` must point to a writable `wf_state_t`.
@@ -179,7 +179,226 @@ pub mod ffi {
             None => super::STOP,
         }
     }
+
+    /// The scan as a slice: empty for n = 0 or a NULL pointer.
+    unsafe fn scan<'a>(ranges_mm: *const u16, n: u16) -> &'a [u16] {
+        if ranges_mm.is_null() || n == 0 {
+            &[]
+        } else {
+            core::slice::from_raw_parts(ranges_mm, usize::from(n))
+        }
+    }
+
+    /// # Safety
+    /// `ranges_mm` must point to `n` readable u16 values.
+    #[no_mangle]
+    pub unsafe extern "C" fn wf_perceive(ranges_mm: *const u16, n: u16, angle_min_mdeg: i32, angle_increment_mdeg: i32) -> u8 {
+        super::perceive_mm(scan(ranges_mm, n), angle_min_mdeg, angle_increment_mdeg).k
+    }
+
+    /// # Safety
+    /// `ranges_mm` must point to `n` readable u16 values and `out` to a writable `wf_percept_t`.
+    #[no_mangle]
+    pub unsafe extern "C" fn wf_perceive_ex(ranges_mm: *const u16, n: u16, angle_min_mdeg: i32, angle_increment_mdeg: i32, out: *mut Percept) {
+        if let Some(out) = out.as_mut() {
+            *out = super::perceive_mm(scan(ranges_mm, n), angle_min_mdeg, angle_increment_mdeg);
+        }
+    }
+
+    /// # Safety
+    /// `s` and `p` must point to valid values, `v_mmps` and `omega_mradps` to writable i16.
+    #[no_mangle]
+    pub unsafe extern "C" fn wf_command(s: *const Controller, action: i8, p: *const Percept, v_mmps: *mut i16, omega_mradps: *mut i16) {
+        if let (Some(s), Some(p), Some(v), Some(omega)) = (s.as_ref(), p.as_ref(), v_mmps.as_mut(), omega_mradps.as_mut()) {
+            (*v, *omega) = s.command_mm(action, p);
+        }
+    }
 }
+
+/// Range code: 0, negative or NaN reading, a dropout that is ignored (spec/wall_following.yaml:20).
+pub const RANGE_INVALID: u16 = 0;
+/// Range code: inf, or 65.5345 m and beyond: no return, clear.
+pub const RANGE_NONE: u16 = 0xFFFF;
+/// An obstacle nearer than this many millimetres in a sector sets its flag.
+pub const THRESHOLD_MM: u16 = 700;
+const FULL_TURN: i32 = 360_000;
+const HALF_TURN: i32 = 180_000;
+
+/// Sector arcs `[start, start + span)` in millidegrees counter-clockwise from the heading.
+const ARCS: [(i32, i32); 3] = [
+    (-30000, 60000), // front [-30.0, 30.0) deg
+    (30000, 90000), // left [30.0, 120.0) deg
+    (-120000, 90000), // right [-120.0, -30.0) deg
+];
+
+/// One scan seen through the sectors; `#[repr(C)]` so it is the C ABI's `wf_percept_t`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Percept {
+    /// The state of the scan.
+    pub k: u8,
+    /// Nearest valid return in the left sector (cw side), mm; `RANGE_NONE` if none.
+    pub left_mm: u16,
+    /// Its bearing in millidegrees, in [-180000, 180000); 0 if none.
+    pub left_mdeg: i32,
+    /// Nearest valid return in the right sector (ccw side), mm; `RANGE_NONE` if none.
+    pub right_mm: u16,
+    /// Its bearing in millidegrees, in [-180000, 180000); 0 if none.
+    pub right_mdeg: i32,
+}
+
+/// `floor(x)` for |x| < 2^53 without std.
+fn floor(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) > x {
+        t - 1
+    } else {
+        t
+    }
+}
+
+/// A range in metres as a u16 millimetre code, rounded half up (at least 1 mm).
+pub fn range_code(r: f32) -> u16 {
+    let r = f64::from(r);
+    if r.is_nan() || r <= 0.0 {
+        return RANGE_INVALID;
+    }
+    let mm = r * 1000.0;
+    if mm >= f64::from(RANGE_NONE) - 0.5 {
+        return RANGE_NONE;
+    }
+    floor(mm + 0.5).max(1) as u16
+}
+
+/// An angle in radians as i32 millidegrees, rounded half up (NaN -> 0, saturated).
+pub fn angle_code(rad: f32) -> i32 {
+    let rad = f64::from(rad);
+    if rad.is_nan() {
+        return 0;
+    }
+    let mdeg = rad * (180_000.0 / core::f64::consts::PI) + 0.5;
+    if mdeg >= f64::from(i32::MAX) {
+        return i32::MAX;
+    }
+    if mdeg < f64::from(i32::MIN) {
+        return i32::MIN;
+    }
+    floor(mdeg) as i32
+}
+
+fn wrap(a: i32) -> i32 {
+    (a % FULL_TURN + FULL_TURN + HALF_TURN) % FULL_TURN - HALF_TURN
+}
+
+fn in_arc(a: i32, start: i32, span: i32) -> bool {
+    let rel = a - start;
+    (if rel < 0 { rel + FULL_TURN } else { rel }) < span
+}
+
+fn perceive_codes(ranges_mm: impl Iterator<Item = u16>, angle_min_mdeg: i32, angle_increment_mdeg: i32) -> Percept {
+    let mut a = wrap(angle_min_mdeg);
+    let step = angle_increment_mdeg.rem_euclid(FULL_TURN);
+    let (mut valid, mut near) = (0u8, 0u8);
+    let mut out = Percept {
+        k: 0,
+        left_mm: RANGE_NONE,
+        left_mdeg: 0,
+        right_mm: RANGE_NONE,
+        right_mdeg: 0,
+    };
+    for r in ranges_mm {
+        if r != RANGE_INVALID {
+            let mut inside = 0u8;
+            for (bit, &(start, span)) in ARCS.iter().enumerate() {
+                if in_arc(a, start, span) {
+                    inside |= 1 << bit;
+                }
+            }
+            valid |= inside;
+            if r < THRESHOLD_MM {
+                near |= inside;
+            }
+            if inside & 2 != 0 && r < out.left_mm {
+                out.left_mm = r;
+                out.left_mdeg = a;
+            }
+            if inside & 4 != 0 && r < out.right_mm {
+                out.right_mm = r;
+                out.right_mdeg = a;
+            }
+        }
+        a += step;
+        if a >= HALF_TURN {
+            a -= FULL_TURN;
+        }
+    }
+    let flags = near | (!valid & 7); // spec/wall_following.yaml:20: a sector with no valid beam is blocked
+    out.k = STATE_OF[usize::from(flags)];
+    out
+}
+
+/// The integer perception: beam i at `angle_min + i * angle_increment` millidegrees.
+pub fn perceive_mm(ranges_mm: &[u16], angle_min_mdeg: i32, angle_increment_mdeg: i32) -> Percept {
+    perceive_codes(ranges_mm.iter().copied(), angle_min_mdeg, angle_increment_mdeg)
+}
+
+/// Perception of a scan in metres and radians, as `sensor_msgs/LaserScan` carries it.
+pub fn perceive_ex(ranges: &[f32], angle_min: f32, angle_increment: f32) -> Percept {
+    perceive_codes(ranges.iter().map(|&r| range_code(r)), angle_code(angle_min), angle_code(angle_increment))
+}
+
+/// The state k of a scan in metres and radians.
+pub fn perceive(ranges: &[f32], angle_min: f32, angle_increment: f32) -> u8 {
+    perceive_ex(ranges, angle_min, angle_increment).k
+}
+
+impl Controller {
+    /// (v mm/s, omega mrad/s) for an action after `step`: the action's declared motion; forward steers along the wall.
+    pub fn command_mm(&self, action: i8, percept: &Percept) -> (i16, i16) {
+        let (v, omega) = match action {
+            FORWARD => (200, 0),
+            RIGHT => (0, -300),
+            LEFT => (0, 300),
+            STOP => (0, 0),
+            _ => (0, 0), // spec/wall_following.yaml:103: unknown -> stop
+        };
+        if action != FORWARD {
+            return (v, omega);
+        }
+        // spec/wall_following.yaml:113: wall following
+        let clockwise = self.fx >= 0;
+        let (d, other, sign, psi) = if clockwise {
+            (percept.left_mm, percept.right_mm, 1i64, wrap(percept.left_mdeg % FULL_TURN - (90000)))
+        } else {
+            (percept.right_mm, percept.left_mm, -1i64, wrap(percept.right_mdeg % FULL_TURN - (-90000)))
+        };
+        if d == RANGE_NONE || d >= 1500 {
+            return (v, omega); // engage below 1500 mm
+        }
+        let (d, other) = (i64::from(d), i64::from(other));
+        let mut target2: i64 = 1400; // twice the follow distance
+        if other != i64::from(RANGE_NONE) && d + other < 1400 {
+            target2 = d + other; // a corridor narrower than 1400 mm: keep to the middle
+        }
+        let acc = sign * 40960 * (2 * d - target2) + 1144 * i64::from(psi);
+        let limit: i64 = 300 << 16;
+        let omega = if acc >= limit {
+            300
+        } else if acc <= -limit {
+            -300
+        } else {
+            ((acc + 32768) >> 16) as i16
+        };
+        (v, omega)
+    }
+
+    /// (v m/s, omega rad/s): `command_mm` in SI units.
+    pub fn command(&self, action: i8, percept: &Percept) -> (f32, f32) {
+        let (v, omega) = self.command_mm(action, percept);
+        (f32::from(v) / 1000.0, f32::from(omega) / 1000.0)
+    }
+}
+
 
 #[cfg(not(any(test, feature = "std")))]
 #[panic_handler]
