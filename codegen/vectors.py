@@ -8,11 +8,14 @@ drive the counter to its bounds stay small on disk.
 from __future__ import annotations
 
 import json
+import math
 import random
+import struct
 from collections.abc import Iterable, Sequence
 from itertools import product
 from typing import Any
 
+from wallspec.spec import semantics
 from wallspec.spec.model import Spec
 from wallspec.spec.semantics import Controller, classify, decide
 
@@ -113,6 +116,197 @@ def vectors(spec: Spec) -> dict[str, Any]:
             for fx in ([edge] if ex.direction == "cw" else [edge - 1] if ex.direction == "ccw" else [edge, edge - 1])
         ],
         "sequences": _sequences(spec),
+        **_motion_vectors(spec),
+    }
+
+
+# -- perception and motion -----------------------------------------------------------------
+
+NONE, INVALID = semantics.RANGE_NONE, semantics.RANGE_INVALID
+
+
+def _percept(spec: Spec, p: semantics.Percept) -> list[int]:
+    """(k, then per followed side, cw side first: mm, mdeg), the order of every target's tuple."""
+    return [p.k, *[v for name in semantics.side_sensors(spec) for v in (p.side_mm[name], p.side_mdeg[name])]]
+
+
+def _scan(rng: random.Random, n: int) -> list[int]:
+    """Ranges in mm: mostly near and far returns, some invalid and some with no return."""
+    return [
+        rng.choice(
+            [rng.randint(1, 700), rng.randint(1, 3000), rng.randint(700, 65534), INVALID, NONE, rng.randint(690, 710)]
+        )
+        for _ in range(n)
+    ]
+
+
+def _perceive_cases(spec: Spec) -> list[tuple[str, list[int], int, int]]:
+    rng = random.Random(SEED)
+    threshold = min(semantics.milli(spec.threshold_m), NONE)
+    arcs = [semantics.sensor_arc(s) for s in spec.sensors]
+    cases: list[tuple[str, list[int], int, int]] = [
+        ("n0", [], 0, 1000),
+        ("n0_odd_angles", [], -(2**31), 2**31 - 1),
+        ("all_invalid", [INVALID] * 360, 0, 1000),
+        ("all_no_return", [NONE] * 360, 0, 1000),
+        ("all_near", [100] * 360, 0, 1000),
+        ("all_at_threshold", [threshold] * 360, 0, 1000),
+        ("all_below_threshold", [max(1, threshold - 1)] * 360, 0, 1000),
+    ]
+    cases += [
+        (f"n1_{a}_{r}", [r], a, 1000) for a in (0, 90000, -90000, 179999, -180000) for r in (1, threshold, NONE, 0)
+    ]
+    for j, (start, span) in enumerate(arcs):
+        name = spec.sensors[j].name
+        # A sector with no valid beam: its beams invalid, every other beam far.
+        blind = [INVALID if semantics.in_arc(semantics.wrap_mdeg(i * 1000), start, span) else 5000 for i in range(360)]
+        cases.append((f"{name}_no_valid_beam", blind, 0, 1000))
+        # Beams exactly on the sector's edges: the start belongs to it, the end does not.
+        end = semantics.wrap_mdeg(start + span)
+        for r in (threshold - 1, threshold, threshold + 1):
+            cases.append((f"{name}_start_edge_{r}", [r], start, 0))
+            cases.append((f"{name}_end_edge_{r}", [r], end, 0))
+            cases.append((f"{name}_edges_{r}", [r, r, r], start - 1, 1))
+    cases += [(f"random_360_{i:02d}", _scan(rng, 360), 0, 1000) for i in range(6)]
+    cases += [
+        (
+            f"random_shape_{i:02d}",
+            _scan(rng, rng.randint(1, 400)),
+            rng.randint(-400000, 400000),
+            rng.randint(-400000, 400000),
+        )
+        for i in range(8)
+    ]
+    cases += [(f"random_laser_{i:02d}", _scan(rng, 541), -135000, 500) for i in range(2)]
+    return cases
+
+
+def _command_cases(spec: Spec) -> list[dict[str, Any]]:
+    rng = random.Random(SEED + 1)
+    g = semantics.gains(spec)
+    sides = semantics.side_sensors(spec)
+    codes = sorted(a.code for a in spec.actions)
+    # From the initial state: cw after no step, ccw after two steps past a decrementing k1.
+    dec = min(spec.counter.decrement_when_k1, default=spec.initial_k1)
+    inc = min(spec.counter.increment_when_k1, default=spec.initial_k1)
+    prefixes = [[], [dec, dec], [inc] * 3, [dec] * 300]
+    distances = [1, 100, 500, 640, 699, 700, 701, 760, 1000, NONE]
+    bearings = [0, 90000, -90000, 179999, -180000, 45000, -135000]
+    if g is not None:
+        distances += [g.engage_mm - 1, g.engage_mm, g.follow_mm, g.centre_mm // 2, g.centre_mm - g.follow_mm]
+        offsets = (-1, 0, 1, -5000, 5000, -12000, 12000, -90000, 90000)
+        bearings += [b + d for b in g.bearing_mdeg.values() for d in offsets]
+    percepts: list[list[int]] = []
+    for d in distances:
+        for b in bearings:
+            side = [d, b] * len(sides)
+            percepts.append([1, *side])
+    for _ in range(200):
+        percepts.append(
+            [
+                rng.randint(1, len(spec.states)),
+                *[
+                    rng.choice([rng.randint(1, 2000), NONE]) if i % 2 == 0 else rng.randint(-180000, 179999)
+                    for i in range(2 * len(sides))
+                ],
+            ]
+        )
+    cases: list[dict[str, Any]] = []
+    for n, steps in enumerate(prefixes):
+        ctl = Controller(spec)
+        for k in steps:
+            ctl.step(k)
+        for i, percept in enumerate(percepts):
+            if (i + n) % len(prefixes) and i >= len(distances) * len(bearings):
+                continue  # the random percepts once each, spread over the prefixes
+            grid = i < len(distances) * len(bearings)
+            follow = [spec.code(spec.motion.follow_action)] if spec.motion else codes[:1]
+            for action in follow if grid else [*codes, -128, max(codes) + 1]:
+                p = semantics.Percept(
+                    percept[0],
+                    (),
+                    {name: percept[1 + 2 * j] for j, name in enumerate(sides)},
+                    {name: percept[2 + 2 * j] for j, name in enumerate(sides)},
+                )
+                v, omega = semantics.command(spec, ctl.fx, action, p)
+                cases.append(
+                    {"steps": runs(steps), "fx": ctl.fx, "action": action, "percept": percept, "v": v, "omega": omega}
+                )
+    return cases
+
+
+def _f32(x: float) -> float:
+    return float(struct.unpack("f", struct.pack("f", x))[0]) if math.isfinite(x) and abs(x) < 3e38 else x
+
+
+def _json_float(x: float) -> float | str:
+    return x if math.isfinite(x) else str(x)
+
+
+def _conversions() -> dict[str, list[dict[str, Any]]]:
+    """The float API's conversion, on values every float width holds exactly (f32)."""
+    ranges = [
+        0.0,
+        -0.0,
+        -1.0,
+        math.nan,
+        math.inf,
+        -math.inf,
+        1e-7,
+        0.0004,
+        0.0005,
+        0.0015,
+        0.6995,
+        0.7,
+        0.7005,
+        1.0,
+        10.0,
+        65.5,
+        65.534,
+        65.5345,
+        65.535,
+        1e9,
+        3.4e38,
+    ]
+    angles = [
+        0.0,
+        math.nan,
+        math.inf,
+        -math.inf,
+        math.pi,
+        -math.pi,
+        math.pi / 180,
+        2 * math.pi / 360,
+        -2.356194,
+        0.0043633,
+        1e-9,
+        1e10,
+        -1e10,
+        37.0,
+        -37.0,
+    ]
+    return {
+        "range_codes": [{"m": _json_float(_f32(r)), "mm": semantics.range_code(_f32(r))} for r in ranges],
+        "angle_codes": [{"rad": _json_float(_f32(a)), "mdeg": semantics.angle_code(_f32(a))} for a in angles],
+    }
+
+
+def _motion_vectors(spec: Spec) -> dict[str, Any]:
+    perceive = [
+        {
+            "name": name,
+            "ranges_mm": ranges,
+            "angle_min_mdeg": amin,
+            "angle_increment_mdeg": ainc,
+            "percept": _percept(spec, semantics.perceive(spec, ranges, amin, ainc)),
+        }
+        for name, ranges, amin, ainc in _perceive_cases(spec)
+    ]
+    return {
+        "perceive": perceive,
+        "command": _command_cases(spec),
+        "sides": list(semantics.side_sensors(spec)),
+        **_conversions(),
     }
 
 

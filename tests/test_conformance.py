@@ -24,6 +24,7 @@ from wallspec.verify.targets import (
     IMPLEMENTATIONS,
     SANITIZE,
     NativeLibrary,
+    PythonModule,
     Target,
     cargo_target_dir,
     load_target,
@@ -73,7 +74,7 @@ def test_rust_natively_passes_the_same_vectors() -> None:
         check=False,
     )
     assert result.returncode == 0, result.stdout + result.stderr
-    assert "4 passed" in result.stdout
+    assert "7 passed" in result.stdout
 
 
 @pytest.mark.skipif(not HAS_CARGO, reason="cargo is not installed")
@@ -226,3 +227,38 @@ def test_long_runs_reach_both_bounds(targets: dict[str, Target]) -> None:
     for target in targets.values():
         assert trace(target, [2] * 200)[1] == (2, 127)
         assert trace(target, [4] * 400)[1] == (4, -128)
+
+
+def _float(value: float | str) -> float:
+    return float(value)  # "nan", "inf" and "-inf" are strings in JSON
+
+
+def test_python_float_api_converts_as_the_vectors(targets: dict[str, Target], vectors: dict[str, Any]) -> None:
+    from wallspec.spec import semantics
+
+    python = targets["python"]
+    assert isinstance(python, PythonModule)
+    for case in vectors["range_codes"]:
+        assert python.module.range_code(_float(case["m"])) == case["mm"] == semantics.range_code(_float(case["m"]))
+    for case in vectors["angle_codes"]:
+        assert (
+            python.module.angle_code(_float(case["rad"])) == case["mdeg"] == semantics.angle_code(_float(case["rad"]))
+        )
+    # The float perception is the integer one behind the conversion, in every target.
+    ranges = [0.5, float("nan"), float("inf"), 0.0, -1.0, 0.7, 0.6996, 2.0] * 45
+    expected = targets["reference"].perceive(
+        [semantics.range_code(r) for r in ranges], semantics.angle_code(-3.0), semantics.angle_code(0.0174533)
+    )
+    for name, target in targets.items():
+        assert target.perceive_scan(ranges, -3.0, 0.0174533) == expected, name
+
+
+def test_vectors_cover_the_perception_edge_cases(vectors: dict[str, Any]) -> None:
+    names = {c["name"] for c in vectors["perceive"]}
+    assert {"n0", "all_invalid", "all_no_return", "front_no_valid_beam", "left_start_edge_700"} <= names
+    assert any(len(c["ranges_mm"]) == 1 for c in vectors["perceive"])
+    by_name = {c["name"]: c["percept"] for c in vectors["perceive"]}
+    assert by_name["n0"][0] == by_name["all_invalid"][0] == 8  # blind: every sector blocked
+    assert by_name["all_no_return"][0] == 1  # nothing within range: clear
+    assert by_name["all_at_threshold"][0] == 1 and by_name["all_below_threshold"][0] == 8
+    assert len({(c["v"], c["omega"]) for c in vectors["command"]}) > 20

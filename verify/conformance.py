@@ -49,6 +49,30 @@ def run_vectors(target: Target, vectors: dict[str, Any]) -> list[Mismatch]:
         final = {"k1": ctl.k1, "fx": ctl.fx}
         if final != seq["final"]:
             bad.append(Mismatch(f"sequence {seq['name']} final state", seq["final"], final))
+    bad += _run_motion(target, vectors)
+    return bad
+
+
+def _run_motion(target: Target, vectors: dict[str, Any]) -> list[Mismatch]:
+    """The perception and command vectors (integer units, as the C ABI)."""
+    bad: list[Mismatch] = []
+    for case in vectors["perceive"]:
+        got = list(target.perceive(case["ranges_mm"], case["angle_min_mdeg"], case["angle_increment_mdeg"]))
+        if got != case["percept"]:
+            bad.append(Mismatch(f"perceive {case['name']}", case["percept"], got))
+    for i, case in enumerate(vectors["command"]):
+        ctl = target.controller()
+        for k in expand(case["steps"]):
+            ctl.step(k)
+        got_cmd = list(ctl.command(case["action"], tuple(case["percept"])))
+        if got_cmd != [case["v"], case["omega"]]:
+            bad.append(
+                Mismatch(
+                    f"command {i} (fx={case['fx']}, action={case['action']}, percept={case['percept']})",
+                    [case["v"], case["omega"]],
+                    got_cmd,
+                )
+            )
     return bad
 
 
@@ -103,4 +127,49 @@ def c_header(vectors: dict[str, Any], name: str, prefix: str) -> str:
     lines += _c_array("step_runs", "step_run_t", steps)
     lines += _c_array("action_runs", "action_run_t", actions)
     lines += _c_array("sequences", "sequence_t", seqs)
+    lines += _c_motion(vectors, prefix)
     return "\n".join(lines) + "\n"
+
+
+def _c_motion(vectors: dict[str, Any], prefix: str) -> list[str]:
+    """Perception and command vectors, and the percept <-> values glue for the spec's sides."""
+    fields = ["k", *[f"{side}_{unit}" for side in vectors["sides"] for unit in ("mm", "mdeg")]]
+    ctypes = ["uint8_t", *["uint16_t", "int32_t"] * len(vectors["sides"])]
+    lines = [
+        f"typedef {prefix}_percept_t percept_t;",
+        f"#define PERCEIVE {prefix}_perceive",
+        f"#define PERCEIVE_EX {prefix}_perceive_ex",
+        f"#define COMMAND {prefix}_command",
+        f"#define PERCEPT_LEN {len(fields)}",
+        "static void percept_values(const percept_t *p, int32_t *v) { "
+        + " ".join(f"v[{i}] = (int32_t)p->{f};" for i, f in enumerate(fields))
+        + " }",
+        "static void percept_set(percept_t *p, const int32_t *v) { "
+        + " ".join(f"p->{f} = ({t})v[{i}];" for i, (f, t) in enumerate(zip(fields, ctypes, strict=True)))
+        + " }",
+        "typedef struct { const char *name; uint32_t first; uint16_t n; int32_t angle_min, angle_increment;"
+        " int32_t percept[PERCEPT_LEN]; } perceive_case_t;",
+        "typedef struct { uint32_t first_step, n_steps; int8_t action; int32_t percept[PERCEPT_LEN];"
+        " int16_t v, omega; } command_case_t;",
+    ]
+    ranges: list[str] = []
+    cases: list[str] = []
+    for c in vectors["perceive"]:
+        cases.append(
+            f'{{"{c["name"]}", {len(ranges)}u, {len(c["ranges_mm"])}u, {_int32(c["angle_min_mdeg"])}, '
+            f"{_int32(c['angle_increment_mdeg'])}, {{{', '.join(_int32(x) for x in c['percept'])}}}}}"
+        )
+        ranges += [f"{r}u" for r in c["ranges_mm"]]
+    steps: list[str] = []
+    commands: list[str] = []
+    for c in vectors["command"]:
+        commands.append(
+            f"{{{len(steps)}u, {len(c['steps'])}u, {c['action']}, {{{', '.join(_int32(x) for x in c['percept'])}}}, "
+            f"{c['v']}, {c['omega']}}}"
+        )
+        steps += [f"{{{v}u, {n}u}}" for v, n in c["steps"]]
+    lines += _c_array("scan_ranges", "uint16_t", ranges or ["0u"])
+    lines += _c_array("perceive_cases", "perceive_case_t", cases)
+    lines += _c_array("command_steps", "step_run_t", steps or ["{0u, 0u}"])
+    lines += _c_array("command_cases", "command_case_t", commands)
+    return lines

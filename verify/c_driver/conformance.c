@@ -55,6 +55,44 @@ int main(void)
             failures++;
         }
     }
+    for (i = 0; i < COUNT(perceive_cases); i++) {
+        const perceive_case_t *c = &perceive_cases[i];
+        percept_t p;
+        int32_t got[PERCEPT_LEN];
+        uint8_t k = PERCEIVE(&scan_ranges[c->first], c->n, c->angle_min, c->angle_increment);
+        size_t j;
+        PERCEIVE_EX(&scan_ranges[c->first], c->n, c->angle_min, c->angle_increment, &p);
+        percept_values(&p, got);
+        checked++;
+        for (j = 0; j < PERCEPT_LEN; j++) {
+            if (got[j] != c->percept[j] || k != p.k) {
+                printf("perceive %s: field %lu expected %ld, got %ld (k %u)\n", c->name, (unsigned long)j,
+                       (long)c->percept[j], (long)got[j], k);
+                failures++;
+                break;
+            }
+        }
+    }
+    for (i = 0; i < COUNT(command_cases); i++) {
+        const command_case_t *c = &command_cases[i];
+        state_t s;
+        percept_t p;
+        int16_t v, omega;
+        uint32_t r, n;
+        INIT(&s);
+        for (r = c->first_step; r < c->first_step + c->n_steps; r++) {
+            for (n = 0; n < command_steps[r].repeat; n++) {
+                (void)STEP(&s, command_steps[r].value);
+            }
+        }
+        percept_set(&p, c->percept);
+        COMMAND(&s, c->action, &p, &v, &omega);
+        checked++;
+        if (v != c->v || omega != c->omega) {
+            printf("command %lu: expected (%d, %d), got (%d, %d)\n", (unsigned long)i, c->v, c->omega, v, omega);
+            failures++;
+        }
+    }
     printf("%lu checked, %lu failed\n", checked, failures);
     return failures == 0 ? 0 : 1;
 }

@@ -6,7 +6,7 @@
 //!
 //! The crate has no dependencies, so a small JSON reader for the vector file lives here.
 
-use super::{classify, decide, Controller};
+use super::{angle_code, classify, decide, perceive_mm, range_code, Controller, Percept};
 use std::collections::BTreeMap;
 
 #[derive(Debug)]
@@ -14,6 +14,7 @@ enum Json {
     Null,
     Bool(bool),
     Int(i64),
+    Float(f64),
     Str(String),
     List(Vec<Json>),
     Map(BTreeMap<String, Json>),
@@ -30,6 +31,15 @@ impl Json {
         match self {
             Json::Int(i) => *i,
             other => panic!("expected an integer, got {other:?}"),
+        }
+    }
+    /// A float, or one of the strings "nan", "inf", "-inf" JSON cannot hold.
+    fn float(&self) -> f64 {
+        match self {
+            Json::Float(f) => *f,
+            Json::Int(i) => *i as f64,
+            Json::Str(s) => s.parse().unwrap_or_else(|_| panic!("not a float: {s}")),
+            other => panic!("expected a float, got {other:?}"),
         }
     }
     fn list(&self) -> &[Json] {
@@ -145,10 +155,15 @@ impl Reader<'_> {
             }
             _ => {
                 let start = self.at;
-                while self.at < self.text.len() && (self.text[self.at] == b'-' || self.text[self.at].is_ascii_digit()) {
+                while self.at < self.text.len() && (b"+-.eE".contains(&self.text[self.at]) || self.text[self.at].is_ascii_digit()) {
                     self.at += 1;
                 }
-                Json::Int(std::str::from_utf8(&self.text[start..self.at]).unwrap().parse().unwrap())
+                let number = std::str::from_utf8(&self.text[start..self.at]).unwrap();
+                if number.contains(['.', 'e', 'E']) {
+                    Json::Float(number.parse().unwrap())
+                } else {
+                    Json::Int(number.parse().unwrap())
+                }
             }
         }
     }
@@ -203,5 +218,55 @@ fn step_sequences_match_vectors() {
         assert_eq!(got, expand(seq.get("actions")), "actions of sequence {name}");
         let last = seq.get("final");
         assert_eq!((i64::from(c.k1), i64::from(c.fx)), (last.get("k1").int(), last.get("fx").int()), "final state of {name}");
+    }
+}
+
+
+fn percept_from(values: &[Json]) -> Percept {
+    let v: Vec<i64> = values.iter().map(Json::int).collect();
+    Percept {
+        k: v[0] as u8,
+        left_mm: v[1] as u16,
+        left_mdeg: v[2] as i32,
+        right_mm: v[3] as u16,
+        right_mdeg: v[4] as i32,
+    }
+}
+
+#[test]
+fn perceive_matches_vectors() {
+    for case in vectors().get("perceive").list() {
+        let ranges: Vec<u16> = case.get("ranges_mm").list().iter().map(|r| r.int() as u16).collect();
+        let (amin, ainc) = (case.get("angle_min_mdeg").int() as i32, case.get("angle_increment_mdeg").int() as i32);
+        let name = match case.get("name") {
+            Json::Str(s) => s.as_str(),
+            _ => "?",
+        };
+        assert_eq!(perceive_mm(&ranges, amin, ainc), percept_from(case.get("percept").list()), "perceive {name}");
+    }
+}
+
+#[test]
+fn command_matches_vectors() {
+    for (i, case) in vectors().get("command").list().iter().enumerate() {
+        let mut c = Controller::new();
+        for k in expand(case.get("steps")) {
+            c.step(k as u8);
+        }
+        let got = c.command_mm(case.get("action").int() as i8, &percept_from(case.get("percept").list()));
+        assert_eq!((i64::from(got.0), i64::from(got.1)), (case.get("v").int(), case.get("omega").int()), "command {i}");
+    }
+}
+
+#[test]
+fn float_conversions_match_vectors() {
+    let v = vectors();
+    for case in v.get("range_codes").list() {
+        let r = case.get("m").float() as f32;
+        assert_eq!(i64::from(range_code(r)), case.get("mm").int(), "range_code({r})");
+    }
+    for case in v.get("angle_codes").list() {
+        let a = case.get("rad").float() as f32;
+        assert_eq!(i64::from(angle_code(a)), case.get("mdeg").int(), "angle_code({a})");
     }
 }
