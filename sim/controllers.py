@@ -1,28 +1,28 @@
 """Controllers for the closed loop, from a spec and any of its implementations.
 
-The robot's sectors, threshold and motion commands come from the spec; the decision comes
-from the chosen target (reference, python, c or rust) through verify.targets.
+Perception, decision and velocity command all come from the chosen target (reference, python,
+c or rust) through verify.targets: the simulator runs what the firmware runs. The robot's
+sectors and threshold come from the spec only for fault injection and metrics.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from wallspec.sim.geometry import FloatArray
 from wallspec.spec.model import Spec
-from wallspec.verify.targets import Stepper, Target, load_target
+from wallspec.verify.targets import PerceptTuple, Stepper, Target, load_target
 
 from .robot import DEFAULT_ROBOT_RADIUS_M, RobotConfig, Sector
 
 
 def robot_from_spec(spec: Spec, radius_m: float = DEFAULT_ROBOT_RADIUS_M) -> RobotConfig:
-    """The robot the spec describes: its sectors in sensor order, threshold and motions."""
+    """The robot the spec describes: its sectors in sensor order and its threshold."""
     sectors = tuple(
         Sector(s.name, s.from_deg, s.to_deg if s.to_deg > s.from_deg else s.to_deg + 360.0) for s in spec.sensors
     )
-    motions = {a.code: (a.v_mps, a.omega_radps) for a in spec.actions}
-    return RobotConfig(radius_m=radius_m, sectors=sectors, threshold_m=spec.threshold_m, motions=motions)
+    return RobotConfig(radius_m=radius_m, sectors=sectors, threshold_m=spec.threshold_m)
 
 
 @dataclass
@@ -32,11 +32,15 @@ class TargetController:
     target: Target
     stepper: Stepper
 
-    def classify(self, flags: Sequence[bool]) -> int:
-        return self.target.classify(flags)
+    def perceive(self, ranges_m: FloatArray, angle_min: float, angle_increment: float) -> PerceptTuple:
+        return self.target.perceive_scan(ranges_m, angle_min, angle_increment)
 
     def step(self, k: int) -> int:
         return self.stepper.step(k)
+
+    def command(self, action: int, percept: PerceptTuple) -> tuple[float, float]:
+        v_mmps, omega_mradps = self.stepper.command(action, percept)
+        return v_mmps / 1000.0, omega_mradps / 1000.0
 
     @property
     def k1(self) -> int:

@@ -11,23 +11,18 @@ Ray casting
     extended centre line, beyond the wall's end, chipmunk may report a ray at the face line
     although it entered the capsule earlier through the end cap; we report the cap.
 
-Perception policy (one obstacle flag per sector)
-    * ``inf`` (or anything beyond the maximum range): no return in range -> the beam is clear.
-    * ``0``, negative values and ``NaN``: an invalid beam (dropout) -> ignored.
-    * A sector is flagged when at least one *valid* beam in it reads strictly less than the
-      threshold.
-    * A sector with no valid beam at all is flagged as an obstacle (blind is treated as
-      blocked): the safe choice, since a blind front sector then never lets the robot drive
-      forward into something it cannot see.
+Perception is not here: the closed loop hands every scan to the generated perception of the
+target under test (``wf_perceive_ex`` and its Python and Rust twins), whose invalid-beam policy
+the spec declares (``sensing.beams``).  This module only makes the scan: the ray casting, and the
+faults (noise, dropouts, a blinded sector).
 
-Beam ``i`` of ``n`` points ``i * 360 / n`` degrees counter-clockwise from the heading; a beam
-belongs to a sector by its angle (see :class:`sim.robot.Sector`), never by its index.
+Beam ``i`` of ``n`` points ``i * 360 / n`` degrees counter-clockwise from the heading: the scan's
+``angle_min`` is 0 and its ``angle_increment`` ``2 pi / n`` (:func:`scan_angles`).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -37,6 +32,7 @@ from numpy.typing import NDArray
 from wallspec.sim.geometry import FloatArray, closed_edges, open_edges, signed_area
 from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, Sector
 from wallspec.sim.world import World
+from wallspec.spec import semantics
 
 BoolArray = NDArray[np.bool_]
 
@@ -241,36 +237,23 @@ class RayCaster:
         return best
 
 
-def sector_masks(sectors: Sequence[Sector], beam_angles_deg: FloatArray) -> BoolArray:
-    """(n_sectors, n_beams) membership by angle: closed intervals, modulo 360 degrees."""
-    ang = np.asarray(beam_angles_deg, dtype=np.float64)
-    rows = []
-    for sec in sectors:
-        span = sec.to_deg - sec.from_deg
-        rel = np.mod(ang - sec.from_deg, 360.0)
-        # rel is in [0, 360); a beam exactly at to_deg may land at ~span or at ~0 after wrap.
-        inside = (rel <= span + 1e-9) | (rel >= 360.0 - 1e-9)
-        if not inside.any():
-            raise ValueError(f"sector {sec.name!r} [{sec.from_deg}, {sec.to_deg}] contains no lidar beam")
-        rows.append(inside)
-    return np.stack(rows)
+def scan_angles(beams: int) -> tuple[float, float]:
+    """(angle_min, angle_increment) in radians, as a sensor_msgs/LaserScan would carry them."""
+    return 0.0, 2.0 * math.pi / beams
 
 
-class Perception:
-    """Turns a scan into one obstacle flag per sector (policy in the module docstring)."""
-
-    def __init__(self, sectors: Sequence[Sector], beam_angles_deg: FloatArray, threshold_m: float) -> None:
-        self.sectors = tuple(sectors)
-        self.threshold_m = float(threshold_m)
-        self.masks = sector_masks(self.sectors, beam_angles_deg)
-        self._masks_t = self.masks.T  # boolean matrix products answer "any beam in sector"
-
-    def flags(self, ranges: FloatArray) -> tuple[bool, ...]:
-        valid = ranges > 0.0  # False for 0, negative and NaN readings; True for inf
-        near = ranges < self.threshold_m  # False for NaN and inf
-        near &= valid
-        blocked = (near @ self._masks_t) | ~(valid @ self._masks_t)
-        return tuple(blocked.tolist())
+def sector_beams(sector: Sector, beams: int) -> BoolArray:
+    """The beams of a scan that the perception counts in ``sector`` (for blinding it): the
+    spec's half-open arcs on the angles as the perception receives them."""
+    start, span = semantics.arc(sector.from_deg, sector.to_deg)
+    angle_min, increment = (semantics.angle_code(a) for a in scan_angles(beams))
+    inside = np.array(
+        [semantics.in_arc(semantics.wrap_mdeg(angle_min + i * increment), start, span) for i in range(beams)],
+        dtype=bool,
+    )
+    if not inside.any():
+        raise ValueError(f"sector {sector.name!r} [{sector.from_deg}, {sector.to_deg}) contains no lidar beam")
+    return inside
 
 
 class Lidar:
@@ -290,7 +273,6 @@ class Lidar:
         if caster.beams != config.beams or caster.max_range != config.range_m:
             raise ValueError("caster and lidar config disagree on beams or range")
         self.config = config
-        self.angles_deg = beam_angles_deg(config.beams)
         self.caster = caster
         self._rng = rng
         self._row = self._BLOCK

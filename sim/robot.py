@@ -2,19 +2,21 @@
 
 The rule base itself lives in the spec; the simulator only needs what is declared here:
 
-* :class:`Sector` / :class:`RobotConfig` -- the sensing sectors, the obstacle threshold and the
-  action-code -> (v, omega) table, normally built from the spec by the caller, plus the robot
-  radius, which is a property of the *simulated body* and therefore owned by ``sim``
+* :class:`Sector` / :class:`RobotConfig` -- the sensing sectors (for blinding one) and the
+  obstacle threshold (for the coverage metric), normally built from the spec by the caller, plus
+  the robot radius, which is a property of the *simulated body* and therefore owned by ``sim``
   (:data:`DEFAULT_ROBOT_RADIUS_M`).
-* :class:`Controller` -- the two calls the closed loop makes once per lidar scan.
+* :class:`Controller` -- the three calls the closed loop makes once per lidar scan: perception,
+  step and command, all of them the generated code of the target under test.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
-from types import MappingProxyType
-from typing import Protocol, runtime_checkable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
+
+if TYPE_CHECKING:  # numpy stays unimported for the CLI, which reads the constants below
+    from wallspec.sim.geometry import FloatArray
 
 #: Radius of the simulated circular differential-drive robot, in metres.
 #: 0.18 m is the footprint of the common round research bases (e.g. a Kobuki base is 0.176 m);
@@ -35,9 +37,9 @@ MAX_LAP_TIME_S = 900.0
 class Sector:
     """An angular sensing sector, in degrees counter-clockwise from the robot heading.
 
-    A beam at angle ``a`` belongs to the sector when ``from_deg <= a <= to_deg`` (closed interval,
-    angles compared modulo 360), so a beam exactly on a shared boundary counts for both sectors.
-    ``to_deg - from_deg`` must be in (0, 360].
+    A beam at angle ``a`` belongs to the sector when ``from_deg <= a < to_deg`` (half-open,
+    angles compared modulo 360, as the spec's sectors), so a beam exactly on a shared boundary
+    counts for the sector it starts. ``to_deg - from_deg`` must be in (0, 360].
     """
 
     name: str
@@ -52,17 +54,13 @@ class Sector:
 
 @dataclass(frozen=True)
 class RobotConfig:
-    """Everything about the robot that the closed loop needs.
-
-    ``sectors`` are in the order the controller's ``classify`` expects its flags (the paper spec:
-    front, left, right).  ``motions`` maps each action code the controller may return to a body
-    velocity command ``(v m/s, omega rad/s)``; omega is counter-clockwise positive.
-    """
+    """What the closed loop needs about the robot besides its controller: the body radius, the
+    sectors (in sensor order; a fault may blind one) and the obstacle threshold (the reach of
+    the wall-coverage metric)."""
 
     radius_m: float
     sectors: tuple[Sector, ...]
     threshold_m: float
-    motions: Mapping[int, tuple[float, float]] = field(hash=False)
 
     def __post_init__(self) -> None:
         if not self.radius_m > 0.0:
@@ -71,20 +69,24 @@ class RobotConfig:
             raise ValueError(f"threshold_m must be > 0, got {self.threshold_m}")
         if not self.sectors:
             raise ValueError("at least one sector is required")
-        if not self.motions:
-            raise ValueError("motions must map at least one action code")
-        object.__setattr__(self, "motions", MappingProxyType(dict(self.motions)))
+
+
+Percept = tuple[int, ...]
+"""What a controller's perception returns: k first, then whatever its command needs."""
 
 
 @runtime_checkable
 class Controller(Protocol):
     """What the simulator calls once per lidar scan, in this order."""
 
-    def classify(self, flags: Sequence[bool]) -> int:
-        """Map one obstacle flag per sector (in ``RobotConfig.sectors`` order) to a state k."""
+    def perceive(self, ranges_m: FloatArray, angle_min: float, angle_increment: float) -> Percept:
+        """One scan (metres, radians, as sensor_msgs/LaserScan) -> the percept, k first."""
         ...
 
     def step(self, k: int) -> int:
-        """Advance the controller with state k and return the action code to hold until the
-        next scan."""
+        """Advance the controller with state k and return the action code."""
+        ...
+
+    def command(self, action: int, percept: Percept) -> tuple[float, float]:
+        """The body velocity (v m/s, omega rad/s counter-clockwise) to hold until the next scan."""
         ...

@@ -1,4 +1,7 @@
-"""The closed loop: perception -> controller.classify -> controller.step -> motion.
+"""The closed loop: lidar scan -> controller.perceive -> controller.step -> controller.command.
+
+All three controller calls are the generated code of the target under test (perception,
+decision and velocity command), so a lap exercises what the firmware runs.
 
 Timing: physics runs at a fixed ``physics_hz`` (default 50 Hz); the lidar scans at
 ``lidar.rate_hz`` (10 Hz).  At every scan the controller is stepped exactly once and its action
@@ -32,7 +35,7 @@ from wallspec.sim.laps import (
     repeated_path,
     wall_coverage,
 )
-from wallspec.sim.lidar import Lidar, LidarConfig, Perception, RayCaster
+from wallspec.sim.lidar import Lidar, LidarConfig, RayCaster, scan_angles, sector_beams
 from wallspec.sim.physics import PhysicsWorld
 from wallspec.sim.robot import Controller, RobotConfig
 from wallspec.sim.world import WALL_RADIUS_M, World
@@ -105,15 +108,14 @@ class RunResult:
     scans: int
     actions_sha256: str
     time_physics_s: float
-    time_lidar_s: float  # ray casting, noise and sector perception
-    time_controller_s: float  # classify + step
+    time_lidar_s: float  # ray casting and noise
+    time_controller_s: float  # perceive + step + command
     time_metrics_s: float  # post-run metrics (not part of wall_time_s)
     t: FloatArray = field(repr=False)  # scan times, s
     pose: FloatArray = field(repr=False)  # (scans, 3): x, y, unwrapped heading (rad) at scan
     k: IntArray = field(repr=False)
     k1: IntArray = field(repr=False)  # previous k (1 before the first scan)
     action: IntArray = field(repr=False)
-    flags: NDArray[np.bool_] = field(repr=False)  # (scans, n_sectors)
     lap_index: int | None = None
     paper_lap_index: int | None = None
 
@@ -169,8 +171,7 @@ def simulate(
     phys = PhysicsWorld(segments, WALL_RADIUS_M, robot.radius_m, start, cfg.physics_hz)
     caster = RayCaster.from_world(world, WALL_RADIUS_M, cfg.lidar.beams, cfg.lidar.range_m)
     lidar = Lidar(cfg.lidar, caster, np.random.default_rng(seed))
-    perception = Perception(robot.sectors, lidar.angles_deg, robot.threshold_m)
-    motions = dict(robot.motions)
+    angle_min, angle_increment = scan_angles(cfg.lidar.beams)
     n_hold = cfg.steps_per_scan
     scan_dt = 1.0 / cfg.lidar.rate_hz
     max_scans = max(1, math.ceil(max_time_s * cfg.lidar.rate_hz - 1e-9))
@@ -181,8 +182,8 @@ def simulate(
         names = [s.name for s in robot.sectors]
         if cfg.blind.sector not in names:
             raise ValueError(f"cannot blind sector {cfg.blind.sector!r}: the robot has {', '.join(names)}")
-        blind_mask = perception.masks[names.index(cfg.blind.sector)]
-    late: deque[tuple[bool, ...]] = deque(maxlen=cfg.latency_scans + 1)
+        blind_mask = sector_beams(robot.sectors[names.index(cfg.blind.sector)], cfg.lidar.beams)
+    late: deque[FloatArray] = deque(maxlen=cfg.latency_scans + 1)
     detector = StrictLapDetector(start, criteria)
 
     ts: list[float] = []
@@ -192,7 +193,6 @@ def simulate(
     ks: list[int] = []
     k1s: list[int] = []
     acts: list[int] = []
-    flag_log: list[tuple[bool, ...]] = []
     t_phys = t_lidar = t_ctrl = 0.0
     prev_k = 1
     lap_idx: int | None = None
@@ -208,13 +208,14 @@ def simulate(
         ranges = lidar.scan(x, y, h)
         if blind_mask is not None and cfg.blind is not None and cfg.blind.active(i * scan_dt):
             ranges[blind_mask] = np.nan
-        late.append(perception.flags(ranges))
-        flags = late[0]  # with latency, the oldest scan kept; the first scans see the first
+        late.append(ranges)
+        scan = late[0]  # with latency, the oldest scan kept; the first scans see the first
         c1 = clock()
-        k = controller.classify(flags)
+        percept = controller.perceive(scan, angle_min, angle_increment)
+        k = percept[0]
         action = controller.step(k)
+        v, omega = controller.command(action, percept)
         c2 = clock()
-        flag_log.append(flags)
         ks.append(k)
         k1s.append(prev_k)
         acts.append(action)
@@ -225,13 +226,6 @@ def simulate(
             lap_idx = i
             if cfg.stop_at_lap:
                 break
-        try:
-            v, omega = motions[action]
-        except KeyError:
-            raise ValueError(
-                f"controller returned action code {action!r}, which the robot config does not "
-                f"map to a motion (known: {sorted(motions)})"
-            ) from None
         c3 = clock()
         phys.advance(v, omega, n_hold)
         t_phys += clock() - c3
@@ -283,7 +277,6 @@ def simulate(
         k=np.asarray(ks, dtype=np.int64),
         k1=np.asarray(k1s, dtype=np.int64),
         action=np.asarray(acts, dtype=np.int64),
-        flags=np.asarray(flag_log, dtype=bool).reshape(len(flag_log), len(robot.sectors)),
         lap_index=lap_idx,
         paper_lap_index=paper_idx,
     )

@@ -7,7 +7,7 @@ directly and favour obviousness over speed.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 from .model import DIRECTIONS, FX, Direction, Sensor, Spec
@@ -198,7 +198,7 @@ def perceive(spec: Spec, ranges_mm: Sequence[int], angle_min_mdeg: int, angle_in
     )
 
 
-def perceive_scan(spec: Spec, ranges_m: Sequence[float], angle_min: float, angle_increment: float) -> Percept:
+def perceive_scan(spec: Spec, ranges_m: Iterable[float], angle_min: float, angle_increment: float) -> Percept:
     """The float API every target offers (sensor_msgs/LaserScan units): a thin conversion."""
     return perceive(spec, [range_code(r) for r in ranges_m], angle_code(angle_min), angle_code(angle_increment))
 

@@ -262,3 +262,14 @@ def test_vectors_cover_the_perception_edge_cases(vectors: dict[str, Any]) -> Non
     assert by_name["all_no_return"][0] == 1  # nothing within range: clear
     assert by_name["all_at_threshold"][0] == 1 and by_name["all_below_threshold"][0] == 8
     assert len({(c["v"], c["omega"]) for c in vectors["command"]}) > 20
+
+
+@settings(max_examples=300, deadline=None)
+@given(ranges=st.lists(st.floats(allow_nan=True, allow_infinity=True, width=64), max_size=40))
+def test_the_harness_conversion_is_the_reference_one(ranges: list[float]) -> None:
+    from wallspec.spec import semantics
+    from wallspec.verify.targets import range_codes
+
+    edges = [0.0004999, 0.0005, 65.5344999, 65.5345, 65.535, 5e-324, -5e-324]
+    values = ranges + edges
+    assert range_codes(values).tolist() == [semantics.range_code(r) for r in values]

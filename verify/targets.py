@@ -12,11 +12,14 @@ import os
 import shutil
 import subprocess
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
 from typing import Any, Protocol
+
+import numpy as np
+import numpy.typing as npt
 
 from wallspec.spec import semantics
 from wallspec.spec.model import Spec
@@ -56,7 +59,7 @@ class Target(Protocol):
         """The integer perception (the C ABI's units)."""
         ...
 
-    def perceive_scan(self, ranges_m: Sequence[float], angle_min: float, angle_increment: float) -> PerceptTuple:
+    def perceive_scan(self, ranges_m: Iterable[float], angle_min: float, angle_increment: float) -> PerceptTuple:
         """The float perception (sensor_msgs/LaserScan units)."""
         ...
 
@@ -95,7 +98,7 @@ class Reference:
     def perceive(self, ranges_mm: Sequence[int], angle_min_mdeg: int, angle_increment_mdeg: int) -> PerceptTuple:
         return _as_tuple(self.spec, semantics.perceive(self.spec, ranges_mm, angle_min_mdeg, angle_increment_mdeg))
 
-    def perceive_scan(self, ranges_m: Sequence[float], angle_min: float, angle_increment: float) -> PerceptTuple:
+    def perceive_scan(self, ranges_m: Iterable[float], angle_min: float, angle_increment: float) -> PerceptTuple:
         return _as_tuple(self.spec, semantics.perceive_scan(self.spec, ranges_m, angle_min, angle_increment))
 
 
@@ -116,7 +119,7 @@ class PythonModule:
     def perceive(self, ranges_mm: Sequence[int], angle_min_mdeg: int, angle_increment_mdeg: int) -> PerceptTuple:
         return tuple(self.module.perceive_mm(ranges_mm, angle_min_mdeg, angle_increment_mdeg))
 
-    def perceive_scan(self, ranges_m: Sequence[float], angle_min: float, angle_increment: float) -> PerceptTuple:
+    def perceive_scan(self, ranges_m: Iterable[float], angle_min: float, angle_increment: float) -> PerceptTuple:
         return tuple(self.module.perceive_ex(ranges_m, angle_min, angle_increment))
 
 
@@ -236,10 +239,31 @@ class NativeLibrary:
             raise BuildError(f"{self.name}: {self._prefix}_perceive gave k={k} but _perceive_ex k={out.k}")
         return tuple(int(getattr(out, field[0])) for field in out._fields_)
 
-    def perceive_scan(self, ranges_m: Sequence[float], angle_min: float, angle_increment: float) -> PerceptTuple:
-        """The C ABI has integers only: the reference's conversion, then perceive."""
-        codes = [semantics.range_code(float(r)) for r in ranges_m]
-        return self.perceive(codes, semantics.angle_code(angle_min), semantics.angle_code(angle_increment))
+    def perceive_scan(self, ranges_m: Iterable[float], angle_min: float, angle_increment: float) -> PerceptTuple:
+        """The C ABI has integers only: the float API's conversion (``range_codes``), then
+        wf_perceive_ex on the codes in place."""
+        codes = range_codes(ranges_m)
+        n = len(codes)
+        if n > 0xFFFF:
+            raise ValueError(f"a scan has at most 65535 beams, got {n}")
+        out = self.percept_type()
+        buf = codes.ctypes.data_as(ctypes.POINTER(ctypes.c_uint16))
+        amin, ainc = semantics.angle_code(angle_min), semantics.angle_code(angle_increment)
+        self.fn("perceive_ex")(buf, n, amin, ainc, ctypes.byref(out))
+        return tuple(int(getattr(out, field[0])) for field in out._fields_)
+
+
+def range_codes(ranges_m: Iterable[float]) -> npt.NDArray[np.uint16]:
+    """``semantics.range_code`` of every beam at once (the simulator's scans are numpy arrays);
+    tests/test_conformance.py checks that the two agree on every float."""
+    r = np.asarray(list(ranges_m) if not isinstance(ranges_m, np.ndarray) else ranges_m, dtype=np.float64)
+    with np.errstate(invalid="ignore", over="ignore"):
+        mm = r * 1000.0
+        codes = np.floor(mm + 0.5)
+        np.maximum(codes, 1.0, out=codes)
+        codes[~(mm < semantics.RANGE_NONE - 0.5)] = semantics.RANGE_NONE  # inf and beyond
+        codes[~(r > 0.0)] = semantics.RANGE_INVALID  # NaN, 0 and negative
+    return np.ascontiguousarray(codes.astype(np.uint16))
 
 
 def _digest(paths: Sequence[Path], *extra: str) -> str:

@@ -7,16 +7,17 @@ controller for physics tests.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from functools import cache
 
 import pytest
 
 from tests.conftest import PAPER
 from wallspec.sim.controllers import TargetController, controller, robot_from_spec
-from wallspec.sim.robot import RobotConfig
+from wallspec.sim.geometry import FloatArray
+from wallspec.sim.robot import Percept, RobotConfig
 from wallspec.spec import Spec, load
-from wallspec.spec.semantics import classify
+from wallspec.spec.semantics import perceive_scan
 
 
 @cache
@@ -32,18 +33,23 @@ FORWARD, RIGHT, LEFT = (paper_spec().code(name) for name in ("forward", "right",
 
 
 class ConstantController:
-    """Classifies like the rule base but always returns the same action."""
+    """Perceives like the rule base but always returns the same action, moving with that
+    action's declared (v, omega): no wall following, a test double for the physics."""
 
     def __init__(self, action: int) -> None:
         self.action = action
         self.k1 = 1
 
-    def classify(self, flags: Sequence[bool]) -> int:
-        return classify(paper_spec(), flags)
+    def perceive(self, ranges_m: FloatArray, angle_min: float, angle_increment: float) -> Percept:
+        return (perceive_scan(paper_spec(), ranges_m, angle_min, angle_increment).k,)
 
     def step(self, k: int) -> int:
         self.k1 = k
         return self.action
+
+    def command(self, action: int, percept: Percept) -> tuple[float, float]:
+        chosen = next(a for a in paper_spec().actions if a.code == action)
+        return chosen.v_mps, chosen.omega_radps
 
 
 def pytest_configure(config: pytest.Config) -> None:

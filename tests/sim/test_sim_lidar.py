@@ -1,4 +1,4 @@
-"""The numpy ray caster against pymunk, and the sector perception policy."""
+"""The numpy ray caster against pymunk, and the scan as the generated perception sees it."""
 
 from __future__ import annotations
 
@@ -10,9 +10,10 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from tests.sim.conftest import paper_robot
+from tests.sim.conftest import paper_robot, paper_spec
+from wallspec.sim.controllers import controller
 from wallspec.sim.geometry import point_in_polygon, point_segment_distances
-from wallspec.sim.lidar import Lidar, LidarConfig, Perception, RayCaster, beam_angles_deg, sector_masks
+from wallspec.sim.lidar import Lidar, LidarConfig, RayCaster, beam_angles_deg, scan_angles, sector_beams
 from wallspec.sim.lidar import pymunk_scan as lidar_pymunk_scan
 from wallspec.sim.robot import Sector
 from wallspec.sim.world import WALL_RADIUS_M, World, builtin_world, parse_world
@@ -157,43 +158,45 @@ def test_out_of_range_is_inf() -> None:
 
 
 # ---------------------------------------------------------------------------- perception
+# The closed loop perceives through the generated code of the target under test; here the
+# generated Python module, fed the scan exactly as simulate() feeds it.
 
 ANGLES = beam_angles_deg(BEAMS)
 
 
-def perception() -> Perception:
-    return Perception(PAPER_SECTORS, ANGLES, threshold_m=0.7)
+def flags_k(ranges: np.ndarray) -> int:
+    ctl = controller("python", paper_spec())
+    return ctl.perceive(ranges, *scan_angles(BEAMS))[0]
 
 
-def test_sectors_are_by_angle_not_index() -> None:
+def test_sectors_are_by_angle_not_index_and_half_open() -> None:
     for beams in (360, 720, 90):
-        masks = sector_masks(PAPER_SECTORS, beam_angles_deg(beams))
         ang = beam_angles_deg(beams)
-        front = ang[masks[0]]
-        left = ang[masks[1]]
-        right = ang[masks[2]]
-        assert set(front) == {a for a in ang if a <= 30 or a >= 330}
-        assert set(left) == {a for a in ang if 30 <= a <= 120}
-        assert set(right) == {a for a in ang if 240 <= a <= 330}
+        front, left, right = (ang[sector_beams(s, beams)] for s in PAPER_SECTORS)
+        assert set(front) == {a for a in ang if a < 30 or a >= 330}
+        assert set(left) == {a for a in ang if 30 <= a < 120}
+        assert set(right) == {a for a in ang if 240 <= a < 330}
 
 
 def test_empty_sector_is_a_configuration_error() -> None:
     with pytest.raises(ValueError, match="contains no lidar beam"):
-        sector_masks([Sector("sliver", 10.2, 10.4)], ANGLES)
+        sector_beams(Sector("sliver", 10.2, 10.4), BEAMS)
 
 
 def test_inf_means_clear() -> None:
-    assert perception().flags(np.full(BEAMS, np.inf)) == (False, False, False)
+    assert flags_k(np.full(BEAMS, np.inf)) == 1  # clear
 
 
 def test_near_reading_flags_its_sector_only() -> None:
     r = np.full(BEAMS, 5.0)
     r[90] = 0.5  # straight left
-    assert perception().flags(r) == (False, True, False)
+    assert flags_k(r) == 2  # left_wall
     r[90] = 0.7  # the threshold itself is not "closer than"
-    assert perception().flags(r) == (False, False, False)
-    r[30] = 0.3  # on the front/left boundary: both
-    assert perception().flags(r) == (True, True, False)
+    assert flags_k(r) == 1
+    r[30] = 0.3  # on the front/left boundary: the sector it starts, left
+    assert flags_k(r) == 2
+    r[330] = 0.3  # the start of front
+    assert flags_k(r) == 5  # left_front
 
 
 @pytest.mark.parametrize("invalid", [0.0, math.nan, -1.0])
@@ -201,16 +204,15 @@ def test_invalid_beams_are_ignored(invalid: float) -> None:
     r = np.full(BEAMS, np.inf)
     r[0] = invalid
     r[100] = invalid
-    assert perception().flags(r) == (False, False, False)
+    assert flags_k(r) == 1
 
 
 def test_sector_without_valid_beam_is_blocked() -> None:
     r = np.full(BEAMS, np.inf)
-    masks = sector_masks(PAPER_SECTORS, ANGLES)
-    r[masks[0]] = np.nan  # front blind
-    assert perception().flags(r) == (True, False, False)
-    r[masks[2]] = 0.0  # right blind too
-    assert perception().flags(r) == (True, False, True)
+    r[sector_beams(PAPER_SECTORS[0], BEAMS)] = np.nan  # front blind
+    assert flags_k(r) == 3  # front_wall
+    r[sector_beams(PAPER_SECTORS[2], BEAMS)] = 0.0  # right blind too
+    assert flags_k(r) == 6  # right_front
 
 
 def test_lidar_noise_is_seeded() -> None:

@@ -3,14 +3,15 @@
 from __future__ import annotations
 
 import hashlib
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 
 import numpy as np
 import pytest
 
 from tests.sim.conftest import paper_robot
+from wallspec.sim.geometry import FloatArray
 from wallspec.sim.lidar import LidarConfig
-from wallspec.sim.robot import Controller, RobotConfig
+from wallspec.sim.robot import Controller, Percept, RobotConfig
 from wallspec.sim.run import RunResult, SimConfig, actions_digest, simulate
 from wallspec.sim.world import builtin_world, builtin_world_names
 
@@ -19,24 +20,28 @@ class Recorder:
     def __init__(self, inner: Controller) -> None:
         self.inner = inner
         self.calls: list[str] = []
-        self.flags: list[tuple[bool, ...]] = []
+        self.scans: list[int] = []
 
-    def classify(self, flags: Sequence[bool]) -> int:
-        self.calls.append("classify")
-        self.flags.append(tuple(flags))
-        return self.inner.classify(flags)
+    def perceive(self, ranges_m: FloatArray, angle_min: float, angle_increment: float) -> Percept:
+        self.calls.append("perceive")
+        self.scans.append(len(ranges_m))
+        return self.inner.perceive(ranges_m, angle_min, angle_increment)
 
     def step(self, k: int) -> int:
         self.calls.append("step")
         return self.inner.step(k)
+
+    def command(self, action: int, percept: Percept) -> tuple[float, float]:
+        self.calls.append("command")
+        return self.inner.command(action, percept)
 
 
 def test_pipeline_once_per_scan(rule_controller: Callable[[], Controller]) -> None:
     rec = Recorder(rule_controller())
     r = simulate(builtin_world("simple_room"), paper_robot(), rec, impl="rec", seed=1,
                  max_time_s=10.0)
-    assert rec.calls == ["classify", "step"] * 100  # 10 Hz for 10 s
-    assert all(len(f) == 3 for f in rec.flags)
+    assert rec.calls == ["perceive", "step", "command"] * 100  # 10 Hz for 10 s
+    assert rec.scans == [360] * 100
     assert r.scans == 100 and len(r.k) == len(r.action) == len(r.t) == 100
     assert r.steps == 500  # 50 Hz physics, the action held for 5 steps per scan
     assert r.sim_time_s == pytest.approx(10.0)
@@ -95,12 +100,6 @@ def test_run_on_past_the_lap(rule_controller: Callable[[], Controller]) -> None:
 def test_actions_digest() -> None:
     codes = [0, -1, -2, 1, 0]
     assert actions_digest(codes) == hashlib.sha256(bytes([0, 255, 254, 1, 0])).hexdigest()
-
-
-def test_unknown_action_code_is_an_error(constant_controller: Callable[[int], Controller]) -> None:
-    with pytest.raises(ValueError, match="action code 7"):
-        simulate(builtin_world("simple_room"), paper_robot(), constant_controller(7), impl="x",
-                 seed=0, max_time_s=1.0)
 
 
 def test_progress_is_reported(rule_controller: Callable[[], Controller]) -> None:

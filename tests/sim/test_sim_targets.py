@@ -114,16 +114,17 @@ def run_reference(max_time_s: float, config: SimConfig) -> RunResult:
 def test_blinded_sector_reads_as_blocked_for_one_second() -> None:
     r = run_reference(5.0, SimConfig(blind=Blind("front", at_s=2.0, duration_s=1.0)))
     window = (r.t >= 2.0) & (r.t < 3.0)
-    assert r.flags[window, 0].all()  # no valid front beam: treated as blocked
-    assert not r.flags[(r.t < 2.0), 0].all()
+    front_blocked = [st.id for st in paper_spec().states if dict(st.cubes[0]).get("front")]
+    assert np.isin(r.k[window], front_blocked).all()  # no valid front beam: treated as blocked
+    assert not np.isin(r.k[r.t < 2.0], front_blocked).all()
 
 
-def test_latency_delays_the_flags_by_one_scan() -> None:
+def test_latency_delays_the_perception_by_one_scan() -> None:
     a = run_reference(3.0, SimConfig(stop_at_lap=False))
     b = run_reference(3.0, SimConfig(stop_at_lap=False, latency_scans=1))
     # Until the delayed actions change the path, the late run sees what the prompt one saw a scan earlier.
     same = int(np.argmax(np.any(a.pose[1:] != b.pose[1:], axis=1))) or len(a.t) - 1
-    assert np.array_equal(b.flags[1:same], a.flags[: same - 1])
+    assert np.array_equal(b.k[1:same], a.k[: same - 1])
 
 
 def test_faults_are_validated() -> None:
