@@ -199,9 +199,10 @@ def _command_cases(spec: Spec) -> list[dict[str, Any]]:
     percepts: list[list[int]] = []
     for d in distances:
         for b in bearings:
-            side = [d, b] * len(sides)
-            percepts.append([1, *side])
-    for _ in range(200):
+            percepts.append([1, *[d, b], *[NONE, 0] * (len(sides) - 1)])  # one wall only
+        percepts.append([1, *[d, bearings[-1]] * len(sides)])  # both walls as near: a corridor
+    n_grid = len(percepts)
+    for _ in range(100):
         percepts.append(
             [
                 rng.randint(1, len(spec.states)),
@@ -217,9 +218,9 @@ def _command_cases(spec: Spec) -> list[dict[str, Any]]:
         for k in steps:
             ctl.step(k)
         for i, percept in enumerate(percepts):
-            if (i + n) % len(prefixes) and i >= len(distances) * len(bearings):
-                continue  # the random percepts once each, spread over the prefixes
-            grid = i < len(distances) * len(bearings)
+            grid = i < n_grid
+            if (grid and n >= 2) or (not grid and (i + n) % len(prefixes)):
+                continue  # the grid in both directions, the random percepts once each
             follow = [spec.code(spec.motion.follow_action)] if spec.motion else codes[:1]
             for action in follow if grid else [*codes, -128, max(codes) + 1]:
                 p = semantics.Percept(
