@@ -4,7 +4,7 @@ so the templates only format)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from wallspec.spec import semantics
 from wallspec.spec.model import DIRECTIONS, Direction, Spec
@@ -38,8 +38,10 @@ class Command:
     """An action's declared motion in milli-units (int16)."""
 
     name: str
+    code: int
     v_mmps: int
     omega_mradps: int
+    origin: str
 
 
 @dataclass(frozen=True)
@@ -58,6 +60,21 @@ class MotionView:
     @property
     def mask(self) -> int:
         return (1 << len(self.arcs)) - 1
+
+    @property
+    def code_min(self) -> int:
+        return min(c.code for c in self.commands)
+
+    @property
+    def by_code(self) -> tuple[Command, ...]:
+        """One entry per code from the lowest to the highest: a code no action has moves as
+        the invalid action."""
+        known = {c.code: c for c in self.commands}
+        codes = range(self.code_min, max(known) + 1)
+        return tuple(
+            known.get(code, replace(self.invalid, name=f"no action, as {self.invalid.name}", code=code))
+            for code in codes
+        )
 
 
 def build(spec: Spec) -> MotionView:
@@ -78,7 +95,14 @@ def build(spec: Spec) -> MotionView:
             for way in DIRECTIONS
         )
     commands = tuple(
-        Command(a.name, semantics.milli16(a.v_mps), semantics.milli16(a.omega_radps)) for a in spec.actions
+        Command(
+            a.name,
+            a.code,
+            semantics.milli16(a.v_mps),
+            semantics.milli16(a.omega_radps),
+            f"{spec.path}:{a.location.line}",
+        )
+        for a in spec.actions
     )
     return MotionView(
         arcs=arcs,

@@ -12,9 +12,11 @@
 #include <avr/pgmspace.h>
 #define WF_FLASH PROGMEM
 #define WF_READ(p) pgm_read_byte(p)
+#define WF_READ16(p) pgm_read_word(p)
 #else
 #define WF_FLASH
 #define WF_READ(p) (*(p))
+#define WF_READ16(p) (*(p))
 #endif
 
 /* Sensor flags as a bit index (front = bit 0, left = bit 1, right = bit 2) -> state. */
@@ -193,30 +195,21 @@ uint8_t wf_perceive(const uint16_t *ranges_mm, uint16_t n, int32_t angle_min_mde
     return out.k;
 }
 
+/* (v mm/s, omega mrad/s) of each action code from -2 up; other codes move as stop (spec/wall_following.yaml:103). */
+static const int16_t wf_motion[4][2] WF_FLASH = {
+    { 0, 300 },  /* -2: left  spec/wall_following.yaml:50 */
+    { 0, -300 },  /* -1: right  spec/wall_following.yaml:49 */
+    { 200, 0 },  /* 0: forward  spec/wall_following.yaml:48 */
+    { 0, 0 },  /* 1: stop  spec/wall_following.yaml:51 */
+};
+
 void wf_command(const wf_state_t *s, int8_t action, const wf_percept_t *p, int16_t *v_mmps, int16_t *omega_mradps)
 {
-    int16_t v, omega;
-    switch (action) {
-    case WF_ACTION_FORWARD:
-        v = 200;
-        omega = 0;
-        break;
-    case WF_ACTION_RIGHT:
-        v = 0;
-        omega = -300;
-        break;
-    case WF_ACTION_LEFT:
-        v = 0;
-        omega = 300;
-        break;
-    case WF_ACTION_STOP:
-        v = 0;
-        omega = 0;
-        break;
-    default:
-        v = 0;  /* spec/wall_following.yaml:103: an unknown action moves as stop */
-        omega = 0;
-        break;
+    const int16_t row = (int16_t)(action - (-2));
+    int16_t v = 0, omega = 0;
+    if (row >= 0 && row < 4) {
+        v = (int16_t)WF_READ16(&wf_motion[row][0]);
+        omega = (int16_t)WF_READ16(&wf_motion[row][1]);
     }
     if (action == WF_ACTION_FORWARD) {
         /* spec/wall_following.yaml:113: omega = 81920/65536 mrad/s per mm of distance

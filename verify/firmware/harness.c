@@ -28,6 +28,7 @@
 
 #include "wallfollow.h"
 #include "vectors_fw.h" /* WF_NSEQ, wf_seq_len[], WF_STEP_CHUNK, wf_step_chunk[] */
+#include "uart.h"
 
 /* The state is opaque to the harness except for the final report. */
 #ifndef WF_STATE_K1
@@ -38,45 +39,6 @@
 #endif
 
 #define ACTIONS_PER_LINE 32u
-
-static void put_c(char c)
-{
-    loop_until_bit_is_set(UCSR0A, UDRE0);
-    UDR0 = (uint8_t)c;
-}
-
-static void put_i32(int32_t v)
-{
-    char buf[11];
-    uint8_t n = 0;
-    /* Work in unsigned so that INT32_MIN prints correctly. */
-    uint32_t u = v < 0 ? 0u - (uint32_t)v : (uint32_t)v;
-
-    put_c(' ');
-    if (v < 0) {
-        put_c('-');
-    }
-    do {
-        buf[n++] = (char)('0' + (u % 10u));
-        u /= 10u;
-    } while (u != 0u);
-    while (n != 0u) {
-        put_c(buf[--n]);
-    }
-}
-
-static void begin(char tag)
-{
-    put_c('@');
-    put_c(tag);
-}
-
-static void end(void)
-{
-    put_c(';');
-    put_c('\n');
-}
-
 /* Step number pos of all sequences, from its chunk (one object is < 32 KiB). */
 static uint8_t step_at(uint16_t pos)
 {
@@ -126,12 +88,7 @@ int main(void)
 
     cli(); /* nothing may interrupt a measurement */
 
-    /* 2 Mbaud (U2X, UBRR 0) keeps simulated UART time small; simavr derives
-       the baud rate when UBRR0 is written, so U2X0 goes first. */
-    UCSR0A = (uint8_t)(1u << U2X0);
-    UBRR0 = 0;
-    UCSR0B = (uint8_t)(1u << TXEN0);
-    UCSR0C = (uint8_t)((1u << UCSZ01) | (1u << UCSZ00));
+    uart_init();
 
     /* Timer1 free-running at clk/1: one tick per CPU cycle. */
     TCCR1A = 0;
@@ -191,16 +148,5 @@ int main(void)
     put_i32((int32_t)count);
     end();
 
-    /* Let the last byte leave (TXC0 is cleared by writing one, before that byte
-       is queued), then sleep with interrupts off: simavr exits. */
-    begin('D');
-    put_c(';');
-    loop_until_bit_is_set(UCSR0A, UDRE0);
-    UCSR0A |= (uint8_t)(1u << TXC0);
-    UDR0 = '\n';
-    loop_until_bit_is_set(UCSR0A, TXC0);
-    sleep_enable();
-    sleep_cpu();
-    for (;;) {
-    }
+    finish();
 }

@@ -17,6 +17,7 @@ from pathlib import Path
 __all__ = ["FirmwareError", "FirmwareResult", "run_firmware", "toolchain_missing"]
 
 HARNESS_C = Path(__file__).with_name("harness.c")
+UART_H = Path(__file__).with_name("uart.h")
 
 MCU = "atmega2560"
 F_CPU = 16_000_000
@@ -36,10 +37,15 @@ STEP_CHUNK = 16_384
 COMPILE_TIMEOUT_S = 60.0
 TAIL_LINES = 30
 
+SECTIONS = ("-ffunction-sections", "-fdata-sections")
 # Sections of an AVR object: what occupies flash, and what occupies RAM.
 # .rodata counts for both: avr-gcc's linker script copies it into RAM with .data.
 FLASH_SECTIONS = (".text", ".progmem", ".rodata", ".data")
 RAM_SECTIONS = (".data", ".bss", ".rodata", ".noinit")
+
+# The perception and motion functions of the generated C (and the helpers they alone call).
+MOTION_FUNCTIONS = ("perceive", "perceive_ex", "command", "in_arc", "wrap")
+MOTION_DATA = ("motion",)
 
 _ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
 _RECORD = re.compile(r"@([A-Z])((?:[ \t]+-?\d+)*)[ \t]*;")
@@ -133,15 +139,29 @@ def _vectors_header(sequences: Sequence[Sequence[int]]) -> str:
     )
 
 
-def _section_sizes(obj: Path) -> tuple[int, int]:
-    """(flash, static RAM) bytes of one object file, from `avr-size -A`."""
+def section_table(obj: Path) -> dict[str, int]:
+    """Section name -> bytes of one object file, from `avr-size -A`."""
     out = _run(["avr-size", "-A", obj], COMPILE_TIMEOUT_S, "avr-size").stdout
-    flash = ram = 0
+    table: dict[str, int] = {}
     for line in out.splitlines():
         parts = line.split()
-        if len(parts) < 2 or not parts[0].startswith(".") or not parts[1].isdigit():
+        if len(parts) >= 2 and parts[0].startswith(".") and parts[1].isdigit():
+            table[parts[0]] = table.get(parts[0], 0) + int(parts[1])
+    return table
+
+
+def motion_section(name: str) -> bool:
+    """Whether a -ffunction-sections section holds perception or motion code (wf_perceive,
+    wf_perceive_ex, wf_command and their helpers), which the decision figures leave out."""
+    return name in {f".text.wf_{f}" for f in MOTION_FUNCTIONS} | {f".progmem.data.wf_{d}" for d in MOTION_DATA}
+
+
+def _section_sizes(obj: Path) -> tuple[int, int]:
+    """(flash, static RAM) bytes of the decision controller in one object file."""
+    flash = ram = 0
+    for name, size in section_table(obj).items():
+        if motion_section(name):
             continue
-        name, size = parts[0], int(parts[1])
         flash += size if _in_sections(name, FLASH_SECTIONS) else 0
         ram += size if _in_sections(name, RAM_SECTIONS) else 0
     return flash, ram
@@ -211,12 +231,14 @@ def run_firmware(
     # workdir (vectors) and include_dir (the ABI header under test).
     harness = workdir / "harness.c"
     shutil.copyfile(HARNESS_C, harness)
+    shutil.copyfile(UART_H, workdir / "uart.h")
 
     inc = f"-I{include_dir}"
     ctrl_o, harness_o, elf = workdir / "controller.o", workdir / "harness.o", workdir / "fw.elf"
-    # -fno-common puts uninitialised globals into .bss, where avr-size sees them.
+    # -fno-common puts uninitialised globals into .bss, where avr-size sees them;
+    # -ffunction-sections -fdata-sections let the decision figures leave perception out.
     _run(
-        ["avr-gcc", *CFLAGS, "-fno-common", inc, "-c", controller_c, "-o", ctrl_o],
+        ["avr-gcc", *CFLAGS, "-fno-common", *SECTIONS, inc, "-c", controller_c, "-o", ctrl_o],
         COMPILE_TIMEOUT_S,
         "compiling the controller",
     )
