@@ -1,5 +1,7 @@
 """Firmware in the loop: the generated C, built for an ATmega2560 and run in simavr,
-gives the vectors' actions and final states for every step sequence."""
+gives the vectors' actions and final states for every step sequence, and the vectors'
+percepts and commands through wf_perceive_ex, wf_perceive and wf_command (with the cycles
+and the flash of the perception and motion code)."""
 
 from __future__ import annotations
 
@@ -12,6 +14,7 @@ from tests.conftest import ROOT
 from wallspec.codegen.vectors import expand
 from wallspec.verify.conformance import read_vectors
 from wallspec.verify.firmware import FirmwareResult, run_firmware, toolchain_missing
+from wallspec.verify.firmware.motion import MotionFirmwareResult, run_motion_firmware
 
 MISSING = toolchain_missing()
 pytestmark = pytest.mark.skipif(MISSING is not None, reason=MISSING or "")
@@ -58,3 +61,48 @@ def test_firmware_rejects_a_controller_that_disagrees(tmp_path: Path, vectors: d
     seq = next(s for s in vectors["sequences"] if s["name"] == "every_state_twice_then_each_pair")
     result = run_firmware(tmp_path / "wallfollow.c", GENERATED / "c", [expand(seq["steps"])], tmp_path / "build")
     assert result.actions[0] != expand(seq["actions"])
+
+
+# -- perception and motion ---------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def motion_firmware(vectors: dict[str, Any], tmp_path_factory: pytest.TempPathFactory) -> MotionFirmwareResult:
+    return run_motion_firmware(GENERATED / "c" / "wallfollow.c", GENERATED / "c", vectors, tmp_path_factory.mktemp("m"))
+
+
+def test_simavr_percepts_match_the_vectors(motion_firmware: MotionFirmwareResult, vectors: dict[str, Any]) -> None:
+    for got, case in zip(motion_firmware.percepts, vectors["perceive"], strict=True):
+        assert got == case["percept"], case["name"]
+    assert motion_firmware.perceive_k == [case["percept"][0] for case in vectors["perceive"]]  # one perception
+
+
+def test_simavr_commands_match_the_vectors(motion_firmware: MotionFirmwareResult, vectors: dict[str, Any]) -> None:
+    assert motion_firmware.commands == [(case["v"], case["omega"]) for case in vectors["command"]]
+
+
+def test_motion_figures_are_reported(motion_firmware: MotionFirmwareResult, vectors: dict[str, Any]) -> None:
+    full = [
+        c
+        for c, case in zip(motion_firmware.perceive_cycles, vectors["perceive"], strict=True)
+        if len(case["ranges_mm"]) == 360
+    ]
+    empty = [
+        c for c, case in zip(motion_firmware.perceive_cycles, vectors["perceive"], strict=True) if not case["ranges_mm"]
+    ]
+    # The set-up (angle wrapping, the only divisions) is paid once; every beam costs on top.
+    assert 0 < max(empty) < min(full) - 360 * 20
+    assert 0 < min(motion_firmware.command_cycles) <= max(motion_firmware.command_cycles)
+    assert motion_firmware.motion_flash_bytes > 200
+
+
+def test_firmware_rejects_a_perception_that_disagrees(tmp_path: Path, vectors: dict[str, Any]) -> None:
+    source = (GENERATED / "c" / "wallfollow.c").read_text()
+    edited = source.replace("if (r < 700u) {", "if (r <= 700u) {", 1)  # the threshold itself counted as near
+    assert edited != source
+    (tmp_path / "wallfollow.c").write_text(edited)
+    result = run_motion_firmware(tmp_path / "wallfollow.c", GENERATED / "c", vectors, tmp_path / "build")
+    wrong = [
+        case["name"] for got, case in zip(result.percepts, vectors["perceive"], strict=True) if got != case["percept"]
+    ]
+    assert "all_at_threshold" in wrong
