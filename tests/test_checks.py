@@ -39,6 +39,8 @@ BROKEN: dict[str, tuple[str, dict[str, Any], list[int]]] = {
     "counter_overflow": ("counter_safety", {"width_bits": 16}, [83]),
     "examples_unmarked": ("examples", {"k": 5, "k1": 7, "narrated": "forward", "tables": "right"}, [57, 140]),
     "examples_stale_mark": ("examples", {"k": 2, "k1": 1, "narrated": "forward"}, [54, 125]),
+    "sectors_overlap": ("sectors_disjoint", {"sectors": ["front", "left"]}, [21]),
+    "blind_sector_clear": ("blind_sector_blocked", {"sector": "front"}, [21]),
 }
 
 

@@ -19,6 +19,7 @@ from wallspec.spec.errors import Location
 from wallspec.spec.model import DIRECTIONS, Direction, Spec
 from wallspec.spec.semantics import direction
 
+from . import sensing
 from .encoding import HOLE, Encoding
 
 Status = Literal["proved", "failed", "error"]
@@ -324,6 +325,17 @@ class Checker:
         return notes
 
 
+def _sensing_check(find: Callable[[Spec], sensing.Finding | None]) -> Callable[[Checker], list[str] | None]:
+    def run(checker: Checker) -> list[str] | None:
+        finding = find(checker.spec)
+        if finding is not None:
+            where = checker.spec.locations.get("sensing")
+            raise _Failed(finding.message, finding.counterexample, [str(where)] if where else [])
+        return None
+
+    return run
+
+
 @dataclass(frozen=True)
 class CheckDef:
     name: str
@@ -354,6 +366,20 @@ CHECKS: tuple[CheckDef, ...] = (
     ),
     CheckDef(
         "examples", "the paper's narrated examples agree with the tables, except those marked", False, Checker.examples
+    ),
+    CheckDef(
+        "sectors_disjoint",
+        "no lidar beam counts in two sectors (half-open arcs)",
+        False,
+        _sensing_check(sensing.sectors_overlap),
+        False,
+    ),
+    CheckDef(
+        "blind_sector_blocked",
+        "a sector with no valid beam reads blocked",
+        False,
+        _sensing_check(sensing.blind_sector_not_blocked),
+        False,
     ),
 )
 

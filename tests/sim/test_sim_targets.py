@@ -8,12 +8,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.conftest import run_cli
+from tests.conftest import PAPER, run_cli
 from tests.sim.conftest import paper_robot, paper_spec
 from wallspec.sim.campaign import Faults
-from wallspec.sim.controllers import controller
+from wallspec.sim.controllers import controller, robot_from_spec
+from wallspec.sim.geometry import point_segment_distances
+from wallspec.sim.lidar import LidarConfig
 from wallspec.sim.run import Blind, RunResult, SimConfig, simulate
-from wallspec.sim.world import builtin_world, builtin_world_names, load_world
+from wallspec.sim.world import WALL_RADIUS_M, builtin_world, builtin_world_names, load_world
+from wallspec.spec import Spec, load
 
 JSON_KEYS = {
     "world",
@@ -170,3 +173,27 @@ def test_campaign_saves_failures_as_replayable_worlds(tmp_path: Path) -> None:
 def test_campaign_rejects_an_unknown_sector(tmp_path: Path) -> None:
     result = run_cli("sim", "--campaign", "1", "--blind", "back", "--out", str(tmp_path))
     assert result.returncode == 2 and "no sector 'back'" in result.stderr
+
+
+@pytest.mark.parametrize("impl", ["python", "c"])
+def test_the_follow_distance_comes_from_the_spec(tmp_path: Path, impl: str) -> None:
+    # Only the spec changes: the generated command keeps the robot nearer the wall.
+    text = Path(PAPER).read_text(encoding="utf-8")
+    edited = text.replace("  follow_distance_m: 0.7 ", "  follow_distance_m: 0.5 ")
+    assert edited != text
+    (tmp_path / "near.yaml").write_text(edited, encoding="utf-8")
+    cfg = SimConfig(lidar=LidarConfig(noise_std_m=0.0, dropout=0.0), stop_at_lap=False)
+    world = builtin_world("simple_room")
+    segments = world.wall_segments()
+
+    def wall_distance(spec: Spec) -> tuple[str, float]:
+        r = simulate(world, robot_from_spec(spec), controller(impl, spec), impl=impl, seed=0, max_time_s=60.0,
+                     config=cfg)
+        assert r.collisions == 0
+        centre = np.array([point_segment_distances(p[None, :], segments).min() for p in r.pose[r.t > 20.0, :2]])
+        return r.actions_sha256, float(np.median(centre)) - WALL_RADIUS_M
+
+    paper, near = wall_distance(paper_spec()), wall_distance(load(tmp_path / "near.yaml"))
+    assert paper[0] != near[0]
+    assert paper[1] == pytest.approx(0.7, abs=0.03)
+    assert near[1] == pytest.approx(0.5, abs=0.03)

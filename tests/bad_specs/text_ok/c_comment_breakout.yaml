@@ -64,6 +64,17 @@ initial:
 invalid_input:
   action: stop
   history: keep
+motion:
+  follow_action: forward
+  follow_distance_m: 0.7
+  engage_below_m: 1.5
+  centre_below_m: 1.4
+  gain_distance: 1.25
+  gain_bearing: 1.0
+  omega_max_radps: 0.3
+  sides:
+    cw: {sensor: left, bearing_deg: 90}
+    ccw: {sensor: right, bearing_deg: -90}
 properties:
   invariants:
     - name: no_forward_into_front_obstacle

@@ -1,0 +1,55 @@
+"""The sensing checks: declared sectors never share a beam, and a blind sector reads blocked."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+from tests.conftest import PAPER
+from wallspec.spec import load, semantics
+from wallspec.spec.model import Sensor
+from wallspec.verify.checks import run_checks
+from wallspec.verify.sensing import blind_sector_not_blocked, sectors_overlap
+
+
+def _variant(tmp_path: Path, old: str, new: str) -> Path:
+    text = PAPER.read_text(encoding="utf-8")
+    assert old in text
+    path = tmp_path / "variant.yaml"
+    path.write_text(text.replace(old, new), encoding="utf-8")
+    return path
+
+
+def test_the_paper_sensing_is_proved() -> None:
+    results = {r.name: r.status for r in run_checks(load(PAPER), {"sectors_disjoint", "blind_sector_blocked"})}
+    assert results == {"sectors_disjoint": "proved", "blind_sector_blocked": "proved"}
+
+
+def test_overlapping_sectors_are_found_with_a_shared_angle(tmp_path: Path) -> None:
+    spec = load(
+        _variant(tmp_path, "{name: left, from_deg: 30, to_deg: 120}", "{name: left, from_deg: 25, to_deg: 120}")
+    )
+    finding = sectors_overlap(spec)
+    assert finding is not None and finding.counterexample["sectors"] == ["front", "left"]
+    angle = finding.counterexample["angle_mdeg"]
+    assert all(semantics.in_arc(angle, *semantics.sensor_arc(s)) for s in spec.sensors[:2])
+
+
+def test_sectors_that_only_touch_or_wrap_do_not_overlap() -> None:
+    # A rear sector through 180 deg, touching left and right at their ends: half-open arcs.
+    paper = load(PAPER)
+    rear = replace(paper, sensors=(*paper.sensors, Sensor("rear", 120.0, -120.0, 3)))
+    assert sectors_overlap(rear) is None
+    wide = replace(paper, sensors=(*paper.sensors, Sensor("rear", 119.0, -120.0, 3)))
+    finding = sectors_overlap(wide)
+    assert finding is not None and finding.counterexample["sectors"] == ["left", "rear"]
+
+
+def test_a_policy_that_reads_blind_as_clear_fails(tmp_path: Path) -> None:
+    spec = load(_variant(tmp_path, "    empty_sector: blocked ", "    empty_sector: clear "))
+    finding = blind_sector_not_blocked(spec)
+    assert finding is not None
+    case = finding.counterexample
+    percept = semantics.perceive(spec, case["ranges_mm"], case["angle_min_mdeg"], case["angle_increment_mdeg"])
+    assert not percept.flags[[s.name for s in spec.sensors].index(case["sector"])]
+    assert blind_sector_not_blocked(load(PAPER)) is None
