@@ -109,14 +109,17 @@ invalid_input:
 # The law prototyped in issue 11, on the nearest return in the followed side's sector,
 # d its distance and psi its bearing minus `bearing_deg`:
 #   omega = gain_distance * (d - follow_distance_m) + gain_bearing * psi, capped at ±omega_max
-# mirrored for a wall on the right. Without the bearing term it oscillates.
+# mirrored for a wall on the right.
 motion:
   follow_action: forward    # the action whose omega the law replaces; v stays 0.2 m/s
   follow_distance_m: 0.7    # §3
   engage_below_m: 1.5       # the nearest return is farther: straight ahead
   centre_below_m: 1.4       # both walls nearer than this in sum: keep to the middle
   gain_distance: 1.25       # rad/s per m of distance error
-  gain_bearing: 1.0         # rad/s per rad of bearing error
+  gain_bearing: 0.5         # rad/s per rad of bearing error. Measured (C, default lidar faults,
+                            # 600 s): issue 11's 1.0 laps complex_room in 6 of seeds 0..9, 0.5 in
+                            # 11 of seeds 0..11; the other four worlds lap in all of seeds 0..5 with
+                            # either. 0.75 (4/10) and 1.5 (2/6) are worse; without the term it oscillates.
   omega_max_radps: 0.3      # the turn rate of `left` and `right`
   sides:                    # §3 "顺时针… k 值一直为 2": clockwise (f_x >= 0) keeps the wall on the left
     cw: {sensor: left, bearing_deg: 90}
