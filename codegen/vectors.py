@@ -199,7 +199,7 @@ def _command_cases(spec: Spec) -> list[dict[str, Any]]:
     percepts: list[list[int]] = []
     for d in distances:
         for b in bearings:
-            percepts.append([1, *[d, b], *[NONE, 0] * (len(sides) - 1)])  # one wall only
+            percepts.append([1, *[d, b, *[NONE, 0] * (len(sides) - 1)][: 2 * len(sides)]])  # one wall only
         percepts.append([1, *[d, bearings[-1]] * len(sides)])  # both walls as near: a corridor
     n_grid = len(percepts)
     for _ in range(100):

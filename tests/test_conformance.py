@@ -273,3 +273,22 @@ def test_the_harness_conversion_is_the_reference_one(ranges: list[float]) -> Non
     edges = [0.0004999, 0.0005, 65.5344999, 65.5345, 65.535, 5e-324, -5e-324]
     values = ranges + edges
     assert range_codes(values).tolist() == [semantics.range_code(r) for r in values]
+
+
+def test_a_spec_without_motion_perceives_and_moves_as_declared(tmp_path: Path) -> None:
+    from tests.conftest import PAPER
+    from wallspec.codegen.vectors import vectors as make_vectors
+    from wallspec.spec import load
+
+    text = PAPER.read_text(encoding="utf-8")
+    start = text.index("\nmotion:")
+    path = tmp_path / "straight.yaml"
+    path.write_text(text[:start] + text[text.index("\n\n", start) :], encoding="utf-8")
+    spec = load(path)
+    assert spec.motion is None
+    data = make_vectors(spec)
+    assert {len(c["percept"]) for c in data["perceive"] + data["command"]} == {1}  # k only
+    forward = [c for c in data["command"] if c["action"] == spec.code("forward")]
+    assert forward and all((c["v"], c["omega"]) == (200, 0) for c in forward)  # straight, whatever is seen
+    for impl in ("reference", "python", "c"):
+        assert run_vectors(load_target(impl, spec, GENERATED, tmp_path / "build"), data) == [], impl
