@@ -15,7 +15,8 @@ meta:
     Acta Automatica Sinica, 2020, 46(6): 1166-1177. DOI 10.16383/j.aas.c190365
 
 # §1 and §3: a lidar tells whether an obstacle lies within the threshold in each sector.
-# Angles are degrees counter-clockwise from the robot's heading; a sector is [from, to].
+# Angles are degrees counter-clockwise from the robot's heading; a sector is the half-open
+# arc [from, to) (from > to wraps through 180), so a beam on a shared edge counts once.
 # The paper gives no angles; these split the forward half-plane and a little behind it.
 sensing:
   threshold_m: 0.7          # §3 simulation; the real robot used 0.5 m (§4)
