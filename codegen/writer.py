@@ -127,26 +127,52 @@ def _fsync_write(path: Path, data: bytes) -> None:
 class Refused(Exception):
     """The output directory is not one this writer may replace; nothing was written."""
 
+    def __init__(self, what: str, fix: str) -> None:
+        super().__init__(f"{what} — {fix}")
+        self.what = what
+        self.fix = fix
+
 
 def _check_target(out: Path, manifest_owner: bool) -> None:
     if out.exists() and not out.is_dir():
-        raise Refused(f"{out} exists and is not a directory — choose a directory")
+        raise Refused(f"{out} exists and is not a directory", "choose a directory")
     if not out.is_dir() or not any(out.iterdir()):
         return
     has_manifest = (out / MANIFEST).is_file()
     if manifest_owner and not has_manifest:
-        raise Refused(f"{out} holds files but no {MANIFEST}: it is not a generated tree — choose a new or empty "
-                      "directory")
+        raise Refused(f"{out} holds files but no {MANIFEST}: it is not a generated tree", "choose a new or empty directory")
     if not manifest_owner and has_manifest:
-        raise Refused(f"{out} is a generated tree ({MANIFEST}) — choose another directory")
+        raise Refused(f"{out} is a generated tree ({MANIFEST})", "choose another directory")
 
 
-def write_tree(out: Path, files: dict[str, bytes]) -> list[str]:
-    """Make ``out`` hold exactly ``files`` (plus foreign entries); returns the changed paths.
+def _target(out: Path) -> Path:
+    """The directory to replace: a symlink is followed (its target is swapped, the link stays)."""
+    out = out.absolute()
+    if out.is_symlink():
+        try:
+            out = out.resolve(strict=True)
+        except (OSError, RuntimeError):  # dangling, or a loop (RuntimeError before Python 3.13)
+            raise Refused(f"{out} is a symlink to nothing that exists", "point it at a directory, or remove it") from None
+    if out.parent == out:
+        raise Refused(f"{out} is a file system root", "choose a directory below it") from None
+    return out
+
+
+def _remove(entry: Path) -> None:
+    """A leftover staging entry, whatever it is (a directory, or a link a crash left there)."""
+    if entry.is_dir() and not entry.is_symlink():
+        shutil.rmtree(entry, ignore_errors=True)
+    else:
+        entry.unlink(missing_ok=True)
+
+
+def write_tree(out: Path, files: dict[str, bytes], *, keep_foreign: bool = True) -> list[str]:
+    """Make ``out`` hold exactly ``files`` (plus foreign entries, unless ``keep_foreign`` is
+    off); returns the changed paths. When ``out`` is a symlink its target is replaced.
 
     A tree with a MANIFEST among its files is a generated tree: it only replaces an empty
     directory or another generated tree. Any other tree (a report) never replaces one."""
-    out = out.absolute()
+    out = _target(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     prefix = f".{out.name}.staging-"
     with _locked(out.parent):
@@ -155,8 +181,10 @@ def write_tree(out: Path, files: dict[str, bytes]) -> list[str]:
             os.rename(previous, out)
         _check_target(out, MANIFEST in files)
         for leftover in out.parent.glob(prefix + "*"):  # from a killed run; we hold the lock
-            shutil.rmtree(leftover, ignore_errors=True)
+            _remove(leftover)
         changed = stale(out, files) if out.exists() else sorted(files)
+        if out.exists() and not keep_foreign:
+            changed += sorted(set(_foreign(out, set(files))) - set(changed))
         if not changed:
             return []
         staging = Path(tempfile.mkdtemp(prefix=prefix, dir=out.parent))
@@ -168,7 +196,7 @@ def write_tree(out: Path, files: dict[str, bytes]) -> list[str]:
             for rel, data in files.items():
                 _fsync_write(staging / rel, data)
             if out.exists():
-                for rel in _foreign(out, _owned(out) | set(files)):
+                for rel in _foreign(out, _owned(out) | set(files)) if keep_foreign else ():
                     _carry_over(out / rel, staging / rel)
                 _exchange(staging, out)
             else:

@@ -1,13 +1,17 @@
 """Campaigns: many seeded random rooms, each run by every target under sensor faults.
 
 Both cores are used (one process per core). Failing runs are saved as world files with
-their plots, so each one can be replayed with ``wallspec sim --world FILE``.
+their plots, so each one can be replayed with ``wallspec sim --world FILE``. The output
+directory is written all at once when the campaign ends (staged, then swapped in), so an
+interrupted campaign leaves the previous one intact and rooms of two campaigns never mix.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import signal
+import tempfile
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
@@ -21,6 +25,7 @@ from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M
 from wallspec.sim.rooms import random_room_info
 from wallspec.sim.run import Blind, SimConfig, simulate
 from wallspec.sim.survey import RoomRun, room_run, summarize
+from wallspec.codegen.writer import write_tree
 from wallspec.sim.world import dump_world
 from wallspec.spec import load
 from wallspec.spec.jsonable import finite
@@ -56,9 +61,15 @@ class Job:
     seed: int
     faults: Faults
     max_time_s: float
-    failures_dir: str | None
+    failures_dir: str | None  # where the worker writes a failing room
     generated: str
     build: str
+    failures_shown: str = ""  # where that room will be once the campaign is swapped in
+
+
+def _ignore_interrupts() -> None:
+    """Workers leave Ctrl-C to the parent, which stops the campaign and reports it once."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def run_job(job: Job) -> dict[str, Any]:
@@ -79,9 +90,10 @@ def run_job(job: Job) -> dict[str, Any]:
         world_file.write_text(dump_world(world), encoding="utf-8")
         plot_run(result, world, out, {a.code: a.name for a in spec.actions})
         f = job.faults
-        record["world_file"] = str(world_file)
+        shown = Path(job.failures_shown or job.failures_dir) / world_file.name
+        record["world_file"] = str(shown)
         record["replay"] = (
-            f"wallspec sim --world {world_file} --impl {job.impl} --spec {job.spec_path} "
+            f"wallspec sim {job.spec_path} --world {shown} --impl {job.impl} "
             f"--seed {job.seed} --max-time {job.max_time_s:g} --noise {f.noise_std_m:g} "
             f"--dropout {f.dropout:g}"
             + (f" --blind {f.blind_sector}" if f.blind_sector else "")
@@ -108,18 +120,49 @@ def run_campaign(
     spec = load(spec_path)
     for impl in impls:  # build the native targets once, before the workers start
         controller(impl, spec, generated, build)
-    failures = str(out_dir / "failures") if out_dir is not None else None
-    jobs = [
-        Job(spec_path, impl, seed + i, faults, max_time_s, failures, str(generated), str(build))
-        for i in range(count)
-        for impl in impls
-    ]
+    with tempfile.TemporaryDirectory(prefix=".campaign-") as staging:
+        failures = str(Path(staging) / "failures") if out_dir is not None else None
+        shown = str(out_dir / "failures") if out_dir is not None else ""
+        jobs = [
+            Job(spec_path, impl, seed + i, faults, max_time_s, failures, str(generated), str(build), shown)
+            for i in range(count)
+            for impl in impls
+        ]
+        records = _run_jobs(jobs, workers, progress)
+        result = _summary(spec.path, spec.sha256, impls, count, seed, faults, records)
+        if out_dir is not None:
+            files = {
+                p.relative_to(staging).as_posix(): p.read_bytes() for p in Path(staging).rglob("*") if p.is_file()
+            }
+            files["campaign.json"] = (json.dumps(finite(result), indent=2, default=str, allow_nan=False) + "\n").encode()
+            write_tree(out_dir, files, keep_foreign=False)
+    return result
+
+
+def _run_jobs(jobs: list[Job], workers: int, progress: Callable[[int, int], None] | None) -> list[dict[str, Any]]:
     records: list[dict[str, Any]] = []
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_interrupts)
+    try:
         for done, record in enumerate(pool.map(run_job, jobs), start=1):
             records.append(record)
             if progress is not None:
                 progress(done, len(jobs))
+    except BaseException:  # an interrupt: drop the queued rooms rather than wait for them
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
+    return records
+
+
+def _summary(
+    spec_path: str,
+    spec_sha256: str,
+    impls: Sequence[str],
+    count: int,
+    seed: int,
+    faults: Faults,
+    records: list[dict[str, Any]],
+) -> dict[str, Any]:
     per_impl = {}
     for impl in impls:
         rows = [
@@ -138,9 +181,9 @@ def run_campaign(
     hashes: dict[int, set[str]] = {r["seed"]: set() for r in records}
     for r in records:
         hashes[r["seed"]].add(r["actions_sha256"])
-    result = {
-        "spec": spec.path,
-        "spec_sha256": spec.sha256,
+    return {
+        "spec": spec_path,
+        "spec_sha256": spec_sha256,
         "count": count,
         "seed": seed,
         "faults": asdict(faults),
@@ -148,8 +191,3 @@ def run_campaign(
         "identical_actions": all(len(h) == 1 for h in hashes.values()),
         "runs": records,
     }
-    if out_dir is not None:
-        out_dir.mkdir(parents=True, exist_ok=True)
-        text = json.dumps(finite(result), indent=2, default=str, allow_nan=False)
-        (out_dir / "campaign.json").write_text(text + "\n", encoding="utf-8")
-    return result

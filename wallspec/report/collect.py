@@ -32,6 +32,8 @@ LAP_IMPLS = ("python", "c", "rust")
 CONFORMANCE_IMPLS = ("reference", "python", "c", "rust")
 FIRMWARE_TARGETS = {"cycles_mean": 60.0, "flash_bytes": 320, "ram_bytes": 5}
 BASELINE_SPEC = Path("spec/current_only.yaml")
+# The packages that bring avr-gcc, avr-size and simavr (scripts/setup-system installs them all).
+FIRMWARE_INSTALL = "sudo apt-get install gcc-avr binutils-avr avr-libc simavr (or run scripts/setup-system as root)"
 
 Progress = Callable[[str], None]
 
@@ -47,6 +49,16 @@ class Report:
     @property
     def passed(self) -> bool:
         return all(s["verdict"] == "pass" for s in self.sections.values())
+
+    @property
+    def skipped(self) -> list[str]:
+        """Why each skipped item did not run (``report --strict`` fails on any)."""
+        return [
+            f"{i['target']}: {i['error']}"
+            for s in self.sections.values()
+            for i in s.get("items", [])
+            if i.get("verdict") == "skip"
+        ]
 
     def as_json(self) -> dict[str, Any]:
         data: dict[str, Any] = finite(
@@ -69,8 +81,9 @@ def testcases(report: Report) -> list[dict[str, Any]]:
         failure = None if c["status"] == "proved" else f"{c['message']}\ncounterexample: {c['counterexample']}"
         cases.append({"suite": "proofs", "name": c["name"], "seconds": c["seconds"], "failure": failure})
     for t in report.sections.get("conformance", {}).get("items", []):
-        failure = None if t["verdict"] == "pass" else "\n".join(t["mismatches"]) or t.get("error", "")
-        cases.append({"suite": "conformance", "name": t["target"], "seconds": t["seconds"], "failure": failure})
+        failure = None if t["verdict"] in ("pass", "skip") else "\n".join(t["mismatches"]) or t.get("error", "")
+        cases.append({"suite": "conformance", "name": t["target"], "seconds": t["seconds"], "failure": failure,
+                      "skipped": t["error"] if t["verdict"] == "skip" else None})
     for lap in report.sections.get("laps", {}).get("items", []):
         failure = None if lap["verdict"] == "pass" else lap_failure(lap)
         cases.append(
@@ -145,7 +158,7 @@ def conformance_stage(spec: Spec, generated: Path, build: Path) -> dict[str, Any
         items.append(item)
     items.append(firmware_conformance(spec, generated, build, data))
     return {
-        "verdict": "pass" if all(i["verdict"] == "pass" for i in items) else "fail",
+        "verdict": "pass" if all(i["verdict"] in ("pass", "skip") for i in items) else "fail",
         "items": items,
         "cases": len(data["decide"]) + len(data["examples"]) + len(data["classify"]) + len(data["sequences"]),
     }
@@ -158,7 +171,7 @@ def firmware_conformance(spec: Spec, generated: Path, build: Path, data: dict[st
     item: dict[str, Any] = {"target": "firmware (atmega2560, simavr)", "mismatches": [], "mismatch_count": 0}
     missing = toolchain_missing()
     if missing:
-        item.update(verdict="fail", error=f"not run: {missing}")
+        item.update(verdict="skip", error=f"skipped: {missing} — {FIRMWARE_INSTALL}")
     else:
         tree = generated_for(spec, generated, build)
         sequences = [expand(s["steps"]) for s in data["sequences"]]

@@ -65,7 +65,11 @@ def summary(report: Report) -> str:
 def junit(report: Report) -> bytes:
     cases = testcases(report)
     root = ET.Element(
-        "testsuites", name="wallspec", tests=str(len(cases)), failures=str(sum(c["failure"] is not None for c in cases))
+        "testsuites",
+        name="wallspec",
+        tests=str(len(cases)),
+        failures=str(sum(c["failure"] is not None for c in cases)),
+        skipped=str(sum(bool(c.get("skipped")) for c in cases)),
     )
     for suite_name in dict.fromkeys(c["suite"] for c in cases):
         members = [c for c in cases if c["suite"] == suite_name]
@@ -84,6 +88,8 @@ def junit(report: Report) -> bytes:
                 name=c["name"],
                 time=f"{float(c['seconds'] or 0):.3f}",
             )
+            if c.get("skipped"):
+                ET.SubElement(case, "skipped", message=c["skipped"])
             if c["failure"] is not None:
                 failure = ET.SubElement(
                     case, "failure", message=c["failure"].splitlines()[0][:200] if c["failure"] else "failed"

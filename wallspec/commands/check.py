@@ -1,0 +1,42 @@
+"""`wallspec check`: prove the spec's well-formedness and properties with z3."""
+
+from __future__ import annotations
+
+import json
+
+import typer
+from rich.table import Table
+
+from wallspec.console import out, problem
+
+from .common import DEFAULT_SPEC_PATH, JsonOpt, SpecArg, check_problems, emit, envelope, load_or_exit, run_checks
+
+
+def check(spec: SpecArg = DEFAULT_SPEC_PATH, as_json: JsonOpt = False) -> None:
+    """Prove the spec's well-formedness and properties with z3."""
+    from wallspec.verify.checks import CHECKS
+    from wallspec.verify.verdict import exit_code
+
+    model = load_or_exit(spec)
+    results = run_checks(model)
+    if as_json:
+        emit(envelope(model, checks=[r.as_json() for r in results]))
+    else:
+        grid = Table(title=f"wallspec check {model.path}  (sha256 {model.sha256[:12]})")
+        for column in ("check", "verdict", "seconds", "counterexample"):
+            grid.add_column(column)
+        colours = {"proved": "green", "failed": "red", "error": "magenta"}
+        for r in results:
+            shown = "" if r.counterexample is None else json.dumps(r.counterexample)
+            grid.add_row(r.name, f"[{colours[r.status]}]{r.status}[/]", f"{r.seconds:.3f}", shown.replace("[", r"\["))
+        out.print(grid)
+        declared = {r.name for r in results}
+        for c in CHECKS:
+            if c.name not in declared:
+                out.print(f"{c.name}: not declared in this spec, nothing to prove", markup=False)
+        for r in results:
+            for note in r.notes:
+                out.print(f"note ({r.name}): {note}", markup=False)
+    for _, line in check_problems(model, results):
+        problem(line)
+    raise typer.Exit(exit_code(results))

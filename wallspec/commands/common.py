@@ -1,0 +1,170 @@
+"""What every command shares: the SPEC argument, loading a spec or refusing it in one line,
+the JSON envelope, writing an output tree, and checks run as a user's interrupt allows."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import stat
+import sys
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any, NoReturn
+
+import typer
+from typer._click.globals import get_current_context  # typer's own click
+
+from wallspec import __version__
+from wallspec.console import problem
+from wallspec.spec import DEFAULT_SPEC, Spec, SpecError, load
+from wallspec.spec.errors import Problem
+
+if TYPE_CHECKING:
+    from wallspec.verify.checks import CheckResult
+
+SpecArg = Annotated[Path, typer.Argument(help="the spec file", show_default=True)]
+JsonOpt = Annotated[bool, typer.Option("--json", help="machine-readable output on stdout")]
+DEFAULT_SPEC_PATH = Path(DEFAULT_SPEC)
+WELL_FORMEDNESS = {"encoding", "completeness", "disjointness"}  # a spec failing these is invalid
+MAX_PROBLEMS = 20  # printed; the rest are counted
+
+
+def json_mode() -> bool:
+    """Whether the running command was given --json (its errors then go to stdout as JSON)."""
+    ctx = get_current_context(silent=True)
+    return bool(ctx is not None and ctx.params.get("as_json"))
+
+
+def error_json(file: str | None, line: int | None, col: int | None, message: str, fix: str) -> dict[str, Any]:
+    return {"file": file, "line": line, "col": col, "message": message, "fix": fix}
+
+
+def refuse_problems(problems: Sequence[Problem | tuple[dict[str, Any], str]]) -> NoReturn:
+    """Bad input: one line per problem on stderr (and the JSON error on stdout with --json); exit 2."""
+    shown = list(problems[:MAX_PROBLEMS])
+    errors = []
+    for p in shown:
+        if isinstance(p, Problem):
+            loc = p.location
+            errors.append(error_json(loc.file, loc.line, loc.col, p.what, p.fix))
+            problem(str(p))
+        else:
+            errors.append(p[0])
+            problem(p[1])
+    if len(problems) > MAX_PROBLEMS:
+        first = errors[0]["file"] or "input"
+        problem(f"{first}: {len(problems) - MAX_PROBLEMS} more problems not shown — fix the ones above first")
+    if json_mode():
+        emit({"error": errors[0], "errors": errors})
+    raise typer.Exit(2)
+
+
+def refuse(
+    what: str, fix: str, *, file: str | None = None, line: int | None = None, col: int | None = None
+) -> NoReturn:
+    """Bad input with no problem object: ``[file:line:col: ]what — fix``, exit 2."""
+    where = "" if file is None else f"{file}:{line}:{col}: " if line is not None else f"{file}: "
+    refuse_problems([(error_json(file, line, col, what, fix), f"{where}{what} — {fix}")])
+
+
+def readable_file_or_exit(path: Path, what: str = "a spec YAML file") -> None:
+    """Refuse a path that is not a regular file (a FIFO would block, a loop would raise)."""
+    try:
+        mode = os.stat(path).st_mode
+    except OSError as e:
+        refuse(f"cannot read ({e.strerror})", f"give the path of {what}", file=str(path))
+    if not stat.S_ISREG(mode):
+        refuse("not a regular file", f"give the path of {what}", file=str(path))
+
+
+def load_or_exit(path: Path) -> Spec:
+    """Load a spec; on failure print one line per problem and exit 2."""
+    readable_file_or_exit(path)
+    try:
+        return load(path)
+    except SpecError as e:
+        refuse_problems(e.problems)
+
+
+def run_checks(spec: Spec, only: set[str] | None = None) -> list[CheckResult]:
+    """The z3 checks, with z3's own Ctrl-C handling off: an interrupt is the user's, not a verdict."""
+    import z3
+
+    from wallspec.verify.checks import run_checks as run
+
+    z3.set_param("ctrl_c", False)
+    return run(spec) if only is None else run(spec, only)
+
+
+def check_problems(spec: Spec, results: Sequence[CheckResult]) -> list[tuple[dict[str, Any], str]]:
+    """Failed checks as (JSON error, one line) pairs, at the first spec location involved."""
+    from wallspec.verify.verdict import FIXES
+
+    found = []
+    for r in results:
+        if r.status == "proved" or r.skipped:
+            continue
+        file, line, col = _location(r.location[0]) if r.location else (spec.path, None, None)
+        message = f"{r.name} {r.status}: {r.message}"
+        where = f"{r.location[0]}: " if r.location else f"{spec.path}: "
+        found.append((error_json(file, line, col, message, FIXES[r.name]), f"{where}{message} — {FIXES[r.name]}"))
+    return found
+
+
+def _location(text: str) -> tuple[str, int | None, int | None]:
+    file, _, rest = text.rpartition(":")
+    head, _, line = file.rpartition(":")
+    if head and line.isdigit() and rest.isdigit():
+        return head, int(line), int(rest)
+    return text, None, None
+
+
+def wellformed_or_exit(specs: Sequence[Spec]) -> None:
+    """Refuse (exit 2) a spec whose tables are not well-formed."""
+    broken = [p for spec in specs for p in check_problems(spec, run_checks(spec, WELL_FORMEDNESS))]
+    if broken:
+        refuse_problems(broken)
+
+
+def measured(value: Any, key: str = "") -> Any:
+    """Floats rounded to the precision they are measured with: seconds to the millisecond,
+    metres to the millimetre, speed-ups to 0.1, ratios and everything else to 4 decimals;
+    non-finite is null."""
+    if isinstance(value, dict):
+        return {k: measured(v, k) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [measured(v, key) for v in value]
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            return None
+        if key.endswith("_factor"):
+            return round(value, 1)
+        return round(value, 3 if key.endswith(("_s", "_m", "seconds")) else 4)
+    return value
+
+
+def envelope(spec: Spec, **data: Any) -> dict[str, Any]:
+    """Every --json output: ``{"wallspec", "spec", "spec_sha256", ...}``."""
+    return {"wallspec": __version__, "spec": spec.path, "spec_sha256": spec.sha256, **data}
+
+
+def emit(data: dict[str, Any]) -> None:
+    payload = data if "wallspec" in data else {"wallspec": __version__, **data}
+    sys.stdout.write(json.dumps(measured(payload), indent=2, ensure_ascii=False, allow_nan=False) + "\n")
+    sys.stdout.flush()
+
+
+@contextmanager
+def writes_or_exit(out_dir: Path) -> Iterator[None]:
+    """Writing an output tree: a refused or failed write is one line and exit 2."""
+    from wallspec.codegen.writer import Refused
+
+    try:
+        yield
+    except Refused as e:
+        refuse(e.what, f"{e.fix}; nothing was written", file=f"--out {out_dir}")
+    except OSError as e:
+        refuse(f"cannot write ({e.strerror})", "check the directory and its permissions; nothing was written",
+               file=f"--out {out_dir}")

@@ -1,0 +1,156 @@
+"""`wallspec sim`: run a generated controller in the pymunk simulator."""
+
+from __future__ import annotations
+
+import math
+import sys
+from functools import partial
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import typer
+from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+from wallspec.console import err, out
+from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, MAX_LAP_TIME_S
+from wallspec.sim.world import builtin_world_names
+from wallspec.spec import Spec
+from wallspec.verify.targets import IMPLEMENTATIONS
+
+from .campaign import campaign_out_or_exit, faults_or_exit, run_campaign_command
+from .common import DEFAULT_SPEC_PATH, emit, envelope, load_or_exit, readable_file_or_exit, refuse
+
+WORLDS = builtin_world_names()
+Impl = Literal["reference", "python", "c", "rust"]  # IMPLEMENTATIONS, as choices typer lists and checks
+ImplOpt = Annotated[Impl | None, typer.Option("--impl", help="the implementation to run")]
+WorldOpt = Annotated[str, typer.Option("--world", help=f"a built-in world ({', '.join(WORLDS)}) or a world YAML file")]
+
+
+def _advance(bar: Progress, task: TaskID, sim_time_s: float, max_time_s: float) -> None:
+    bar.update(task, completed=min(sim_time_s, max_time_s))
+
+
+def world_or_exit(name: str) -> Any:
+    """A built-in world by name, or a world file; anything else lists the built-in worlds."""
+    from wallspec.sim.world import WorldError, resolve_world
+
+    if name not in WORLDS:
+        if not Path(name).exists():
+            refuse(f"--world {name}: no built-in world or world file of that name",
+                   f"use one of {', '.join(WORLDS)}, or the path of a world YAML file")
+        readable_file_or_exit(Path(name), "a world YAML file")
+    try:
+        return resolve_world(name)
+    except WorldError as e:
+        refuse(e.what, e.fix, file=e.source, line=e.line, col=e.col)
+
+
+def sim(
+    spec: Annotated[Path, typer.Argument(help="the spec file (or --spec)", show_default=False)] = DEFAULT_SPEC_PATH,
+    world: WorldOpt = "",
+    impl: ImplOpt = None,
+    spec_opt: Annotated[Path | None, typer.Option("--spec", help="the spec file (as SPEC)")] = None,
+    seed: Annotated[int, typer.Option("--seed", help="seed for the lidar noise and faults")] = 0,
+    max_time: Annotated[float, typer.Option("--max-time", help="simulated seconds before giving up")] = MAX_LAP_TIME_S,
+    plot: Annotated[Path | None, typer.Option("--plot", help="write PNG and SVG plots into DIR")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="machine-readable output on stdout")] = False,
+    run_all: Annotated[bool, typer.Option("--all", help="every built-in world x implementation")] = False,
+    campaign: Annotated[int, typer.Option("--campaign", help="run N seeded random rooms per target")] = 0,
+    noise: Annotated[float, typer.Option("--noise", help="lidar range noise sigma, metres")] = LIDAR_NOISE_M,
+    dropout: Annotated[float, typer.Option("--dropout", help="share of beams reading 0, NaN or inf")] = LIDAR_DROPOUT,
+    blind: Annotated[str, typer.Option("--blind", help="blind this sector for 1 s per run")] = "",
+    latency: Annotated[int, typer.Option("--latency", help="lidar latency, in scans")] = 0,
+    out_dir: Annotated[Path, typer.Option("--out", help="campaign: campaign.json and failing rooms")] = Path(
+        "reports/campaign"
+    ),
+) -> None:
+    """Closed loop in pymunk: lidar -> classify -> step -> motion, until a strict lap.
+    Exit 0 on a strict lap (all of them with --all), 1 otherwise, 2 on bad input.
+    With --campaign N: N random rooms for each target (--impl, or python, c and rust with
+    --all or by default), with the given faults; exit 1 on any collision or disagreement."""
+    from wallspec.sim.controllers import controller, robot_from_spec
+    from wallspec.sim.plots import plot_run
+    from wallspec.sim.run import simulate
+    from wallspec.verify.targets import BuildError
+
+    if spec_opt is not None and spec != DEFAULT_SPEC_PATH and spec_opt != spec:
+        refuse(f"two specs given: {spec} and --spec {spec_opt}", "give the spec once, as SPEC")
+    model = load_or_exit(spec_opt or spec)
+    for bad, message, fix in (
+        (not (math.isfinite(max_time) and max_time > 0), f"--max-time {max_time}", "use a positive number of seconds"),
+        (seed < 0, f"--seed {seed}", "use a whole number >= 0"),
+        (campaign < 0, f"--campaign {campaign}", "use a number of rooms >= 1"),
+        (bool(campaign) and bool(world), "--world does not go with --campaign", "drop --world: a campaign draws rooms"),
+    ):
+        if bad:
+            refuse(message, fix)
+    faults = faults_or_exit(model, noise, dropout, blind, latency)
+    if campaign:
+        campaign_out_or_exit(out_dir)
+        run_campaign_command(model, campaign, seed, None if run_all else impl, faults, max_time, out_dir)
+    if not run_all and not impl:
+        refuse("--impl is required", f"use one of {', '.join(IMPLEMENTATIONS)} (or --all)")
+    if not run_all and not world:
+        refuse("--world is required", f"use one of {', '.join(WORLDS)}, a world file, or --all")
+    impls: tuple[str, ...] = IMPLEMENTATIONS if run_all else (str(impl),)
+    worlds = [world_or_exit(name) for name in (WORLDS if run_all else (world,))]
+    robot = robot_from_spec(model)
+    results = []
+    with Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        TextColumn("{task.percentage:>3.0f}%"),
+        TimeElapsedColumn(),
+        console=err,
+        disable=as_json and not sys.stderr.isatty(),
+    ) as bar:
+        for w in worlds:
+            for name in impls:
+                task = bar.add_task(f"{w.name} x {name}", total=max_time)
+                try:
+                    ctl = controller(name, model)
+                except BuildError as e:
+                    refuse(f"{name}: cannot build the generated target: {e}", "see the build output above")
+                result = simulate(
+                    w,
+                    robot,
+                    ctl,
+                    impl=name,
+                    seed=seed,
+                    max_time_s=max_time,
+                    progress=partial(_advance, bar, task),
+                    config=faults.config(seed),
+                )
+                bar.update(task, completed=max_time)
+                results.append(result)
+                if plot is not None:
+                    plot_run(result, w, plot, {a.code: a.name for a in model.actions})
+    summaries = [{**r.summary(), "spec": model.path} for r in results]
+    if as_json:
+        emit(envelope(model, runs=summaries))
+    else:
+        _print_table(model, summaries)
+        if plot is not None:
+            out.print(f"plots in {plot}", markup=False)
+    raise typer.Exit(0 if all(r.lap_completed for r in results) else 1)
+
+
+def _print_table(model: Spec, summaries: list[dict[str, Any]]) -> None:
+    grid = Table(title=f"wallspec sim ({model.path})")
+    for column in ("world", "impl", "strict lap", "paper lap", "lap time s", "collisions", "coverage", "real-time x",
+                   "actions sha256"):
+        grid.add_column(column)
+    for s in summaries:
+        grid.add_row(
+            s["world"],
+            s["impl"],
+            "yes" if s["lap_completed"] else "[red]no[/]",
+            "yes" if s["paper_lap_completed"] else "no",
+            "—" if s["lap_time_s"] is None else f"{s['lap_time_s']:.1f}",
+            str(s["collisions"]),
+            f"{100 * s['wall_coverage']:.0f}%",
+            f"{s['real_time_factor'] or 0:.0f}",
+            s["actions_sha256"][:12],
+        )
+    out.print(grid)
