@@ -7,9 +7,10 @@ STAMP := $(VENV)/.installed-$(shell sha256sum pyproject.toml | cut -c1-12)
 .PHONY: demo test lint bench fuzz report generate clean
 
 $(STAMP): pyproject.toml
+	-scripts/setup-system  # the system packages; prints the command to run when not root
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[dev]'
+	$(BIN)/pip install -qq --upgrade pip
+	$(BIN)/pip install -qq -e '.[dev]'
 	rm -f $(VENV)/.installed-*
 	touch $(STAMP)
 
@@ -17,6 +18,8 @@ demo: $(STAMP)
 	$(BIN)/wallspec check
 	$(BIN)/wallspec generate --check
 	$(BIN)/wallspec report --out reports
+	@echo "demo done: the report is in reports/report.md (a skipped stage is named above, with its fix)"
+	@echo "run wallspec as $(BIN)/wallspec, or first: . $(BIN)/activate"
 
 test: $(STAMP) lint
 	$(BIN)/wallspec generate --check
@@ -34,7 +37,7 @@ fuzz: $(STAMP)
 	$(BIN)/python tests/fuzz/run.py --seconds $(FUZZ_SECONDS)
 
 report: $(STAMP)
-	$(BIN)/wallspec report --out reports
+	$(BIN)/wallspec report --strict --out reports
 
 generate: $(STAMP)
 	$(BIN)/wallspec generate

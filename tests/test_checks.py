@@ -113,8 +113,8 @@ def test_check_json_contract() -> None:
     result = run_cli("check", "--json")
     assert result.returncode == 0
     data = json.loads(result.stdout)
-    assert set(data) == {"spec", "sha256", "checks"}
-    assert data["spec"] == "spec/wall_following.yaml" and len(data["sha256"]) == 64
+    assert set(data) == {"wallspec", "spec", "spec_sha256", "checks"}
+    assert data["spec"] == "spec/wall_following.yaml" and len(data["spec_sha256"]) == 64
     for c in data["checks"]:
         assert {"name", "status", "counterexample", "location", "seconds"} <= set(c)
         assert c["status"] in ("proved", "failed", "error")

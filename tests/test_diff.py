@@ -16,7 +16,10 @@ def test_diff_against_current_only_lists_exactly_the_changed_cells() -> None:
     result = run_cli("diff", "spec/wall_following.yaml", "spec/current_only.yaml", "--json")
     assert result.returncode == 1
     data = json.loads(result.stdout)
-    assert set(data) == {"changes", "properties", "parameters"}
+    assert set(data) == {
+        "wallspec", "spec", "spec_sha256", "old_spec", "old_spec_sha256", "changes", "properties", "parameters"
+    }
+    assert (data["old_spec"], data["spec"]) == ("spec/wall_following.yaml", "spec/current_only.yaml")
     expected = {
         (k, k1, w): (paper_action(k, k1, w), CURRENT_ONLY[k])
         for k in range(1, 9)

@@ -41,7 +41,7 @@ def paper_action(k: int, k1: int, direction: str) -> str:
 def test_table_json_reproduces_tables_1_to_3() -> None:
     result = run_cli("table", "--json")
     assert result.returncode == 0, result.stderr
-    entries = json.loads(result.stdout)
+    entries = json.loads(result.stdout)["entries"]
     assert len(entries) == 128
     seen = {(e["k"], e["k1"], e["direction"]) for e in entries}
     assert seen == {(k, k1, d) for k in range(1, 9) for k1 in range(1, 9) for d in ("cw", "ccw")}

@@ -18,7 +18,6 @@ from wallspec.sim.world import builtin_world, builtin_world_names, load_world
 JSON_KEYS = {
     "world",
     "impl",
-    "spec_sha256",
     "lap_completed",
     "paper_lap_completed",
     "lap_time_s",
@@ -52,13 +51,14 @@ def test_sim_json_has_the_pinned_keys() -> None:
     result = run_cli("sim", "--world", "simple_room", "--impl", "c", "--json")
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
-    assert set(data) >= JSON_KEYS and data["lap_completed"] is True and data["impl"] == "c"
-    assert data["spec_sha256"] == paper_spec().sha256
+    assert data["spec_sha256"] == paper_spec().sha256 and data["spec"] == "spec/wall_following.yaml"
+    (run,) = data["runs"]
+    assert set(run) >= JSON_KEYS and run["lap_completed"] is True and run["impl"] == "c"
 
 
 def test_sim_without_a_lap_exits_1() -> None:
     result = run_cli("sim", "--world", "corners", "--impl", "python", "--max-time", "20", "--json")
-    assert result.returncode == 1 and json.loads(result.stdout)["lap_completed"] is False
+    assert result.returncode == 1 and json.loads(result.stdout)["runs"][0]["lap_completed"] is False
 
 
 @pytest.mark.parametrize(

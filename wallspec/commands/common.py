@@ -24,7 +24,7 @@ from wallspec.spec.errors import Problem
 if TYPE_CHECKING:
     from wallspec.verify.checks import CheckResult
 
-SpecArg = Annotated[Path, typer.Argument(help="the spec file", show_default=True)]
+SpecArg = Annotated[Path, typer.Argument(help="the spec file", show_default=True, metavar="SPEC")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="machine-readable output on stdout")]
 DEFAULT_SPEC_PATH = Path(DEFAULT_SPEC)
 WELL_FORMEDNESS = {"encoding", "completeness", "disjointness"}  # a spec failing these is invalid

@@ -47,7 +47,7 @@ def world_or_exit(name: str) -> Any:
 
 
 def sim(
-    spec: Annotated[Path, typer.Argument(help="the spec file (or --spec)", show_default=False)] = DEFAULT_SPEC_PATH,
+    spec: Annotated[Path, typer.Argument(help="the spec file (or --spec)", metavar="SPEC")] = DEFAULT_SPEC_PATH,
     world: WorldOpt = "",
     impl: ImplOpt = None,
     spec_opt: Annotated[Path | None, typer.Option("--spec", help="the spec file (as SPEC)")] = None,
