@@ -140,7 +140,9 @@ def _check_target(out: Path, manifest_owner: bool) -> None:
         return
     has_manifest = (out / MANIFEST).is_file()
     if manifest_owner and not has_manifest:
-        raise Refused(f"{out} holds files but no {MANIFEST}: it is not a generated tree", "choose a new or empty directory")
+        raise Refused(
+            f"{out} holds files but no {MANIFEST}: it is not a generated tree", "choose a new or empty directory"
+        )
     if not manifest_owner and has_manifest:
         raise Refused(f"{out} is a generated tree ({MANIFEST})", "choose another directory")
 
@@ -152,9 +154,11 @@ def _target(out: Path) -> Path:
         try:
             out = out.resolve(strict=True)
         except (OSError, RuntimeError):  # dangling, or a loop (RuntimeError before Python 3.13)
-            raise Refused(f"{out} is a symlink to nothing that exists", "point it at a directory, or remove it") from None
+            raise Refused(
+                f"{out} is a symlink to nothing that exists", "point it at a directory, or remove it"
+            ) from None
     if out.parent == out:
-        raise Refused(f"{out} is a file system root", "choose a directory below it") from None
+        raise Refused(f"{out} is a file system root", "choose a directory below it")
     return out
 
 

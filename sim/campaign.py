@@ -18,6 +18,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
+from wallspec.codegen.writer import write_tree
 from wallspec.sim.controllers import controller, robot_from_spec
 from wallspec.sim.lidar import LidarConfig
 from wallspec.sim.plots import plot_run
@@ -25,7 +26,6 @@ from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M
 from wallspec.sim.rooms import random_room_info
 from wallspec.sim.run import Blind, SimConfig, simulate
 from wallspec.sim.survey import RoomRun, room_run, summarize
-from wallspec.codegen.writer import write_tree
 from wallspec.sim.world import dump_world
 from wallspec.spec import load
 from wallspec.spec.jsonable import finite
@@ -134,7 +134,8 @@ def run_campaign(
             files = {
                 p.relative_to(staging).as_posix(): p.read_bytes() for p in Path(staging).rglob("*") if p.is_file()
             }
-            files["campaign.json"] = (json.dumps(finite(result), indent=2, default=str, allow_nan=False) + "\n").encode()
+            text = json.dumps(finite(result), indent=2, default=str, allow_nan=False)
+            files["campaign.json"] = (text + "\n").encode()
             write_tree(out_dir, files, keep_foreign=False)
     return result
 
