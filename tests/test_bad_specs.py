@@ -32,8 +32,8 @@ TEXT_OK = BAD / "text_ok"
 GENERATED = ROOT / "generated"
 ERROR_LINE = re.compile(r"^(?P<file>.+?):(?P<line>\d+):(?P<col>\d+): (?P<what>.+) — (?P<fix>.+)$")
 SECONDS = re.compile(r"\b\d+\.\d{3}\b")
-MORE = re.compile(r"^\.\.\. and \d+ more problems$")
-CLI_WIDTH = 400  # the CLI's stderr console wraps longer lines, which would split a problem
+MORE = re.compile(r"^.+: \d+ more problems not shown — fix the ones above first$")
+CLI_WIDTH = 400  # problem texts are capped (spec/errors.py), so a line stays short enough to read
 MARKER = "bad-spec-executed"  # what the !!python/... specs would `touch` if a tag ever ran
 # Written beside the generated files by other tests and tools (mypy, cargo, pip wheel); all
 # git-ignored, none the generator's output.
@@ -180,8 +180,6 @@ def staging_dirs() -> list[Path]:
 def problems(stderr: str, file: str) -> list[re.Match[str]]:
     """The problem lines of a refused run; fails on any other line."""
     lines = stderr.strip().splitlines()
-    if lines and lines[-1] == "nothing written":  # generate, after checks found the tables ill-formed
-        lines.pop()
     found = []
     for text in lines:
         assert len(text) <= CLI_WIDTH, text
@@ -219,8 +217,8 @@ def test_bad_spec_is_refused_by_check_and_generate(cli: CliServer, name: str) ->
         hits = [m for m in found if words in m["what"]]
         assert hits, result.stderr
         assert (int(hits[0]["line"]), int(hits[0]["col"])) == (line, col), hits[0].group(0)
-        reported[command] = [m.group(0) for m in found]
-    assert reported["check"] == reported["generate"]
+        reported[command] = [m.group(0).removesuffix("; generated: nothing written") for m in found]
+    assert reported["check"] == reported["generate"]  # generate adds that it wrote nothing, on the same line
     assert files(GENERATED) == before
     assert staging_dirs() == []
     assert not (ROOT / MARKER).exists()
