@@ -266,9 +266,10 @@ def test_size_limit_is_exact(tmp_path: Path) -> None:
         load(path)
 
 
-@pytest.mark.parametrize(("target", "words"), [("/dev/zero", "over the"), ("tests", "cannot read the file")])
+@pytest.mark.parametrize(("target", "words"), [("/dev/zero", "not a regular file"), ("tests", "not a regular file")])
 def test_endless_or_unreadable_input_is_refused(cli: CliServer, target: str, words: str) -> None:
-    """st_size of /dev/zero is 0: the loader must cap what it reads, not trust the size."""
+    """A device or a directory is refused before it is read (the loader also caps what it
+    reads, test_size_limit_is_exact)."""
     result = cli.run("check", target, cwd=ROOT, timeout=20)
     assert result.returncode == 2
     [problem] = problems(result.stderr, target)

@@ -75,14 +75,15 @@ def test_a_symlink_loop_as_spec_is_refused(tmp_path: Path, cli: CliServer) -> No
     loop.symlink_to(loop)
     for command in ("check", "generate", "table", "report"):
         result = cli.run(command, str(loop), cwd=ROOT)
-        assert result.returncode == 2 and one_line(result.stderr).startswith(f"{loop}: cannot read ("), result.stderr
+        line = one_line(result.stderr)
+        assert result.returncode == 2 and line.startswith(f"{loop}:1:1: cannot read the file ("), result.stderr
 
 
 def test_a_fifo_as_spec_is_refused_without_blocking(tmp_path: Path, cli: CliServer) -> None:
     fifo = tmp_path / "spec.yaml"
     os.mkfifo(fifo)
     result = cli.run("check", str(fifo), cwd=ROOT, timeout=20)
-    expected = f"{fifo}: not a regular file — give the path of a spec YAML file"
+    expected = f"{fifo}:1:1: not a regular file — give the path of a spec YAML file"
     assert result.returncode == 2 and one_line(result.stderr) == expected
 
 

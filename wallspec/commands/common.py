@@ -70,13 +70,15 @@ def refuse(
 
 
 def readable_file_or_exit(path: Path, what: str = "a spec YAML file") -> None:
-    """Refuse a path that is not a regular file (a FIFO would block, a loop would raise)."""
+    """Refuse, at 1:1 as the loader would, a path that is not a regular file: a FIFO would
+    block the read, a device never end, a symlink loop raise."""
     try:
         mode = os.stat(path).st_mode
     except OSError as e:
-        refuse(f"cannot read ({e.strerror})", f"give the path of {what}", file=str(path))
+        refuse(f"cannot read the file ({e.strerror})", "check the path and its permissions", file=str(path), line=1,
+               col=1)
     if not stat.S_ISREG(mode):
-        refuse("not a regular file", f"give the path of {what}", file=str(path))
+        refuse("not a regular file", f"give the path of {what}", file=str(path), line=1, col=1)
 
 
 def load_or_exit(path: Path) -> Spec:
