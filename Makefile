@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed-$(shell sha256sum pyproject.toml | cut -c1-12)
 .PHONY: demo test lint bench fuzz report generate clean
 
 $(STAMP): pyproject.toml
-	-scripts/setup-system  # the system packages; prints the command to run when not root
+	@scripts/setup-system || echo "make: carrying on without them (see the line above)"
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install -qq --upgrade pip
 	$(BIN)/pip install -qq -e '.[dev]'

@@ -189,3 +189,20 @@ def test_ctrl_c_during_a_campaign_keeps_the_previous_campaign(tmp_path: Path) ->
     assert "Traceback" not in result.stderr
     assert [p.name for p in out.iterdir()] == ["campaign.json"]
     assert (out / "campaign.json").read_text() == '{"previous": true}\n'
+
+
+def test_an_interrupt_wrapped_by_ctypes_or_raised_while_handling_one_counts() -> None:
+    import ctypes
+
+    from wallspec.cli import _interrupted
+
+    assert _interrupted(ctypes.ArgumentError("argument 1: KeyboardInterrupt: "))
+    assert not _interrupted(ctypes.ArgumentError("argument 1: TypeError: wrong type"))
+    try:
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt:
+            raise RuntimeError("cleanup failed") from None
+    except RuntimeError as during:
+        assert _interrupted(during)  # __cause__ is suppressed, __context__ still holds the interrupt
+    assert not _interrupted(ValueError("a bug"))

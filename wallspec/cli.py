@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import ctypes
 import sys
 from collections.abc import Callable
 from typing import Annotated, Any
@@ -59,6 +60,8 @@ def _interrupted(exc: BaseException | None) -> bool:
     seen = set()
     while exc is not None and id(exc) not in seen:
         if isinstance(exc, KeyboardInterrupt | typer.Abort):
+            return True
+        if isinstance(exc, ctypes.ArgumentError) and "KeyboardInterrupt" in str(exc):  # raised in a conversion
             return True
         seen.add(id(exc))
         exc = exc.__cause__ or exc.__context__
