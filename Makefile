@@ -2,7 +2,8 @@
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
-export PATH := $(HOME)/.cargo/bin:$(PATH)  # rustup's cargo, also before its env file is sourced
+# rustup's cargo, also before its env file is sourced
+export PATH := $(HOME)/.cargo/bin:$(PATH)
 STAMP := $(VENV)/.installed-$(shell sha256sum pyproject.toml | cut -c1-12)
 
 .PHONY: demo test lint bench fuzz report generate clean
