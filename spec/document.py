@@ -126,6 +126,10 @@ class Mirror(_Strict):
 class Properties(_Strict):
     invariants: list[Invariant] = Field(default_factory=list)
     mirror: Mirror | None = None
+    no_opposite_turn_cycles: bool = Field(
+        default=False,
+        description="no two states k, k' whose cells (k, k') and (k', k) turn opposite ways for one f_x sign",
+    )
 
 
 class Example(_Strict):

@@ -532,6 +532,11 @@ class _Resolver:
             mirror=mirror,
             examples=examples,
             locations={section: self.pos.key_of((section,)) for section in d.model_fields_set},
+            no_opposite_turn_cycles=(
+                self.pos.key_of(("properties", "no_opposite_turn_cycles"))
+                if d.properties.no_opposite_turn_cycles
+                else None
+            ),
         )
 
 

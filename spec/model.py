@@ -125,6 +125,7 @@ class Spec:
     mirror: Mirror | None
     examples: tuple[Example, ...]
     locations: dict[str, Location] = field(default_factory=dict)  # section -> position
+    no_opposite_turn_cycles: Location | None = None  # where the property is declared, if it is
 
     @property
     def state_ids(self) -> range:

@@ -99,22 +99,25 @@ invalid_input:
   history: keep
 
 # Properties that `wallspec check` proves with z3 for all inputs.
+#
+# Invariants say which motion each one protects against. Forward is the only action that
+# moves the robot (turns are in place, v = 0), so the only collision the rules can cause is
+# driving on into what the front sector sees.
+#
+# Two former invariants, no_left_turn_into_left_obstacle and its mirror (never turn toward
+# a blocked side unless all three are blocked), are dropped: an in-place turn cannot hit a
+# wall, so they protected against no motion. What they did forbid is the edit that finishes
+# a U-turn: after a dead end (k1 = 8), k = 5 (front and left blocked) and k = 6 (front and
+# right blocked) decided by f_x, turning on the way the dead-end turn started (left at
+# (5, 8) counter-clockwise, right at (6, 8) clockwise). The harm a turn can do is to undo
+# the previous one and dither in place; `no_opposite_turn_cycles` lists those pairs (the
+# paper's tables have 22, so it is not declared here, and `wallspec check` reports them).
 properties:
   invariants:
     - name: no_forward_into_front_obstacle
-      doc: Never drive forward when the front sector is blocked.
+      doc: Never drive forward when the front sector is blocked (forward is the only motion that can collide).
       when: {front: true}
       forbid: [forward]
-    - name: no_left_turn_into_left_obstacle
-      doc: Never turn toward a blocked left side unless all three sides are blocked.
-      when: {left: true}
-      unless: {front: true, left: true, right: true}
-      forbid: [left]
-    - name: no_right_turn_into_right_obstacle
-      doc: Never turn toward a blocked right side unless all three sides are blocked.
-      when: {right: true}
-      unless: {front: true, left: true, right: true}
-      forbid: [right]
   mirror:
     sensors: {front: front, left: right, right: left}
     actions: {forward: forward, left: right, right: left, stop: stop}

@@ -39,6 +39,16 @@ BROKEN: dict[str, tuple[str, dict[str, Any], list[int]]] = {
     "counter_overflow": ("counter_safety", {"width_bits": 16}, [83]),
     "examples_unmarked": ("examples", {"k": 5, "k1": 7, "narrated": "forward", "tables": "right"}, [57, 140]),
     "examples_stale_mark": ("examples", {"k": 2, "k1": 1, "narrated": "forward"}, [54, 125]),
+    "opposite_turn_cycles": (
+        "no_opposite_turn_cycles",
+        {
+            "pairs": [
+                {"direction": way, "cells": [{"k": 3, "k1": 5, "action": "left"}, {"k": 5, "k1": 3, "action": "right"}]}
+                for way in ("cw", "ccw")
+            ]
+        },
+        [56, 58, 118],
+    ),
 }
 
 

@@ -38,13 +38,13 @@ def test_identical_specs_have_no_behavioural_change(edited_spec: Callable[..., P
 def test_one_cell_edit_is_reported_by_row_with_property_verdicts(edited_spec: Callable[..., Path]) -> None:
     edited = edited_spec(
         (
-            "    2: [forward, forward, forward, right, forward, right, fx, fx]",
-            "    2: [left, forward, forward, right, forward, right, fx, fx]",
+            "    3: [fx, left, fx, right, left, right, fx, fx]",
+            "    3: [fx, forward, fx, right, left, right, fx, fx]",
         )
     )
     result = run_cli("diff", "spec/wall_following.yaml", str(edited))
     assert result.returncode == 1
-    assert "  k=2 left_wall: k1=1: forward -> left" in result.stdout.splitlines()
+    assert "  k=3 front_wall: k1=2: left -> forward" in result.stdout.splitlines()
     assert "  invariants: proved -> failed" in result.stdout
 
 

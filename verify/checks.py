@@ -355,7 +355,19 @@ CHECKS: tuple[CheckDef, ...] = (
     CheckDef(
         "examples", "the paper's narrated examples agree with the tables, except those marked", False, Checker.examples
     ),
+    CheckDef(
+        "no_opposite_turn_cycles",
+        "no two cells k -> k' -> k turn opposite ways (listed; fails only when declared)",
+        False,
+        lambda checker: _dithering(checker),
+    ),
 )
+
+
+def _dithering(checker: Checker) -> list[str]:
+    from .dithering import no_opposite_turn_cycles  # its own module, which imports this one
+
+    return no_opposite_turn_cycles(checker)
 
 
 def run_checks(spec: Spec, only: set[str] | None = None) -> list[CheckResult]:

@@ -15,6 +15,7 @@ FIXES = {
     "mirror": "make the mirrored cells agree, or drop the mirror declaration",
     "counter_safety": "set counter.saturate: true or widen counter.width_bits",
     "examples": "fix the cell, or mark the example `contradicts:` with the reason",
+    "no_opposite_turn_cycles": "make one cell of each pair go forward or turn the same way, or drop the declaration",
 }
 
 

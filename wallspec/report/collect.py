@@ -110,7 +110,7 @@ def junit_counts(report: Report) -> dict[str, int]:
 
 def check_stage(spec: Spec) -> dict[str, Any]:
     results = run_checks(spec)
-    notes = [n for r in results for n in r.notes]
+    notes = [n for r in results if r.name == "examples" for n in r.notes]
     ok = all(r.status == "proved" for r in results)
     return {"verdict": "pass" if ok else "fail", "items": [r.as_json() for r in results], "contradicted": notes}
 
