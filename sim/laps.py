@@ -7,25 +7,47 @@ A trajectory is ``xy`` (n, 2) in metres, optionally ``heading`` (n,) in radians 
   2 m from the start, then comes back within 1.5 m.  It is fooled by non-convex rooms: in a
   U-shaped room the far end of the other arm can be within 1.5 m of the start (through the
   wall) half-way round.
-* :func:`strict_lap_index` -- after first getting farther than 2 m from the start (so that
-  turning on the spot is no lap), back within 0.5 m of the start, heading within 30 degrees of
-  the start heading, and a total heading change of one full turn (360 +/- 45 degrees, either
-  sense), i.e. exactly one winding.  :func:`lap_completed` additionally requires no collision.
+* :class:`LapDetector` / :func:`strict_lap_index` -- the honest lap: the robot went once round
+  the outer wall, keeping it on one side.  For each side (left, right), every sample the robot
+  drove to (turning in place is no progress) is projected onto the closest point of the outer
+  boundary on that side of it (the half-plane left or right of its heading), if one lies within
+  ``reach_m``: an arc length along the boundary.  The side matters in a corridor: after an
+  in-place U-turn the robot comes back on the same line, and only the wall on the side it keeps
+  moves on.  The farthest point reached the way round that keeps the wall on that side is the
+  *frontier*: a closest point ahead of it (by the shorter way round) moves it on, one behind it
+  is a *fall back*.  The frontier also moves on by jumps (a corner; the robot crossing the room):
+  the coverage is what catches the wall it skipped.  The lap closes at the first sample where,
+  after getting farther than 2 m from the start, the robot is back within 0.5 m of it with the
+  heading within 30 degrees of the start heading, and for one side
+  - the frontier went at least ``coverage_threshold`` of the perimeter round, never having
+    fallen back more than ``backtrack_m`` (an out-and-back falls back all the way);
+  - the heading turned one full turn (360 +/- 45 degrees) that way round (clockwise with the
+    wall on the left): two U-turns the same way make 360 degrees too, but no progress;
+  - the share of the outer boundary passed within ``reach_m`` so far (the coverage) is at least
+    ``coverage_threshold`` (a shortcut loop or a loop round an obstacle passes less).
+  :func:`lap_completed` additionally requires no collision.
 * :func:`wall_coverage` -- share of the outer boundary's length passed within a reach.
 * :func:`repeated_path` -- share of the path within 0.2 m of a part of it driven more than
   3 s earlier.
+
+Both metrics look for neighbours through a uniform grid of cell size = the search radius, so
+they cost O(n) for a path that does not pile up in a few cells, and give exactly the values of
+an all-pairs comparison.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
-from wallspec.sim.geometry import FloatArray, Point, closed_edges
+from wallspec.sim.geometry import FloatArray, Point, closed_edges, signed_area
+
+IntArray = NDArray[np.int64]
+BoolArray = NDArray[np.bool_]
 
 
 @dataclass(frozen=True)
@@ -35,80 +57,246 @@ class LapCriteria:
     strict_heading_deg: float = 30.0
     winding_deg: float = 360.0
     winding_tol_deg: float = 45.0
+    #: share of the outer boundary the lap must pass, and of its perimeter it must advance
+    coverage_threshold: float = 0.9
+    #: how far the closest boundary point may fall back behind its best and still lap
+    backtrack_m: float = 1.0
     paper_leave_m: float = 2.0
     paper_return_m: float = 1.5
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.coverage_threshold <= 1.0:
+            raise ValueError(f"coverage_threshold {self.coverage_threshold}: use a share in (0, 1]")
 
 
 DEFAULT_CRITERIA = LapCriteria()
 
-
-def _wrap_pi(a: FloatArray) -> FloatArray:
-    w: FloatArray = (a + np.pi) % (2.0 * np.pi) - np.pi
-    return w
+#: A sample counts for progress when the robot moved more than this since the one before.
+MOVED_M = 1e-3
 
 
-def strict_lap_mask(
-    xy: ArrayLike, heading: ArrayLike, criteria: LapCriteria = DEFAULT_CRITERIA
-) -> np.ndarray[tuple[int], np.dtype[np.bool_]]:
-    """Per sample: is the strict lap condition met there (ignoring collisions)?"""
-    xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
-    heading = np.asarray(heading, dtype=np.float64).reshape(-1)
-    d = np.hypot(xy[:, 0] - xy[0, 0], xy[:, 1] - xy[0, 1])
-    has_left = np.maximum.accumulate(d > criteria.strict_leave_m)
-    turned = heading - heading[0]
-    dh = np.abs(_wrap_pi(turned))
-    wind = np.abs(np.abs(turned) - math.radians(criteria.winding_deg))
-    mask: np.ndarray[tuple[int], np.dtype[np.bool_]] = (
-        has_left
-        & (d <= criteria.strict_radius_m)
-        & (dh <= math.radians(criteria.strict_heading_deg))
-        & (wind <= math.radians(criteria.winding_tol_deg))
-    )
-    return mask
+class Boundary:
+    """A closed polyline (the outer wall) with arc length, and its points sampled every
+    ``spacing_m`` (with the length each sample stands for) for coverage."""
+
+    def __init__(self, polygon: Sequence[Point], spacing_m: float = 0.05) -> None:
+        self.edges = closed_edges(polygon)
+        ex = self.edges[:, 2] - self.edges[:, 0]
+        ey = self.edges[:, 3] - self.edges[:, 1]
+        self.lengths = np.hypot(ex, ey)
+        self.starts = np.concatenate([[0.0], np.cumsum(self.lengths)[:-1]])
+        self.perimeter = float(self.lengths.sum())
+        #: +1 when increasing arc length runs counter-clockwise
+        self.orientation = 1.0 if signed_area(polygon) > 0.0 else -1.0
+        pts: list[FloatArray] = []
+        weights: list[FloatArray] = []
+        for (ax, ay, bx, by), length in zip(self.edges.tolist(), self.lengths.tolist(), strict=True):
+            n = max(1, math.ceil(length / spacing_m))
+            s = (np.arange(n) + 0.5) / n
+            pts.append(np.stack([ax + s * (bx - ax), ay + s * (by - ay)], axis=1))
+            weights.append(np.full(n, length / n))
+        self.samples: FloatArray = np.vstack(pts)
+        self.weights: FloatArray = np.concatenate(weights)
+
+    def project(self, xy: FloatArray, heading: FloatArray, side: float) -> tuple[FloatArray, FloatArray]:
+        """Arc length of the closest boundary point on one side of each pose (``side`` +1: left
+        of the heading, -1: right), and its distance (inf when no boundary lies on that side)."""
+        a = self.edges[:, 0:2]
+        e = self.edges[:, 2:4] - a
+        l2 = np.where(self.lengths > 0.0, self.lengths**2, 1.0)
+        wx = a[:, 0] - xy[:, 0:1]  # (samples, edges): edge start relative to the robot
+        wy = a[:, 1] - xy[:, 1:2]
+        nx = (-side * np.sin(heading))[:, None]
+        ny = (side * np.cos(heading))[:, None]
+        sa = wx * nx + wy * ny  # how far on the side the edge's ends lie
+        sb = sa + e[:, 0] * nx + e[:, 1] * ny
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cut = np.where(sa != sb, sa / (sa - sb), 0.0)  # where the edge crosses the heading line
+        lo = np.where(sa >= 0.0, 0.0, np.where(sb >= 0.0, cut, np.inf))
+        hi = np.where(sb >= 0.0, 1.0, np.where(sa >= 0.0, cut, -np.inf))
+        on_side = lo <= hi
+        t = np.where(on_side, np.clip(-(wx * e[:, 0] + wy * e[:, 1]) / l2, lo, hi), 0.0)
+        d2 = np.where(on_side, (wx + t * e[:, 0]) ** 2 + (wy + t * e[:, 1]) ** 2, np.inf)
+        best = np.argmin(d2, axis=1)
+        rows = np.arange(len(xy))
+        s: FloatArray = self.starts[best] + t[rows, best] * self.lengths[best]
+        d: FloatArray = np.sqrt(d2[rows, best])
+        return s, d
 
 
-class StrictLapDetector:
-    """The predicate of :func:`strict_lap_mask`, fed one sample at a time (used while
-    simulating, to stop at the lap)."""
+class _Progress:
+    """How far the closest boundary point on one side went round, the way that keeps the wall
+    on that side (``sense``: +1 in the direction of increasing arc length, -1 against it).
 
-    def __init__(self, start: tuple[float, float, float], criteria: LapCriteria = DEFAULT_CRITERIA) -> None:
+    The *frontier* is the farthest point reached: a closest point ahead of it (by the shorter
+    way round) moves it on, and one behind it is a fall back (the worst is kept)."""
+
+    def __init__(self, perimeter: float, sense: float) -> None:
+        self.perimeter = perimeter
+        self.sense = sense
+        self.progress_m = 0.0  # how far the frontier moved
+        self.fallback_m = 0.0
+        self._frontier: float | None = None
+
+    def add(self, s: FloatArray) -> None:
+        half = 0.5 * self.perimeter
+        for si in s.tolist():
+            if self._frontier is None:
+                self._frontier = si
+                continue
+            ahead = self.sense * ((si - self._frontier + half) % self.perimeter - half)
+            if ahead > 0.0:
+                self.progress_m += ahead
+                self._frontier = si
+            else:
+                self.fallback_m = max(self.fallback_m, -ahead)
+
+
+def _wrap_pi(a: float) -> float:
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+class LapDetector:
+    """The honest lap, fed one sample at a time (used while simulating, to stop at the lap).
+
+    The cheap conditions (left and back near the start with the start heading and one winding)
+    are tested per sample; only then are the samples since the last test projected onto the
+    boundary in one batch and progress and coverage brought up to date."""
+
+    #: the side a tracker keeps the wall on: +1 left (the robot goes clockwise), -1 right
+    SIDES = (1.0, -1.0)
+
+    def __init__(
+        self,
+        start: tuple[float, float, float],
+        boundary: Sequence[Point],
+        reach_m: float,
+        criteria: LapCriteria = DEFAULT_CRITERIA,
+    ) -> None:
         self.start = start
+        self.boundary = Boundary(boundary)
+        self.reach_m = reach_m
         self.criteria = criteria
         self.has_left = False
+        self.lap_index: int | None = None
+        #: first sample back near the start with the start heading and one winding, lap or not
+        self.return_index: int | None = None
+        # Clockwise (way -1) with the wall on the left; arc length runs that way when the
+        # boundary's vertices run clockwise.
+        self.progress = {
+            side: _Progress(self.boundary.perimeter, -side * self.boundary.orientation) for side in self.SIDES
+        }
+        self._covered = np.zeros(len(self.boundary.samples), dtype=bool)
+        self._pending: list[tuple[float, float, float]] = []
+        self._last_xy = np.asarray([start[:2]], dtype=np.float64)
+        self._n = 0
         self._leave = criteria.strict_leave_m
         self._radius = criteria.strict_radius_m
         self._heading = math.radians(criteria.strict_heading_deg)
         self._winding = math.radians(criteria.winding_deg)
         self._winding_tol = math.radians(criteria.winding_tol_deg)
+        self._lap_coverage: float | None = None
+
+    @property
+    def coverage(self) -> float:
+        """Share of the outer boundary passed within ``reach_m`` by the samples so far."""
+        self._flush()
+        b = self.boundary
+        return float(b.weights[self._covered].sum() / b.weights.sum())
+
+    @property
+    def lap_coverage(self) -> float:
+        """The coverage when the lap closed, or so far if it has not."""
+        return self.coverage if self._lap_coverage is None else self._lap_coverage
+
+    def _flush(self) -> None:
+        if not self._pending:
+            return
+        pose = np.asarray(self._pending, dtype=np.float64)
+        self._pending.clear()
+        b = self.boundary
+        self._covered |= within(b.samples, pose[:, :2], self.reach_m)
+        # Only samples the robot drove to: turning in place sweeps the side's half-plane along
+        # the wall, which is no progress (and would read as backtracking when it turns back).
+        before = np.vstack([self._last_xy, pose[:-1, :2]])
+        moved = pose[np.hypot(*(pose[:, :2] - before).T) > MOVED_M]
+        self._last_xy = pose[-1:, :2]
+        for side, progress in self.progress.items():
+            s, d = b.project(moved[:, :2], moved[:, 2], side)
+            progress.add(s[d <= self.reach_m])
+
+    def went_round(self, side: float, turned: float) -> bool:
+        """Has the closest boundary point on ``side`` gone once round, the way that keeps the
+        wall on that side, with the heading ``turned`` (radians) the same way round?"""
+        self._flush()
+        c = self.criteria
+        p = self.progress[side]
+        return (
+            turned * side < 0.0  # clockwise with the wall on the left
+            and p.progress_m >= c.coverage_threshold * self.boundary.perimeter
+            and p.fallback_m <= c.backtrack_m
+        )
 
     def update(self, x: float, y: float, heading: float) -> bool:
+        """Add a sample; True when the lap closes at it (only the first time)."""
+        i = self._n
+        self._n += 1
+        self._pending.append((x, y, heading))
+        if self.lap_index is not None:
+            return False
         x0, y0, h0 = self.start
         d = math.hypot(x - x0, y - y0)
         if not self.has_left:
             self.has_left = d > self._leave
             return False
-        if d > self._radius:
-            return False
         turned = heading - h0
-        if abs((turned + math.pi) % (2.0 * math.pi) - math.pi) > self._heading:
+        if (
+            d > self._radius
+            or abs(_wrap_pi(turned)) > self._heading
+            or abs(abs(turned) - self._winding) > self._winding_tol
+        ):
             return False
-        return abs(abs(turned) - self._winding) <= self._winding_tol
+        if self.return_index is None:
+            self.return_index = i
+        if (
+            not any(self.went_round(side, turned) for side in self.SIDES)
+            or self.coverage < self.criteria.coverage_threshold
+        ):
+            return False
+        self.lap_index = i
+        self._lap_coverage = self.coverage
+        return True
 
 
-def strict_lap_index(xy: ArrayLike, heading: ArrayLike, criteria: LapCriteria = DEFAULT_CRITERIA) -> int | None:
-    """First sample at which the strict lap closes, or None."""
-    idx = np.flatnonzero(strict_lap_mask(xy, heading, criteria))
-    return int(idx[0]) if len(idx) else None
+def strict_lap_index(
+    xy: ArrayLike,
+    heading: ArrayLike,
+    boundary: Sequence[Point],
+    reach_m: float,
+    criteria: LapCriteria = DEFAULT_CRITERIA,
+) -> int | None:
+    """First sample at which the honest lap closes, or None."""
+    xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+    heading = np.asarray(heading, dtype=np.float64).reshape(-1)
+    if not len(xy):
+        return None
+    detector = LapDetector((float(xy[0, 0]), float(xy[0, 1]), float(heading[0])), boundary, reach_m, criteria)
+    for (x, y), h in zip(xy.tolist(), heading.tolist(), strict=True):
+        if detector.update(x, y, h):
+            return detector.lap_index
+    return None
 
 
 def lap_completed(
     xy: ArrayLike,
     heading: ArrayLike,
     collisions: int,
+    boundary: Sequence[Point],
+    reach_m: float,
     criteria: LapCriteria = DEFAULT_CRITERIA,
 ) -> bool:
-    """Strict lap: closed (see :func:`strict_lap_index`) and no collision during the run."""
-    return collisions == 0 and strict_lap_index(xy, heading, criteria) is not None
+    """Honest lap: closed (see :func:`strict_lap_index`) and no collision during the run."""
+    return collisions == 0 and strict_lap_index(xy, heading, boundary, reach_m, criteria) is not None
 
 
 def paper_lap_index(xy: ArrayLike, criteria: LapCriteria = DEFAULT_CRITERIA) -> int | None:
@@ -132,34 +320,63 @@ def path_length(xy: ArrayLike) -> float:
     return float(np.hypot(*np.diff(xy, axis=0).T).sum()) if len(xy) > 1 else 0.0
 
 
-def _chunked_min_dist2(points: FloatArray, others: FloatArray, chunk: int = 1024) -> FloatArray:
-    out = np.empty(len(points))
-    for i in range(0, len(points), chunk):
-        p = points[i : i + chunk]
-        d2 = (p[:, None, 0] - others[None, :, 0]) ** 2 + (p[:, None, 1] - others[None, :, 1]) ** 2
-        out[i : i + chunk] = d2.min(axis=1)
-    return out
+def near_pairs(
+    queries: FloatArray, points: FloatArray, radius: float, max_pairs: int = 1 << 20
+) -> Iterator[tuple[IntArray, IntArray]]:
+    """Every (query, point) index pair closer than ``radius`` (``<=``), in chunks of at most
+    about ``max_pairs`` candidates: a uniform grid of cell size ``radius`` puts every such
+    point in the 3 x 3 cells round the query's cell."""
+    if not len(queries) or not len(points) or not radius > 0.0:
+        return
+    cell = radius * (1.0 + 1e-9)  # a hair wider, so rounding never puts a neighbour 2 cells off
+    origin = np.minimum(queries.min(axis=0), points.min(axis=0))
+    cp = np.floor((points - origin) / cell).astype(np.int64)
+    cq = np.floor((queries - origin) / cell).astype(np.int64)
+    width = int(max(cp[:, 1].max(), cq[:, 1].max())) + 3
+    key_p = (cp[:, 0] + 1) * width + cp[:, 1] + 1
+    order = np.argsort(key_p, kind="stable")
+    sorted_keys = key_p[order]
+    offsets = np.array([dx * width + dy for dx in (-1, 0, 1) for dy in (-1, 0, 1)], dtype=np.int64)
+    keys_q = ((cq[:, 0] + 1) * width + cq[:, 1] + 1)[:, None] + offsets[None, :]  # (nq, 9)
+    lo = np.searchsorted(sorted_keys, keys_q, side="left")
+    counts = np.searchsorted(sorted_keys, keys_q, side="right") - lo
+    per_query = counts.sum(axis=1)
+    r2 = radius * radius
+    start = 0
+    cum = np.cumsum(per_query)
+    while start < len(queries):
+        base = int(cum[start - 1]) if start else 0
+        stop = max(start + 1, int(np.searchsorted(cum, base + max_pairs, side="right")))
+        c = counts[start:stop].reshape(-1)
+        total = int(c.sum())
+        if total:
+            q = np.repeat(np.repeat(np.arange(start, stop), 9), c)
+            first = np.repeat(lo[start:stop].reshape(-1), c)
+            within_run = np.arange(total) - np.repeat(np.cumsum(c) - c, c)
+            p = order[first + within_run]
+            d = queries[q] - points[p]
+            close = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] <= r2
+            yield q[close], p[close]
+        start = stop
+
+
+def within(queries: FloatArray, points: FloatArray, radius: float) -> BoolArray:
+    """Per query: is some point within ``radius``?"""
+    hit = np.zeros(len(queries), dtype=bool)
+    for q, _ in near_pairs(queries, points, radius):
+        hit[q] = True
+    return hit
 
 
 def wall_coverage(xy: ArrayLike, boundary: Sequence[Point], reach_m: float, spacing_m: float = 0.05) -> float:
     """Share of the closed ``boundary`` polyline's length lying within ``reach_m`` of some
     trajectory sample (the boundary is sampled every ``spacing_m``)."""
     xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
-    edges = closed_edges(boundary)
-    pts: list[FloatArray] = []
-    weights: list[FloatArray] = []
-    for ax, ay, bx, by in edges.tolist():
-        length = math.hypot(bx - ax, by - ay)
-        n = max(1, math.ceil(length / spacing_m))
-        s = (np.arange(n) + 0.5) / n
-        pts.append(np.stack([ax + s * (bx - ax), ay + s * (by - ay)], axis=1))
-        weights.append(np.full(n, length / n))
-    if not pts or not len(xy):
+    if not len(boundary) or not len(xy):
         return 0.0
-    bp = np.vstack(pts)
-    w = np.concatenate(weights)
-    covered = _chunked_min_dist2(bp, xy) <= reach_m * reach_m
-    return float(w[covered].sum() / w.sum())
+    b = Boundary(boundary, spacing_m)
+    covered = within(b.samples, xy, reach_m)
+    return float(b.weights[covered].sum() / b.weights.sum())
 
 
 def repeated_path(t: ArrayLike, xy: ArrayLike, radius_m: float = 0.2, min_age_s: float = 3.0) -> float:
@@ -175,20 +392,8 @@ def repeated_path(t: ArrayLike, xy: ArrayLike, radius_m: float = 0.2, min_age_s:
     if total <= 0.0:
         return 0.0
     moving = np.flatnonzero(step > 0.0) + 1  # end sample of each piece with length
-    r2 = radius_m * radius_m
-    repeated = 0.0
-    chunk = 512
-    for i in range(0, len(moving), chunk):
-        idx = moving[i : i + chunk]
-        ti = t[idx]
-        # Only samples older than min_age_s before the newest piece of the chunk can count.
-        limit = int(np.searchsorted(t, ti[-1] - min_age_s, side="left"))
-        if limit == 0:
-            continue
-        old = xy[:limit]
-        p = xy[idx]
-        d2 = (p[:, None, 0] - old[None, :, 0]) ** 2 + (p[:, None, 1] - old[None, :, 1]) ** 2
-        eligible = t[None, :limit] < (ti[:, None] - min_age_s)
-        hit = ((d2 <= r2) & eligible).any(axis=1)
-        repeated += float(step[idx[hit] - 1].sum())
-    return repeated / total
+    hit = np.zeros(len(moving), dtype=bool)
+    for q, p in near_pairs(xy[moving], xy, radius_m):
+        old = t[p] < t[moving[q]] - min_age_s
+        hit[q[old]] = True
+    return float(step[moving[hit] - 1].sum()) / total

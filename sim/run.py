@@ -26,7 +26,7 @@ from wallspec.sim.geometry import FloatArray, point_segment_distances
 from wallspec.sim.laps import (
     DEFAULT_CRITERIA,
     LapCriteria,
-    StrictLapDetector,
+    LapDetector,
     paper_lap_index,
     path_length,
     repeated_path,
@@ -116,6 +116,9 @@ class RunResult:
     flags: NDArray[np.bool_] = field(repr=False)  # (scans, n_sectors)
     lap_index: int | None = None
     paper_lap_index: int | None = None
+    lap_coverage: float = 0.0  # share of the outer wall passed when the lap closed (or in the run)
+    coverage_threshold: float = DEFAULT_CRITERIA.coverage_threshold
+    return_index: int | None = None  # first scan back at the start pose with one winding, lap or not
 
     def summary(self) -> dict[str, Any]:
         """The scalar fields, JSON-ready."""
@@ -142,6 +145,8 @@ class RunResult:
             "time_lidar_s",
             "time_controller_s",
             "time_metrics_s",
+            "lap_coverage",
+            "coverage_threshold",
         )
         return {k: getattr(self, k) for k in keys}
 
@@ -183,7 +188,8 @@ def simulate(
             raise ValueError(f"cannot blind sector {cfg.blind.sector!r}: the robot has {', '.join(names)}")
         blind_mask = perception.masks[names.index(cfg.blind.sector)]
     late: deque[tuple[bool, ...]] = deque(maxlen=cfg.latency_scans + 1)
-    detector = StrictLapDetector(start, criteria)
+    reach = robot.threshold_m + COVERAGE_MARGIN_M + WALL_RADIUS_M
+    detector = LapDetector(start, world.boundary, reach, criteria)
 
     ts: list[float] = []
     xs: list[float] = []
@@ -250,7 +256,7 @@ def simulate(
         if len(segments) and len(xy)
         else math.inf
     )
-    coverage = wall_coverage(xy, world.boundary, robot.threshold_m + COVERAGE_MARGIN_M + WALL_RADIUS_M)
+    coverage = wall_coverage(xy, world.boundary, reach)
     repeated = repeated_path(t, xy)
     metrics_time = clock() - m0
     if progress is not None:
@@ -286,4 +292,7 @@ def simulate(
         flags=np.asarray(flag_log, dtype=bool).reshape(len(flag_log), len(robot.sectors)),
         lap_index=lap_idx,
         paper_lap_index=paper_idx,
+        lap_coverage=detector.lap_coverage,
+        coverage_threshold=criteria.coverage_threshold,
+        return_index=detector.return_index,
     )

@@ -8,6 +8,9 @@ A run that does not complete the strict lap is put in exactly one failure class:
   of opposite turns (e.g. k = 8 -> tie-break turn, then k = 6 or 5 -> the opposite turn, in
   a pocket or a dead end; or k = 3 -> clockwise tie-break right, then k = 6 -> left when an
   object sits on the edge of the right sector);
+* ``false-lap`` -- came back to the start with the start heading and one winding (the lap rule
+  before the honest lap), but had not gone once round the outer wall: a shortcut loop that
+  passes less than the coverage threshold of it, an out-and-back, or a loop round an obstacle;
 * ``back-wrong-heading`` -- came back within 0.5 m of the start but never with the start
   heading and one winding (e.g. on a different loop through the start);
 * ``never-back`` -- kept moving but its path never came back within 0.5 m of the start (it
@@ -27,7 +30,7 @@ import numpy as np
 from wallspec.sim.rooms import RoomInfo
 from wallspec.sim.run import RunResult
 
-FAILURE_MODES = ("collision", "stuck", "back-wrong-heading", "never-back")
+FAILURE_MODES = ("collision", "stuck", "false-lap", "back-wrong-heading", "never-back")
 
 
 @dataclass
@@ -45,6 +48,7 @@ class RoomRun:
     wall_coverage: float
     real_time_factor: float
     actions_sha256: str
+    lap_coverage: float = 0.0
     extra: dict[str, Any] = field(default_factory=dict)
 
 
@@ -58,6 +62,8 @@ def classify_run(r: RunResult, *, radius_m: float = 0.5, stuck_window_s: float =
     moved = float(np.hypot(*np.diff(xy[tail], axis=0).T).sum()) if tail.sum() > 1 else 0.0
     if r.t[-1] >= stuck_window_s and moved < 1.0:
         return "stuck"
+    if r.return_index is not None:
+        return "false-lap"
     d = np.hypot(*(xy - xy[0]).T)
     away = np.flatnonzero(d > 2.0)
     if len(away) and bool((d[away[0] :] <= radius_m).any()):
@@ -81,6 +87,7 @@ def room_run(info: RoomInfo, r: RunResult) -> RoomRun:
         wall_coverage=r.wall_coverage,
         real_time_factor=r.real_time_factor,
         actions_sha256=r.actions_sha256,
+        lap_coverage=r.lap_coverage,
     )
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 import sys
+from dataclasses import replace
 from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
@@ -21,6 +22,7 @@ from wallspec.verify.targets import IMPLEMENTATIONS
 
 if TYPE_CHECKING:
     from wallspec.sim.campaign import Faults
+    from wallspec.sim.laps import LapCriteria
 
 
 SIM_IMPLS = IMPLEMENTATIONS
@@ -49,6 +51,9 @@ def sim(
     dropout: Annotated[float, typer.Option("--dropout", help="share of beams reading 0, NaN or inf")] = LIDAR_DROPOUT,
     blind: Annotated[str, typer.Option("--blind", help="blind this sector for 1 s per run")] = "",
     latency: Annotated[int, typer.Option("--latency", help="lidar latency, in scans")] = 0,
+    lap_coverage: Annotated[
+        float | None, typer.Option("--lap-coverage", help="share of the outer wall a lap must pass [default: 0.9]")
+    ] = None,
     out_dir: Annotated[Path, typer.Option("--out", help="campaign: campaign.json and failing rooms")] = Path(
         "reports/campaign"
     ),
@@ -75,6 +80,7 @@ def sim(
             err.print(f"sim: {message}")
             raise typer.Exit(2)
     faults = faults_or_exit(model, noise, dropout, blind, latency)
+    criteria = criteria_or_exit(lap_coverage)
     if campaign:
         run_campaign_command(model, campaign, seed, "" if run_all else impl, faults, max_time, out_dir)
     impls = SIM_IMPLS if run_all else (impl,)
@@ -119,7 +125,7 @@ def sim(
                     seed=seed,
                     max_time_s=max_time,
                     progress=partial(_advance, bar, task),
-                    config=faults.config(seed),
+                    config=replace(faults.config(seed), criteria=criteria),
                 )
                 bar.update(task, completed=max_time)
                 results.append(result)
@@ -158,6 +164,16 @@ def sim(
         if plot is not None:
             out.print(f"plots in {plot}")
     raise typer.Exit(0 if all(r.lap_completed for r in results) else 1)
+
+
+def criteria_or_exit(lap_coverage: float | None) -> LapCriteria:
+    from wallspec.sim.laps import LapCriteria
+
+    try:
+        return LapCriteria() if lap_coverage is None else LapCriteria(coverage_threshold=lap_coverage)
+    except ValueError:
+        err.print(f"sim: --lap-coverage {lap_coverage}: use a share of the outer wall in (0, 1], e.g. 0.9")
+        raise typer.Exit(2) from None
 
 
 def faults_or_exit(model: Spec, noise: float, dropout: float, blind: str, latency: int) -> Faults:

@@ -15,6 +15,7 @@ import pytest
 from tests.conftest import PAPER
 from wallspec.sim.controllers import TargetController, controller, robot_from_spec
 from wallspec.sim.robot import RobotConfig
+from wallspec.sim.world import builtin_world_names
 from wallspec.spec import Spec, load
 from wallspec.spec.semantics import classify
 
@@ -26,6 +27,17 @@ def paper_spec() -> Spec:
 
 def paper_robot() -> RobotConfig:
     return robot_from_spec(paper_spec())
+
+
+def lapping_worlds() -> list[object]:
+    """The built-in worlds for tests that demand an honest lap.  With today's motion (straight
+    forward, in-place turns) the irregular world's loop passes only 83 % of its outer wall,
+    which is no honest lap: a strict xfail, so that it is noticed once the motion laps it."""
+    reason = "passes 83 % of the outer wall with the straight-forward motion (honest lap needs 90 %)"
+    return [
+        pytest.param(name, marks=pytest.mark.xfail(strict=True, reason=reason)) if name == "irregular" else name
+        for name in builtin_world_names()
+    ]
 
 
 FORWARD, RIGHT, LEFT = (paper_spec().code(name) for name in ("forward", "right", "left"))

@@ -8,11 +8,11 @@ from collections.abc import Callable, Sequence
 import numpy as np
 import pytest
 
-from tests.sim.conftest import paper_robot
+from tests.sim.conftest import lapping_worlds, paper_robot
 from wallspec.sim.lidar import LidarConfig
 from wallspec.sim.robot import Controller, RobotConfig
 from wallspec.sim.run import RunResult, SimConfig, actions_digest, simulate
-from wallspec.sim.world import builtin_world, builtin_world_names
+from wallspec.sim.world import builtin_world
 
 
 class Recorder:
@@ -123,7 +123,7 @@ def test_summary_is_scalar() -> None:
 
 
 @pytest.mark.sim_lap
-@pytest.mark.parametrize("name", builtin_world_names())
+@pytest.mark.parametrize("name", lapping_worlds())
 def test_stand_in_laps_each_builtin_world(
     rule_controller: Callable[[], Controller], name: str
 ) -> None:

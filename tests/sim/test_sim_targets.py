@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 from tests.conftest import run_cli
-from tests.sim.conftest import paper_robot, paper_spec
+from tests.sim.conftest import lapping_worlds, paper_robot, paper_spec
 from wallspec.sim.campaign import Faults
 from wallspec.sim.controllers import controller
 from wallspec.sim.run import Blind, RunResult, SimConfig, simulate
-from wallspec.sim.world import builtin_world, builtin_world_names, load_world
+from wallspec.sim.world import builtin_world, load_world
 
 JSON_KEYS = {
     "world",
@@ -31,11 +31,13 @@ JSON_KEYS = {
     "real_time_factor",
     "steps",
     "actions_sha256",
+    "lap_coverage",
+    "coverage_threshold",
 }
 
 
 @pytest.mark.sim_lap
-@pytest.mark.parametrize("world", builtin_world_names())
+@pytest.mark.parametrize("world", lapping_worlds())
 def test_python_c_and_rust_lap_with_identical_actions(world: str) -> None:
     runs = {
         impl: simulate(
@@ -74,6 +76,8 @@ def test_sim_without_a_lap_exits_1() -> None:
         (("--world", "corners", "--impl", "c", "--seed", "-1"), "--seed"),
         (("--campaign", "-3"), "--campaign"),
         (("--campaign", "2", "--world", "corners"), "--world does not go"),
+        (("--world", "corners", "--impl", "c", "--lap-coverage", "0"), "--lap-coverage"),
+        (("--world", "corners", "--impl", "c", "--lap-coverage", "1.01"), "--lap-coverage"),
     ],
 )
 def test_sim_bad_input_exits_2(args: tuple[str, ...], words: str) -> None:
