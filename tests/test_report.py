@@ -27,7 +27,7 @@ def test_a_passing_report_writes_four_consistent_files(tmp_path: Path) -> None:
     assert data["verdict"] == "pass"
     assert set(data["sections"]) == {"checks", "drift", "conformance", "laps", "baseline"}
     cases = junit_cases(tmp_path / "junit.xml")
-    assert len(cases) == data["junit"]["tests"] == 8 + 5 + 3  # proofs, conformance targets, 1 world x 3 targets
+    assert len(cases) == data["junit"]["tests"] == 9 + 5 + 3  # checks, conformance targets, 1 world x 3 targets
     assert sum(1 for c in cases if not c.is_passed) == data["junit"]["failures"] == 0
     md = (tmp_path / "report.md").read_text()
     assert md.splitlines()[0] == "# wallspec report: PASS"
