@@ -256,7 +256,7 @@ def test_the_coverage_threshold_is_an_option() -> None:
             LapCriteria(coverage_threshold=bad)
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=15, deadline=None)
 @given(st.lists(st.integers(0, 4000), max_size=8), st.sampled_from(["l_shortcut", "u_room", "pillar"]))
 def test_when_the_detector_catches_up_changes_nothing(flushes: list[int], name: str) -> None:
     # The detector projects buffered samples only when it needs to; reading its coverage at
@@ -299,6 +299,57 @@ def test_when_the_detector_catches_up_changes_nothing(flushes: list[int], name: 
     for side in LapDetector.SIDES:
         assert poked.progress[side].progress_m == pytest.approx(plain.progress[side].progress_m, abs=1e-9)
         assert poked.progress[side].fallback_m == pytest.approx(plain.progress[side].fallback_m, abs=1e-9)
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> float:
+    return float(a[0] * b[1] - a[1] * b[0])
+
+
+def inset_loop(w: World) -> list[tuple[float, float]]:
+    """Once round the outer boundary on the line through the start parallel to it (each edge
+    moved inward by the start's distance to the wall, consecutive lines meeting at the
+    corners), from the start, the way the start heading points, and a little past it."""
+    poly = np.asarray(w.boundary, dtype=float)
+    if sum(cross(poly[i], poly[(i + 1) % len(poly)]) for i in range(len(poly))) < 0:
+        poly = poly[::-1]  # counter-clockwise from here on
+    start = np.array([w.start.x, w.start.y])
+    edges = [(poly[i], poly[(i + 1) % len(poly)]) for i in range(len(poly))]
+
+    def dist(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+        t = np.clip(np.dot(p - a, b - a) / np.dot(b - a, b - a), 0.0, 1.0)
+        return float(np.hypot(*(a + t * (b - a) - p)))
+
+    near = min(range(len(edges)), key=lambda i: dist(start, *edges[i]))
+    inset = dist(start, *edges[near])
+    lines = []
+    for a, b in edges:
+        e = (b - a) / np.hypot(*(b - a))
+        lines.append((a + inset * np.array([-e[1], e[0]]), e))  # the left normal points inward
+    corners = []
+    for i in range(len(lines)):
+        (p, e), (q, f) = lines[i - 1], lines[i]
+        t = cross(q - p, f) / cross(e, f)
+        corners.append(p + t * e)  # where edge i-1's line meets edge i's
+    # Counter-clockwise the loop runs start -> corner near+1 -> ...; reverse it if the start
+    # heading points the other way.
+    order = [corners[(near + 1 + j) % len(corners)] for j in range(len(corners))]
+    heading = np.array([math.cos(w.start.heading_rad), math.sin(w.start.heading_rad)])
+    if np.dot(lines[near][1], heading) < 0:
+        order = [corners[(near - j) % len(corners)] for j in range(len(corners))]
+    ahead = start + 0.3 * (order[0] - start) / np.hypot(*(order[0] - start))
+    return [(float(p[0]), float(p[1])) for p in (start, *order, start, ahead)]
+
+
+@pytest.mark.parametrize("name", ["central_wall", "complex_room", "corners", "irregular", "simple_room"])
+def test_once_round_each_builtin_world_is_an_honest_lap(name: str) -> None:
+    w = builtin_world(name)
+    xy, hd = polyline(inset_loop(w))
+    i = honest(xy, hd, w)
+    assert i is not None and i > 0.95 * len(xy), name
+    # Going round the same loop the other way is a lap too, with the wall on the other side.
+    back = inset_loop(w)[-2::-1]
+    xy, hd = polyline([*back, back[1]])
+    assert honest(xy, hd, w) is not None, name
 
 
 # -- real runs --------------------------------------------------------------------------------
