@@ -215,7 +215,8 @@ class LapDetector:
         pose = np.asarray(self._pending, dtype=np.float64)
         self._pending.clear()
         b = self.boundary
-        self._covered |= within(b.samples, pose[:, :2], self.reach_m)
+        open_ = np.flatnonzero(~self._covered)
+        self._covered[open_[within(b.samples[open_], pose[:, :2], self.reach_m)]] = True
         # Only samples the robot drove to: turning in place sweeps the side's half-plane along
         # the wall, which is no progress (and would read as backtracking when it turns back).
         before = np.vstack([self._last_xy, pose[:-1, :2]])
