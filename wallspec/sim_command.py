@@ -75,6 +75,7 @@ def sim(
         (seed < 0, f"--seed {seed}: use a whole number >= 0"),
         (campaign < 0, f"--campaign {campaign}: use a number of rooms >= 1"),
         (bool(campaign) and bool(world), "--world does not go with --campaign, which draws its own rooms"),
+        (bool(campaign) and lap_coverage is not None, "--lap-coverage does not go with --campaign (it uses 0.9)"),
     ):
         if bad:
             err.print(f"sim: {message}")

@@ -10,6 +10,7 @@ degrees of turning): every false lap below passes it and fails the honest lap.
 from __future__ import annotations
 
 import itertools
+import json
 import math
 from pathlib import Path
 
@@ -18,7 +19,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from tests.conftest import FIXTURES
+from tests.conftest import FIXTURES, run_cli
 from tests.sim.conftest import paper_robot, paper_spec
 from wallspec.sim.controllers import controller
 from wallspec.sim.geometry import Point
@@ -394,6 +395,15 @@ def test_the_irregular_world_passes_83_percent_of_its_wall() -> None:
     assert old_strict_lap(default.pose[:, :2], default.pose[:, 2])
     lower = run(builtin_world("irregular"), config=SimConfig(criteria=LapCriteria(coverage_threshold=0.8)))
     assert lower.lap_completed and lower.coverage_threshold == 0.8 and 0.8 <= lower.lap_coverage < 0.9
+
+
+@pytest.mark.sim_lap
+def test_sim_takes_the_coverage_threshold_and_reports_it() -> None:
+    result = run_cli("sim", "--world", "irregular", "--impl", "python", "--lap-coverage", "0.8", "--json")
+    assert result.returncode == 0, result.stderr
+    data = json.loads(result.stdout)
+    assert data["lap_completed"] is True and data["coverage_threshold"] == 0.8
+    assert 0.8 <= data["lap_coverage"] < 0.9
 
 
 # -- path metrics ----------------------------------------------------------------------------

@@ -78,6 +78,7 @@ def test_sim_without_a_lap_exits_1() -> None:
         (("--campaign", "2", "--world", "corners"), "--world does not go"),
         (("--world", "corners", "--impl", "c", "--lap-coverage", "0"), "--lap-coverage"),
         (("--world", "corners", "--impl", "c", "--lap-coverage", "1.01"), "--lap-coverage"),
+        (("--campaign", "2", "--lap-coverage", "0.8"), "--lap-coverage does not go"),
     ],
 )
 def test_sim_bad_input_exits_2(args: tuple[str, ...], words: str) -> None:
