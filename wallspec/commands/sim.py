@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import math
 import sys
+from dataclasses import replace
 from functools import partial
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import typer
 from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeElapsedColumn
@@ -20,6 +21,9 @@ from wallspec.verify.targets import IMPLEMENTATIONS
 
 from .campaign import campaign_out_or_exit, faults_or_exit, run_campaign_command
 from .common import DEFAULT_SPEC_PATH, emit, envelope, load_or_exit, readable_file_or_exit, refuse
+
+if TYPE_CHECKING:
+    from wallspec.sim.laps import LapCriteria
 
 WORLDS = builtin_world_names()
 Impl = Literal["reference", "python", "c", "rust"]  # IMPLEMENTATIONS, as choices typer lists and checks
@@ -61,6 +65,9 @@ def sim(
     dropout: Annotated[float, typer.Option("--dropout", help="share of beams reading 0, NaN or inf")] = LIDAR_DROPOUT,
     blind: Annotated[str, typer.Option("--blind", help="blind this sector for 1 s per run")] = "",
     latency: Annotated[int, typer.Option("--latency", help="lidar latency, in scans")] = 0,
+    lap_coverage: Annotated[
+        float | None, typer.Option("--lap-coverage", help="share of the outer wall a lap must pass [default: 0.9]")
+    ] = None,
     out_dir: Annotated[Path, typer.Option("--out", help="campaign: campaign.json and failing rooms")] = Path(
         "reports/campaign"
     ),
@@ -82,10 +89,16 @@ def sim(
         (seed < 0, f"--seed {seed}", "use a whole number >= 0"),
         (campaign < 0, f"--campaign {campaign}", "use a number of rooms >= 1"),
         (bool(campaign) and bool(world), "--world does not go with --campaign", "drop --world: a campaign draws rooms"),
+        (
+            bool(campaign) and lap_coverage is not None,
+            "--lap-coverage does not go with --campaign",
+            "drop --lap-coverage: a campaign uses 0.9",
+        ),
     ):
         if bad:
             refuse(message, fix)
     faults = faults_or_exit(model, noise, dropout, blind, latency)
+    criteria = criteria_or_exit(lap_coverage)
     if campaign:
         campaign_out_or_exit(out_dir)
         run_campaign_command(model, campaign, seed, None if run_all else impl, faults, max_time, out_dir)
@@ -120,7 +133,7 @@ def sim(
                     seed=seed,
                     max_time_s=max_time,
                     progress=partial(_advance, bar, task),
-                    config=faults.config(seed),
+                    config=replace(faults.config(seed), criteria=criteria),
                 )
                 bar.update(task, completed=max_time)
                 results.append(result)
@@ -134,6 +147,15 @@ def sim(
         if plot is not None:
             out.print(f"plots in {plot}", markup=False)
     raise typer.Exit(0 if all(r.lap_completed for r in results) else 1)
+
+
+def criteria_or_exit(lap_coverage: float | None) -> LapCriteria:
+    from wallspec.sim.laps import LapCriteria
+
+    try:
+        return LapCriteria() if lap_coverage is None else LapCriteria(coverage_threshold=lap_coverage)
+    except ValueError:
+        refuse(f"--lap-coverage {lap_coverage}", "use a share of the outer wall in (0, 1], e.g. 0.9")
 
 
 def _print_table(model: Spec, summaries: list[dict[str, Any]]) -> None:
