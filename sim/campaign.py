@@ -1,7 +1,10 @@
 """Campaigns: many seeded random rooms, each run by every target under sensor faults.
 
-Both cores are used (one process per core). Failing runs are saved as world files with
-their plots, so each one can be replayed with ``wallspec sim --world FILE``.
+Both cores are used (one process per core); each worker loads the spec and the targets once
+and reuses them for all its jobs. Failing runs are saved as world files with a replay command,
+so each one can be replayed with ``wallspec sim --world FILE``; their plots are drawn only when
+asked (``plots``: ``none``, the default, ``failed``, or ``all``, which also plots every lap),
+because drawing them costs about half as much as simulating.
 """
 
 from __future__ import annotations
@@ -10,20 +13,24 @@ import json
 import math
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
+from functools import cache
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
-from wallspec.sim.controllers import controller, robot_from_spec
+from wallspec.sim.controllers import TargetController, controller, robot_from_spec
 from wallspec.sim.lidar import LidarConfig
-from wallspec.sim.plots import plot_run
 from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M
 from wallspec.sim.rooms import random_room_info
-from wallspec.sim.run import Blind, SimConfig, simulate
+from wallspec.sim.run import Blind, RunResult, SimConfig, simulate
 from wallspec.sim.survey import RoomRun, room_run, summarize
-from wallspec.sim.world import dump_world
-from wallspec.spec import load
+from wallspec.sim.world import World, dump_world
+from wallspec.spec import Spec, load
 from wallspec.spec.jsonable import finite
+from wallspec.verify.targets import Target, load_target
+
+Plots = Literal["none", "failed", "all"]
+PLOTS: tuple[Plots, ...] = ("none", "failed", "all")
 
 
 @dataclass(frozen=True)
@@ -59,25 +66,58 @@ class Job:
     failures_dir: str | None
     generated: str
     build: str
+    plots: Plots = "none"
+    laps_dir: str | None = None  # where plots of completed laps go with plots="all"
+    caster: Literal["compiled", "numpy"] = "compiled"  # "numpy": the reference lidar (bench baseline)
+
+
+@cache
+def _worker_spec(path: str) -> Spec:
+    """The spec, loaded once per worker process."""
+    return load(path)
+
+
+@cache
+def _worker_target(impl: str, spec_path: str, generated: str, build: str) -> Target:
+    """A target, loaded once per worker process; each job steps a fresh controller of it."""
+    return load_target(impl, _worker_spec(spec_path), Path(generated), Path(build))
+
+
+def _plot(result: RunResult, world: World, out: Path, spec: Spec) -> None:
+    from wallspec.sim.plots import plot_run  # matplotlib is imported only when plotting
+
+    out.mkdir(parents=True, exist_ok=True)
+    plot_run(result, world, out, {a.code: a.name for a in spec.actions})
 
 
 def run_job(job: Job) -> dict[str, Any]:
     """One room with one target (runs in a worker process)."""
-    spec = load(job.spec_path)
+    spec = _worker_spec(job.spec_path)
     robot = robot_from_spec(spec)
     world, info = random_room_info(job.seed, robot_radius_m=robot.radius_m)
-    ctl = controller(job.impl, spec, Path(job.generated), Path(job.build))
+    target = _worker_target(job.impl, job.spec_path, job.generated, job.build)
+    config = job.faults.config(job.seed)
+    config = replace(config, lidar=replace(config.lidar, caster=job.caster))
     result = simulate(
-        world, robot, ctl, impl=job.impl, seed=job.seed, max_time_s=job.max_time_s, config=job.faults.config(job.seed)
+        world,
+        robot,
+        TargetController(target, target.controller()),
+        impl=job.impl,
+        seed=job.seed,
+        max_time_s=job.max_time_s,
+        config=config,
     )
     row = room_run(info, result)
     record: dict[str, Any] = {"impl": job.impl, **asdict(row)}
+    if result.lap_completed and job.plots == "all" and job.laps_dir is not None:
+        _plot(result, world, Path(job.laps_dir), spec)
     if not result.lap_completed and job.failures_dir is not None:
         out = Path(job.failures_dir)
         out.mkdir(parents=True, exist_ok=True)
         world_file = out / f"{world.name}.yaml"
         world_file.write_text(dump_world(world), encoding="utf-8")
-        plot_run(result, world, out, {a.code: a.name for a in spec.actions})
+        if job.plots != "none":
+            _plot(result, world, out, spec)
         f = job.faults
         record["world_file"] = str(world_file)
         record["replay"] = (
@@ -103,14 +143,20 @@ def run_campaign(
     generated: Path = Path("generated"),
     build: Path = Path("build"),
     progress: Callable[[int, int], None] | None = None,
+    plots: Plots = "none",
+    caster: Literal["compiled", "numpy"] = "compiled",
 ) -> dict[str, Any]:
-    """Every room x target; returns the per-target summary and every run's row."""
+    """Every room x target; returns the per-target summary and every run's row.  ``plots``:
+    which runs get their plots drawn (into ``out_dir/failures`` and, for laps, ``out_dir/laps``)."""
+    if plots not in PLOTS:
+        raise ValueError(f"plots {plots!r}: use one of {', '.join(PLOTS)}")
     spec = load(spec_path)
     for impl in impls:  # build the native targets once, before the workers start
         controller(impl, spec, generated, build)
     failures = str(out_dir / "failures") if out_dir is not None else None
+    laps = str(out_dir / "laps") if out_dir is not None else None
     jobs = [
-        Job(spec_path, impl, seed + i, faults, max_time_s, failures, str(generated), str(build))
+        Job(spec_path, impl, seed + i, faults, max_time_s, failures, str(generated), str(build), plots, laps, caster)
         for i in range(count)
         for impl in impls
     ]

@@ -29,12 +29,14 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any, Literal
 
 import numpy as np
 import pymunk
 from numpy.typing import NDArray
 
 from wallspec.sim.geometry import FloatArray, closed_edges, open_edges, signed_area
+from wallspec.sim.lidar_native import NativeCaster, native_library
 from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, Sector
 from wallspec.sim.world import World
 
@@ -51,6 +53,9 @@ class LidarConfig:
     rate_hz: float = 10.0
     noise_std_m: float = LIDAR_NOISE_M
     dropout: float = LIDAR_DROPOUT
+    #: ``compiled``: the C caster of :mod:`sim.lidar_native` when it builds here, else numpy;
+    #: ``numpy``: always :class:`RayCaster` (the reference).  Both give the same ranges.
+    caster: Literal["compiled", "numpy"] = "compiled"
 
     def __post_init__(self) -> None:
         if self.beams < 1:
@@ -61,6 +66,8 @@ class LidarConfig:
             raise ValueError("rate_hz must be > 0")
         if self.noise_std_m < 0 or not 0.0 <= self.dropout < 1.0:
             raise ValueError("noise_std_m must be >= 0 and dropout in [0, 1)")
+        if self.caster not in ("compiled", "numpy"):
+            raise ValueError("caster must be 'compiled' or 'numpy'")
 
 
 _WIDEN_RAD = 1e-9
@@ -178,6 +185,21 @@ class RayCaster:
     def beams(self) -> int:
         return self._n
 
+    @property
+    def faces(self) -> int:
+        return self._f
+
+    @property
+    def prims(self) -> int:
+        """Faces plus caps."""
+        return self._k
+
+    widen_rad = _WIDEN_RAD
+
+    def primitives(self) -> dict[str, NDArray[np.generic]]:
+        """The precomputed arrays :meth:`cast` works on, for the compiled caster."""
+        return {"pts": self._pts, "rr": self._rr, "nlc": self._nlc, "zb": self._zb}
+
     def cast(self, x: float, y: float, heading: float) -> FloatArray:
         """Ranges of all beams from (x, y) with the given heading (radians); ``inf`` where no
         wall is within ``max_range``.  The origin must be outside every wall."""
@@ -277,7 +299,10 @@ class Lidar:
     """Caster + noise model; the same seed gives the same scans for the same poses.
 
     Noise and dropouts are drawn in blocks of scans ahead of time (the draws do not depend on
-    the trajectory), which keeps the per-scan cost to a couple of array operations."""
+    the trajectory), which keeps the per-scan cost to a couple of array operations.  With the
+    compiled caster (``LidarConfig.caster``, the default) the raw float32 draws go to C and one
+    foreign call per scan casts and applies them; the numpy path applies them in numpy.  Both
+    give the same scans."""
 
     _BLOCK = 256
 
@@ -297,31 +322,45 @@ class Lidar:
         self._noise = np.zeros((0, config.beams))
         self._drop = np.zeros((0, config.beams), dtype=bool)
         self._drop_value = np.zeros((0, config.beams))
+        lib = native_library() if config.caster == "compiled" else None
+        self._native = NativeCaster(caster, lib) if lib is not None and caster.prims else None
+
+    @property
+    def compiled(self) -> bool:
+        """True when scans go through the compiled caster."""
+        return self._native is not None
 
     def _refill(self) -> None:
         cfg, b, n = self.config, self._BLOCK, self.config.beams
-        if cfg.noise_std_m > 0:
-            noise = self._rng.standard_normal((b, n), dtype=np.float32)
-            noise *= np.float32(cfg.noise_std_m)
-            self._noise = noise.astype(np.float64)
+        z = self._rng.standard_normal((b, n), dtype=np.float32) if cfg.noise_std_m > 0 else None
+        u = self._rng.random((b, n), dtype=np.float32) if cfg.dropout > 0 else None
+        self._row = 0
+        if self._native is not None:
+            self._native.set_noise(z, u, cfg.noise_std_m, cfg.dropout)
+            return
+        if z is not None:
+            z *= np.float32(cfg.noise_std_m)
+            self._noise = z.astype(np.float64)
         else:
             self._noise = np.zeros((b, n))
-        u = self._rng.random((b, n), dtype=np.float32) if cfg.dropout > 0 else np.ones((b, n))
-        self._drop = u < cfg.dropout
+        uu: NDArray[np.floating[Any]] = np.ones((b, n)) if u is None else u
+        self._drop = uu < cfg.dropout
         # A third of the garbage readings each: 0, NaN, inf (a beam that "saw nothing").
         third = cfg.dropout / 3.0
-        self._drop_value = np.where(u < third, 0.0, np.where(u < 2.0 * third, np.nan, np.inf))
-        self._row = 0
+        self._drop_value = np.where(uu < third, 0.0, np.where(uu < 2.0 * third, np.nan, np.inf))
 
     def scan(self, x: float, y: float, heading: float) -> FloatArray:
-        r = self.caster.cast(x, y, heading)
         cfg = self.config
+        native = self._native
         if cfg.noise_std_m == 0.0 and cfg.dropout == 0.0:
-            return r
+            return self.caster.cast(x, y, heading) if native is None else native.cast(x, y, heading)
         if self._row >= self._BLOCK:
             self._refill()
         i = self._row
         self._row += 1
+        if native is not None:
+            return native.scan(x, y, heading, i)
+        r = self.caster.cast(x, y, heading)
         r += self._noise[i]
         r[r > cfg.range_m] = np.inf
         np.copyto(r, self._drop_value[i], where=self._drop[i])

@@ -14,6 +14,7 @@ from collections.abc import Callable
 from typing import Any
 
 import pymunk
+from pymunk._chipmunk_cffi import lib as _cp
 
 from wallspec.sim.geometry import FloatArray
 
@@ -28,6 +29,12 @@ def _setter(name: str) -> Callable[[pymunk.Body, Any], None]:
 
 _set_velocity = _setter("velocity")
 _set_angular_velocity = _setter("angular_velocity")
+
+# ``Space.step`` wraps chipmunk's cpSpaceStep in bookkeeping for shapes added or removed and
+# post-step callbacks requested during a step; this simulator does neither (its one collision
+# handler only counts), so :meth:`PhysicsWorld.advance` calls cpSpaceStep directly: the same
+# C call, a third of the cost per physics step (pymunk is pinned, see pyproject.toml).
+_space_step = _cp.cpSpaceStep
 
 ROBOT_COLLISION_TYPE = 1
 WALL_COLLISION_TYPE = 2
@@ -83,8 +90,9 @@ class PhysicsWorld:
 
     def advance(self, v: float, omega: float, n_steps: int) -> None:
         """Hold the command (v, omega) for ``n_steps`` physics steps."""
-        body, space, dt = self.body, self.space, self.dt
-        set_velocity, set_angular_velocity = _set_velocity, _set_angular_velocity
+        body, dt = self.body, self.dt
+        space = self.space._space
+        set_velocity, set_angular_velocity, step = _set_velocity, _set_angular_velocity, _space_step
         if omega == 0.0 or v == 0.0:
             # The heading cannot change within the hold (no rotation commanded, and contacts
             # with a frictionless circle exert no torque), so neither does the velocity vector;
@@ -94,13 +102,13 @@ class PhysicsWorld:
             for _ in range(n_steps):
                 set_velocity(body, vel)
                 set_angular_velocity(body, omega)
-                space.step(dt)
+                step(space, dt)
         else:
             for _ in range(n_steps):
                 a = body.angle
                 set_velocity(body, (v * math.cos(a), v * math.sin(a)))
                 set_angular_velocity(body, omega)
-                space.step(dt)
+                step(space, dt)
         self.steps += n_steps
 
     def pose(self) -> tuple[float, float, float]:

@@ -84,7 +84,9 @@ class _CController:
     def __init__(self, lib: NativeLibrary) -> None:
         self._lib = lib
         self._state = lib.state_type()
-        lib.fn("init")(ctypes.byref(self._state))
+        self._ref = ctypes.byref(self._state)  # built once: a ctypes call costs per argument object
+        self._step = lib.fn("step")
+        lib.fn("init")(self._ref)
 
     @property
     def k1(self) -> int:
@@ -95,7 +97,7 @@ class _CController:
         return int(self._state.fx)
 
     def step(self, k: int) -> int:
-        return int(self._lib.fn("step")(ctypes.byref(self._state), k))
+        return int(self._step(self._ref, k))
 
 
 class NativeLibrary:
@@ -117,19 +119,23 @@ class NativeLibrary:
             "decide": (ctypes.c_int8, [ctypes.c_uint8, ctypes.c_uint8, ctypes.c_int32]),
             "step": (ctypes.c_int8, [pointer, ctypes.c_uint8]),
         }
+        self._fns: dict[str, Any] = {}  # looked up once: attribute lookup on a CDLL is slow
         for short, (restype, argtypes) in signatures.items():
             fn = self.fn(short)
             fn.restype, fn.argtypes = restype, argtypes
+        self._classify, self._decide = self.fn("classify"), self.fn("decide")
 
     def fn(self, short: str) -> Any:
         """The ctypes function ``<prefix>_<short>``."""
-        return getattr(self._lib, f"{self._prefix}_{short}")
+        if short not in self._fns:
+            self._fns[short] = getattr(self._lib, f"{self._prefix}_{short}")
+        return self._fns[short]
 
     def classify(self, flags: Sequence[bool]) -> int:
-        return int(self.fn("classify")(*[int(bool(f)) for f in flags]))
+        return int(self._classify(*[int(bool(f)) for f in flags]))
 
     def decide(self, k: int, k1: int, fx: int) -> int:
-        return int(self.fn("decide")(k, k1, fx))
+        return int(self._decide(k, k1, fx))
 
     def controller(self) -> Stepper:
         return _CController(self)

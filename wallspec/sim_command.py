@@ -7,7 +7,7 @@ import math
 import sys
 from functools import partial
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any, cast
 
 import typer
 from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeElapsedColumn
@@ -20,7 +20,7 @@ from wallspec.spec.jsonable import finite
 from wallspec.verify.targets import IMPLEMENTATIONS
 
 if TYPE_CHECKING:
-    from wallspec.sim.campaign import Faults
+    from wallspec.sim.campaign import Faults, Plots
 
 
 SIM_IMPLS = IMPLEMENTATIONS
@@ -52,6 +52,7 @@ def sim(
     out_dir: Annotated[Path, typer.Option("--out", help="campaign: campaign.json and failing rooms")] = Path(
         "reports/campaign"
     ),
+    plots: Annotated[str, typer.Option("--plots", help="campaign: plot none | failed | all rooms")] = "none",
 ) -> None:
     """Closed loop in pymunk: lidar -> classify -> step -> motion, until a strict lap.
     Exit 0 on a strict lap (all of them with --all), 1 otherwise, 2 on bad input.
@@ -59,7 +60,6 @@ def sim(
     --all or by default), with the given faults; exit 1 on any collision or disagreement."""
     from wallspec.cli import load_or_exit
     from wallspec.sim.controllers import controller, robot_from_spec
-    from wallspec.sim.plots import plot_run
     from wallspec.sim.run import simulate
     from wallspec.sim.world import WorldError, builtin_world_names, resolve_world
     from wallspec.verify.targets import BuildError
@@ -70,13 +70,14 @@ def sim(
         (seed < 0, f"--seed {seed}: use a whole number >= 0"),
         (campaign < 0, f"--campaign {campaign}: use a number of rooms >= 1"),
         (bool(campaign) and bool(world), "--world does not go with --campaign, which draws its own rooms"),
+        (plots not in ("none", "failed", "all"), f"--plots {plots}: use none, failed or all"),
     ):
         if bad:
             err.print(f"sim: {message}")
             raise typer.Exit(2)
     faults = faults_or_exit(model, noise, dropout, blind, latency)
     if campaign:
-        run_campaign_command(model, campaign, seed, "" if run_all else impl, faults, max_time, out_dir)
+        run_campaign_command(model, campaign, seed, "" if run_all else impl, faults, max_time, out_dir, plots)
     impls = SIM_IMPLS if run_all else (impl,)
     if not run_all and not impl:
         err.print(f"--impl is required — use one of {', '.join(SIM_IMPLS)} (or --all)")
@@ -124,6 +125,8 @@ def sim(
                 bar.update(task, completed=max_time)
                 results.append(result)
                 if plot is not None:
+                    from wallspec.sim.plots import plot_run  # matplotlib only when asked to plot
+
                     plot_run(result, w, plot, {a.code: a.name for a in model.actions})
     summaries = [_summary(r, model) for r in results]
     if as_json:
@@ -175,7 +178,7 @@ def faults_or_exit(model: Spec, noise: float, dropout: float, blind: str, latenc
 
 
 def run_campaign_command(
-    model: Spec, count: int, seed: int, impl: str, faults: Faults, max_time: float, out_dir: Path
+    model: Spec, count: int, seed: int, impl: str, faults: Faults, max_time: float, out_dir: Path, plots: str
 ) -> None:
     from wallspec.sim.campaign import run_campaign
     from wallspec.verify.targets import BuildError
@@ -202,6 +205,7 @@ def run_campaign_command(
                 max_time_s=max_time,
                 out_dir=out_dir,
                 progress=lambda done, _total: bar.update(task, completed=done),
+                plots=cast("Plots", plots),
             )
         except BuildError as e:
             err.print(f"cannot build a generated target — {e}", markup=False)

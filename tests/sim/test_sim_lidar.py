@@ -1,8 +1,10 @@
-"""The numpy ray caster against pymunk, and the sector perception policy."""
+"""The ray casters (numpy and compiled) against pymunk, and the sector perception policy."""
 
 from __future__ import annotations
 
 import math
+from pathlib import Path
+from typing import Literal, Protocol
 
 import numpy as np
 import pymunk
@@ -14,6 +16,7 @@ from tests.sim.conftest import paper_robot
 from wallspec.sim.geometry import point_in_polygon, point_segment_distances
 from wallspec.sim.lidar import Lidar, LidarConfig, Perception, RayCaster, beam_angles_deg, sector_masks
 from wallspec.sim.lidar import pymunk_scan as lidar_pymunk_scan
+from wallspec.sim.lidar_native import NativeCaster, native_library
 from wallspec.sim.robot import Sector
 from wallspec.sim.world import WALL_RADIUS_M, World, builtin_world, parse_world
 
@@ -83,13 +86,28 @@ def assert_agrees(ours: np.ndarray, ref: np.ndarray) -> None:
     assert np.max(np.abs(ours[fin] - ref[fin]), initial=0.0) <= 1e-9
 
 
+class Caster(Protocol):
+    def cast(self, x: float, y: float, heading: float) -> np.ndarray: ...
+
+
+def compiled(caster: RayCaster) -> NativeCaster:
+    lib = native_library()
+    assert lib is not None, "the compiled caster does not build: is a C compiler installed?"
+    return NativeCaster(caster, lib)
+
+
 SPACE = pymunk_space(WORLD)
 SPACE_THIN = pymunk_space(WORLD, radius=0.0)
-CASTERS = {
+NUMPY_CASTERS = {
     "from_world": RayCaster.from_world(WORLD, WALL_RADIUS_M, BEAMS, RANGE),
     "from_segments": RayCaster.from_segments(WORLD.wall_segments(), WALL_RADIUS_M, BEAMS, RANGE),
 }
-THIN = RayCaster.from_world(WORLD, 0.0, BEAMS, RANGE)
+CASTERS: dict[str, Caster] = {
+    **NUMPY_CASTERS,
+    **{f"{kind}, compiled": compiled(c) for kind, c in NUMPY_CASTERS.items()},
+}
+THIN_NUMPY = RayCaster.from_world(WORLD, 0.0, BEAMS, RANGE)
+THIN: dict[str, Caster] = {"numpy": THIN_NUMPY, "compiled": compiled(THIN_NUMPY)}
 
 
 @pytest.mark.parametrize("kind", sorted(CASTERS))
@@ -105,34 +123,38 @@ def test_caster_matches_pymunk_segment_query(kind: str, x: float, y: float, head
     assert_agrees(CASTERS[kind].cast(x, y, heading), pymunk_scan(SPACE, x, y, heading))
 
 
+@pytest.mark.parametrize("kind", sorted(THIN))
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
 @given(
     x=st.floats(0.0, 10.0),
     y=st.floats(0.0, 8.0),
     heading=st.floats(-4 * math.pi, 4 * math.pi),
 )
-def test_caster_matches_pymunk_for_zero_radius_walls(x: float, y: float, heading: float) -> None:
+def test_caster_matches_pymunk_for_zero_radius_walls(kind: str, x: float, y: float, heading: float) -> None:
     assume(in_free_space(WORLD, x, y, margin=0.05))
     # A beam exactly through a wall corner grazes it: which side it falls on is a matter of
     # rounding (chipmunk and we may differ), so such poses are not compared.
     assume(not beam_through_a_vertex(WORLD, x, y, heading))
-    assert_agrees(THIN.cast(x, y, heading), pymunk_scan(SPACE_THIN, x, y, heading))
+    assert_agrees(THIN[kind].cast(x, y, heading), pymunk_scan(SPACE_THIN, x, y, heading))
 
 
-def test_cap_entry_beyond_a_wall_end() -> None:
+@pytest.mark.parametrize("kind", ["from_world", "from_world, compiled"])
+def test_cap_entry_beyond_a_wall_end(kind: str) -> None:
     # On the extension of the thin wall (1, 7) -> (2, 6): the beam along it enters the wall
     # through its round end cap at (1, 7), 0.2 * sqrt(2) ... minus the radius away.
     x, y = 0.75, 7.25
-    r = CASTERS["from_world"].cast(x, y, 0.0)
+    r = CASTERS[kind].cast(x, y, 0.0)
     assert r[315] == pytest.approx(math.hypot(0.25, 0.25) - WALL_RADIUS_M, abs=1e-12)
     assert r[314] < math.hypot(0.25, 0.25)  # pymunk reports 1.146 m here (the face line)
 
 
+@pytest.mark.parametrize("kind", ["numpy", "compiled"])
 @pytest.mark.parametrize("name", ["corners", "irregular", "central_wall", "complex_room"])
-def test_caster_matches_pymunk_in_builtin_worlds(name: str) -> None:
+def test_caster_matches_pymunk_in_builtin_worlds(name: str, kind: str) -> None:
     world = builtin_world(name)
     space = pymunk_space(world)
-    caster = RayCaster.from_world(world, WALL_RADIUS_M, BEAMS, RANGE)
+    numpy_caster = RayCaster.from_world(world, WALL_RADIUS_M, BEAMS, RANGE)
+    caster: Caster = numpy_caster if kind == "numpy" else compiled(numpy_caster)
     rng = np.random.default_rng(7)
     lo = np.min(world.boundary, axis=0)
     hi = np.max(world.boundary, axis=0)
@@ -146,12 +168,15 @@ def test_caster_matches_pymunk_in_builtin_worlds(name: str) -> None:
         done += 1
 
 
-def test_out_of_range_is_inf() -> None:
+@pytest.mark.parametrize("kind", ["numpy", "compiled"])
+def test_out_of_range_is_inf(kind: str) -> None:
     world = parse_world(
         "name: big\nwalls:\n  - [[0, 0], [30, 0], [30, 30], [0, 30]]\n"
         "start: {x: 1, y: 15, heading_deg: 0}\n"
     )
-    r = RayCaster.from_world(world, WALL_RADIUS_M, BEAMS, RANGE).cast(1.0, 15.0, 0.0)
+    numpy_caster = RayCaster.from_world(world, WALL_RADIUS_M, BEAMS, RANGE)
+    caster: Caster = numpy_caster if kind == "numpy" else compiled(numpy_caster)
+    r = caster.cast(1.0, 15.0, 0.0)
     assert np.isinf(r[0])  # 29 m ahead, beyond range
     assert r[180] == pytest.approx(1.0 - WALL_RADIUS_M)
 
@@ -213,9 +238,10 @@ def test_sector_without_valid_beam_is_blocked() -> None:
     assert perception().flags(r) == (True, False, True)
 
 
-def test_lidar_noise_is_seeded() -> None:
+@pytest.mark.parametrize("kind", ["numpy", "compiled"])
+def test_lidar_noise_is_seeded(kind: Literal["numpy", "compiled"]) -> None:
     caster = RayCaster.from_world(WORLD, WALL_RADIUS_M, BEAMS, RANGE)
-    cfg = LidarConfig(noise_std_m=0.01, dropout=0.05)
+    cfg = LidarConfig(noise_std_m=0.01, dropout=0.05, caster=kind)
     a = Lidar(cfg, caster, np.random.default_rng(3))
     b = Lidar(cfg, caster, np.random.default_rng(3))
     c = Lidar(cfg, caster, np.random.default_rng(4))
@@ -224,3 +250,33 @@ def test_lidar_noise_is_seeded() -> None:
         assert np.array_equal(ra, rb, equal_nan=True)
     assert not np.array_equal(ra, rc, equal_nan=True)
     assert np.any(ra == 0.0) or np.any(np.isnan(ra))
+
+
+@pytest.mark.parametrize(("noise", "dropout"), [(0.0, 0.0), (0.01, 0.01), (0.0, 0.05), (0.02, 0.0), (0.05, 0.3)])
+def test_compiled_scans_equal_numpy_scans(noise: float, dropout: float) -> None:
+    # The same seed through both noise paths: the same garbage beams (0, NaN, inf) at the same
+    # places and the same readings elsewhere, across block refills.
+    caster = RayCaster.from_world(WORLD, WALL_RADIUS_M, BEAMS, RANGE)
+    ref = Lidar(LidarConfig(noise_std_m=noise, dropout=dropout, caster="numpy"), caster, np.random.default_rng(5))
+    fast = Lidar(LidarConfig(noise_std_m=noise, dropout=dropout), caster, np.random.default_rng(5))
+    assert fast.compiled and not ref.compiled
+    for i in range(300):
+        x, y, h = 0.6 + 0.01 * i, 2.0, 0.07 * i
+        a, b = ref.scan(x, y, h), fast.scan(x, y, h)
+        for kind in (np.isnan, np.isinf, lambda r: r == 0.0):
+            assert np.array_equal(kind(a), kind(b))
+        fin = np.isfinite(a)
+        assert np.max(np.abs(a[fin] - b[fin]), initial=0.0) <= 1e-9
+
+
+def test_without_a_compiler_the_numpy_caster_is_used(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("CC", str(tmp_path / "no-such-cc"))
+    monkeypatch.setenv("WALLSPEC_CACHE_DIR", str(tmp_path / "cache"))
+    native_library.cache_clear()
+    try:
+        assert native_library() is None
+        lidar = Lidar(LidarConfig(), RayCaster.from_world(WORLD, WALL_RADIUS_M, BEAMS, RANGE), np.random.default_rng(0))
+        assert not lidar.compiled
+        assert np.isfinite(lidar.scan(0.6, 2.0, 0.0)).sum() > 300
+    finally:
+        native_library.cache_clear()

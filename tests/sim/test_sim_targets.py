@@ -153,6 +153,8 @@ def test_campaign_saves_failures_as_replayable_worlds(tmp_path: Path) -> None:
         "30",
         "--out",
         str(tmp_path),
+        "--plots",
+        "failed",
     )
     assert result.returncode == 0, result.stderr
     data = json.loads((tmp_path / "campaign.json").read_text())
