@@ -36,7 +36,8 @@ _TYPE_WORDS = {
 # is written) and module constants in Python and Rust, beside the generated ones below; an
 # action that lands on one of these breaks the build or, in Python, silently rebinds it.
 _GENERATED_CONSTANTS = frozenset(
-    "SPEC_SHA256 MOTION THRESHOLD_M SENSORS NUM_STATES STATE_NAMES FX_MIN FX_MAX STATE_OF RULES CODE_MIN CELL".split()
+    "SPEC_SHA256 MOTION THRESHOLD_M SENSORS NUM_STATES STATE_NAMES FX_MIN FX_MAX STATE_OF RULES CODE_MIN CELL"
+    " FX_MOVE FX_STOP".split()
 )
 _C_LIBRARY_MACROS = re.compile(
     r"^(U?INT(8|16|32|64|MAX|PTR|_LEAST(8|16|32|64)|_FAST(8|16|32|64))_(MIN|MAX|C)"

@@ -6,7 +6,7 @@ directly and favour obviousness over speed.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 
 from .model import FX, Direction, Spec
 
@@ -80,3 +80,7 @@ class Controller:
         self.fx = update_counter(spec, self.fx, self.k1)
         self.k1 = k
         return action
+
+    def run(self, ks: Iterable[int]) -> list[int]:
+        """The batch form: one step per k, in order."""
+        return [self.step(k) for k in ks]

@@ -4,6 +4,7 @@ natively through `cargo test`. Hypothesis then drives all of them with random se
 
 from __future__ import annotations
 
+import ctypes
 import os
 import re
 import shutil
@@ -73,7 +74,7 @@ def test_rust_natively_passes_the_same_vectors() -> None:
         check=False,
     )
     assert result.returncode == 0, result.stdout + result.stderr
-    assert "4 passed" in result.stdout
+    assert "5 passed" in result.stdout  # classify, decide, step and batch run sequences, spec hash
 
 
 @pytest.mark.skipif(not HAS_CARGO, reason="cargo is not installed")
@@ -109,7 +110,7 @@ def test_rust_cdylib_exports_exactly_the_c_abi(targets: dict[str, Target]) -> No
     library = rust.path
     result = subprocess.run(["nm", "-D", "--defined-only", str(library)], capture_output=True, text=True, check=True)
     exported = {line.split()[-1] for line in result.stdout.splitlines() if " T " in line}
-    assert exported == {"wf_init", "wf_classify", "wf_decide", "wf_step"}
+    assert exported == {"wf_init", "wf_classify", "wf_decide", "wf_step", "wf_run"}
 
 
 @pytest.mark.parametrize("compiler", ["gcc", "avr-gcc"])
@@ -212,6 +213,40 @@ def test_all_targets_agree_on_random_sequences(targets: dict[str, Target], runs:
     reference = trace(targets["reference"], steps)
     for name, target in targets.items():
         assert trace(target, steps) == reference, name
+
+
+@settings(max_examples=60, deadline=None)
+@given(runs=runs, split=st.integers(0, 3600))
+def test_batch_run_equals_step_by_step(targets: dict[str, Target], runs: list[tuple[int, int]], split: int) -> None:
+    # Two batch calls (the second continuing from the state the first left) give the per-step
+    # actions and final state, in every target; invalid k (0, 9..255) included.
+    steps = [k for k, n in runs for _ in range(n)]
+    for name, target in targets.items():
+        expected = trace(target, steps)
+        ctl = target.controller()
+        actions = ctl.run(steps[:split]) + ctl.run(steps[split:])
+        assert (actions, (ctl.k1, ctl.fx)) == expected, name
+
+
+def test_batch_run_of_nothing_changes_nothing(targets: dict[str, Target]) -> None:
+    for name, target in targets.items():
+        ctl = target.controller()
+        ctl.run([2, 2, 2])
+        assert ctl.run([]) == [] and (ctl.k1, ctl.fx) == (2, 2), name
+
+
+@pytest.mark.parametrize("impl", ["c", "rust"])
+def test_native_run_returns_the_last_action(targets: dict[str, Target], impl: str) -> None:
+    if impl not in targets:
+        pytest.skip("cargo is not installed")
+    lib = targets[impl]
+    assert isinstance(lib, NativeLibrary)
+    state = lib.state_type()
+    lib.fn("init")(ctypes.byref(state))
+    ks = (ctypes.c_uint8 * 3)(3, 1, 9)
+    out = (ctypes.c_int8 * 3)()
+    assert lib.fn("run")(ctypes.byref(state), ks, out, 3) == out[2] == lib.decide(9, 1, 0)
+    assert lib.fn("run")(ctypes.byref(state), None, None, 0) == lib.decide(0, 1, 0)  # n = 0: the invalid action
 
 
 @settings(max_examples=200, deadline=None)

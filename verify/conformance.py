@@ -40,15 +40,29 @@ def run_vectors(target: Target, vectors: dict[str, Any]) -> list[Mismatch]:
         if got != case["action"]:
             bad.append(Mismatch(f"decide({case['k']}, {case['k1']}, {case['fx']})", case["action"], got))
     for seq in vectors["sequences"]:
-        ctl = target.controller()
-        actions = [ctl.step(k) for k in expand(seq["steps"])]
-        expected = expand(seq["actions"])
-        if actions != expected:
-            at = next(i for i, (a, b) in enumerate(zip(actions, expected, strict=True)) if a != b)
-            bad.append(Mismatch(f"sequence {seq['name']} step {at}", expected[at], actions[at]))
-        final = {"k1": ctl.k1, "fx": ctl.fx}
-        if final != seq["final"]:
-            bad.append(Mismatch(f"sequence {seq['name']} final state", seq["final"], final))
+        steps, expected = expand(seq["steps"]), expand(seq["actions"])
+        stepped = target.controller()
+        batch = target.controller()  # the batch call must give exactly the per-step results
+        for label, ctl, actions in (
+            ("", stepped, [stepped.step(k) for k in steps]),
+            (" batch run", batch, batch.run(steps)),
+        ):
+            if actions != expected:
+                at = next(
+                    (i for i, (a, b) in enumerate(zip(actions, expected, strict=False)) if a != b),
+                    min(len(actions), len(expected)),
+                )
+                end = None  # one list ended early
+                bad.append(
+                    Mismatch(
+                        f"sequence {seq['name']}{label} step {at}",
+                        expected[at] if at < len(expected) else end,
+                        actions[at] if at < len(actions) else end,
+                    )
+                )
+            final = {"k1": ctl.k1, "fx": ctl.fx}
+            if final != seq["final"]:
+                bad.append(Mismatch(f"sequence {seq['name']}{label} final state", seq["final"], final))
     return bad
 
 
@@ -71,6 +85,7 @@ def c_header(vectors: dict[str, Any], name: str, prefix: str) -> str:
         f"#define INIT {prefix}_init",
         f"#define DECIDE {prefix}_decide",
         f"#define STEP {prefix}_step",
+        f"#define RUN {prefix}_run",
         f"static uint8_t classify_flags(const uint8_t *f) {{ return {prefix}_classify({flags}); }}",
         f"#define N_SENSORS {n_sensors}",
         "typedef struct { uint8_t k, k1; int32_t fx; int8_t action; } decide_case_t;",

@@ -36,6 +36,7 @@ class Stepper(Protocol):
     @property
     def fx(self) -> int: ...
     def step(self, k: int) -> int: ...
+    def run(self, ks: Sequence[int]) -> list[int]: ...
 
 
 class Target(Protocol):
@@ -99,6 +100,13 @@ class _CController:
     def step(self, k: int) -> int:
         return int(self._step(self._ref, k))
 
+    def run(self, ks: Sequence[int]) -> list[int]:
+        """One ``<prefix>_run`` call for the whole sequence."""
+        n = len(ks)
+        actions = (ctypes.c_int8 * n)()
+        self._lib.fn("run")(self._ref, (ctypes.c_uint8 * n)(*ks), actions, n)
+        return list(actions)
+
 
 class NativeLibrary:
     """A shared library exporting the pinned C ABI with the spec's prefix."""
@@ -118,6 +126,10 @@ class NativeLibrary:
             "classify": (ctypes.c_uint8, [ctypes.c_uint8] * len(spec.sensors)),
             "decide": (ctypes.c_int8, [ctypes.c_uint8, ctypes.c_uint8, ctypes.c_int32]),
             "step": (ctypes.c_int8, [pointer, ctypes.c_uint8]),
+            "run": (
+                ctypes.c_int8,
+                [pointer, ctypes.POINTER(ctypes.c_uint8), ctypes.POINTER(ctypes.c_int8), ctypes.c_size_t],
+            ),
         }
         self._fns: dict[str, Any] = {}  # looked up once: attribute lookup on a CDLL is slow
         for short, (restype, argtypes) in signatures.items():

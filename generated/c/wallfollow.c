@@ -117,3 +117,58 @@ int8_t wf_step(wf_state_t *s, uint8_t k)
     }
     return action;
 }
+
+#if !defined(__AVR__)
+/* The batch step's counter, per k1 - 1 (spec/wall_following.yaml:84): how fx moves, and the value
+ * at which a saturating move stops. */
+static const int8_t wf_move[8] = {
+    0,  /* k1=1 clear */
+    1,  /* k1=2 left_wall */
+    0,  /* k1=3 front_wall */
+    -1,  /* k1=4 right_wall */
+    0,  /* k1=5 left_front */
+    0,  /* k1=6 right_front */
+    0,  /* k1=7 corridor */
+    0,  /* k1=8 dead_end */
+};
+static const int8_t wf_stop[8] = {
+    0,  /* k1=1 */
+    WF_FX_MAX,  /* k1=2 */
+    0,  /* k1=3 */
+    WF_FX_MIN,  /* k1=4 */
+    0,  /* k1=5 */
+    0,  /* k1=6 */
+    0,  /* k1=7 */
+    0,  /* k1=8 */
+};
+
+/* Batch step, without branches on valid input: the state stays in locals (actions may alias *s), the
+ * counter's move comes from a table, so one fx follows the last by a compare and a select. */
+int8_t wf_run(wf_state_t *s, const uint8_t *ks, int8_t *actions, size_t n)
+{
+    uint8_t k1 = s->k1;
+    int8_t fx = s->fx;
+    int8_t action = WF_ACTION_STOP;
+    size_t i;
+    for (i = 0; i < n; i++) {
+        uint8_t k = ks[i], row = (uint8_t)(k - 1u), col = (uint8_t)(k1 - 1u);
+        action = WF_ACTION_STOP;
+        if (row >= WF_NUM_STATES) {
+            actions[i] = action;  /* spec/wall_following.yaml:97 */
+            continue;
+        }
+        if (col < WF_NUM_STATES) {
+            uint8_t cell = wf_rules[row][col];
+            uint8_t shift = (uint8_t)((fx >= 0) ? 0u : 4u);
+            int8_t move = wf_move[col];
+            action = (int8_t)((int8_t)((cell >> shift) & 0x0Fu) + (-2));  /* stored as code - CODE_MIN */
+            fx = (int8_t)(fx != wf_stop[col] ? fx + move : fx);
+        }
+        k1 = k;
+        actions[i] = action;
+    }
+    s->k1 = k1;
+    s->fx = fx;
+    return action;
+}
+#endif /* !__AVR__ */

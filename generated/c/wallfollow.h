@@ -9,6 +9,7 @@
 #ifndef WALLFOLLOW_H
 #define WALLFOLLOW_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #ifdef __cplusplus
@@ -82,6 +83,14 @@ int8_t wf_decide(uint8_t k, uint8_t k1, int32_t fx);
 
 /* action = decide(k, s->k1, s->fx); update fx from k1; s->k1 = k. */
 int8_t wf_step(wf_state_t *s, uint8_t k);
+
+#if !defined(__AVR__)
+/* Batch step: actions[i] = wf_step(s, ks[i]) for i = 0..n-1, the state held in registers.
+ * ks and actions hold n elements each (either may be NULL when n is 0).
+ * Returns the last action, or WF_ACTION_STOP when n is 0.
+ * Host builds only: on the MCU, flash is the budget and wf_step the interface. */
+int8_t wf_run(wf_state_t *s, const uint8_t *ks, int8_t *actions, size_t n);
+#endif
 
 #ifdef __cplusplus
 }

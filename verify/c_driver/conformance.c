@@ -3,10 +3,62 @@
  * fx at INT32_MIN/INT32_MAX) would trip any undefined behaviour. Exit 0 = conforms. */
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "vectors.h"
 
 #define COUNT(a) (sizeof(a) / sizeof((a)[0]))
+
+/* The whole sequence through one RUN call: the same actions and final state as step by step. */
+static unsigned long check_batch(const sequence_t *q, unsigned long *checked)
+{
+    size_t total = 0, at = 0;
+    uint32_t r, n;
+    uint8_t *ks;
+    int8_t *actions, last;
+    unsigned long failures = 0;
+    state_t s;
+    for (r = q->first_step; r < q->first_step + q->n_steps; r++) {
+        total += step_runs[r].repeat;
+    }
+    ks = malloc(total + 1);
+    actions = malloc(total + 1);
+    if (ks == NULL || actions == NULL) {
+        printf("sequence %s: out of memory\n", q->name);
+        free(ks);
+        free(actions);
+        return 1;
+    }
+    for (r = q->first_step; r < q->first_step + q->n_steps; r++) {
+        for (n = 0; n < step_runs[r].repeat; n++) {
+            ks[at++] = step_runs[r].value;
+        }
+    }
+    INIT(&s);
+    last = RUN(&s, ks, actions, total);
+    at = 0;
+    for (r = q->first_action; r < q->first_action + q->n_actions; r++) {
+        for (n = 0; n < action_runs[r].repeat; n++, at++) {
+            (*checked)++;
+            if (at >= total || actions[at] != action_runs[r].value) {
+                printf("sequence %s batch: step %lu expected %d\n", q->name, (unsigned long)at, action_runs[r].value);
+                failures++;
+            }
+        }
+    }
+    if (total > 0 && last != actions[total - 1]) {
+        printf("sequence %s batch: returned %d, last action %d\n", q->name, last, actions[total - 1]);
+        failures++;
+    }
+    if (s.k1 != q->final_k1 || (int32_t)s.fx != q->final_fx) {
+        printf("sequence %s batch: final (k1, fx) expected (%u, %ld), got (%u, %ld)\n", q->name, q->final_k1,
+               (long)q->final_fx, s.k1, (long)s.fx);
+        failures++;
+    }
+    free(ks);
+    free(actions);
+    return failures;
+}
 
 int main(void)
 {
@@ -54,6 +106,7 @@ int main(void)
                    (long)q->final_fx, s.k1, (long)s.fx);
             failures++;
         }
+        failures += check_batch(q, &checked);
     }
     printf("%lu checked, %lu failed\n", checked, failures);
     return failures == 0 ? 0 : 1;

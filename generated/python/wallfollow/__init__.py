@@ -9,6 +9,7 @@ Source: Jiang L., Zhang Y.-F., Zhu J.-Y., Lei B., Wang H., Gao X.-M. Research on
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from typing import Final
 
 SPEC_SHA256: Final = "28f2f5e0835aaa23dd1f8fad7919c828700318dbcbe0165a8ceab2c14af32f10"
@@ -54,24 +55,27 @@ _STATE_OF: Final = (
     8,  # front=1 left=1 right=1 dead_end  spec/wall_following.yaml:36
 )
 
-# _RULES[k - 1][k1 - 1] = (clockwise action, counter-clockwise action).
+# _RULES[k][k1] = (clockwise action, counter-clockwise action). Row 0 and column 0 stand for
+# no state (STOP, never read): indexing by k and k1 themselves saves two subtractions a step.
+_NO_STATE: Final = (STOP, STOP)
 _RULES: Final = (
+    (_NO_STATE, _NO_STATE, _NO_STATE, _NO_STATE, _NO_STATE, _NO_STATE, _NO_STATE, _NO_STATE, _NO_STATE),  # k=0: no state
     # k=1 clear: spec/wall_following.yaml:52 (Table 1 row 1), :66 (cw), :74 (ccw)
-    ((FORWARD, FORWARD), (LEFT, LEFT), (LEFT, RIGHT), (RIGHT, RIGHT), (LEFT, LEFT), (RIGHT, RIGHT), (LEFT, RIGHT), (LEFT, RIGHT)),
+    (_NO_STATE, (FORWARD, FORWARD), (LEFT, LEFT), (LEFT, RIGHT), (RIGHT, RIGHT), (LEFT, LEFT), (RIGHT, RIGHT), (LEFT, RIGHT), (LEFT, RIGHT)),
     # k=2 left_wall: spec/wall_following.yaml:53 (Table 1 row 2), :67 (cw), :75 (ccw)
-    ((FORWARD, FORWARD), (FORWARD, FORWARD), (FORWARD, FORWARD), (RIGHT, RIGHT), (FORWARD, FORWARD), (RIGHT, RIGHT), (FORWARD, RIGHT), (FORWARD, RIGHT)),
+    (_NO_STATE, (FORWARD, FORWARD), (FORWARD, FORWARD), (FORWARD, FORWARD), (RIGHT, RIGHT), (FORWARD, FORWARD), (RIGHT, RIGHT), (FORWARD, RIGHT), (FORWARD, RIGHT)),
     # k=3 front_wall: spec/wall_following.yaml:54 (Table 1 row 3), :68 (cw), :76 (ccw)
-    ((RIGHT, LEFT), (LEFT, LEFT), (RIGHT, LEFT), (RIGHT, RIGHT), (LEFT, LEFT), (RIGHT, RIGHT), (LEFT, RIGHT), (LEFT, RIGHT)),
+    (_NO_STATE, (RIGHT, LEFT), (LEFT, LEFT), (RIGHT, LEFT), (RIGHT, RIGHT), (LEFT, LEFT), (RIGHT, RIGHT), (LEFT, RIGHT), (LEFT, RIGHT)),
     # k=4 right_wall: spec/wall_following.yaml:55 (Table 1 row 4), :69 (cw), :77 (ccw)
-    ((FORWARD, FORWARD), (LEFT, LEFT), (FORWARD, FORWARD), (FORWARD, FORWARD), (LEFT, LEFT), (FORWARD, FORWARD), (LEFT, FORWARD), (LEFT, FORWARD)),
+    (_NO_STATE, (FORWARD, FORWARD), (LEFT, LEFT), (FORWARD, FORWARD), (FORWARD, FORWARD), (LEFT, LEFT), (FORWARD, FORWARD), (LEFT, FORWARD), (LEFT, FORWARD)),
     # k=5 left_front: spec/wall_following.yaml:56 (Table 1 row 5)
-    ((RIGHT, RIGHT), (RIGHT, RIGHT), (RIGHT, RIGHT), (RIGHT, RIGHT), (RIGHT, RIGHT), (RIGHT, RIGHT), (RIGHT, RIGHT), (RIGHT, RIGHT)),
+    (_NO_STATE, (RIGHT, RIGHT), (RIGHT, RIGHT), (RIGHT, RIGHT), (RIGHT, RIGHT), (RIGHT, RIGHT), (RIGHT, RIGHT), (RIGHT, RIGHT), (RIGHT, RIGHT)),
     # k=6 right_front: spec/wall_following.yaml:57 (Table 1 row 6)
-    ((LEFT, LEFT), (LEFT, LEFT), (LEFT, LEFT), (LEFT, LEFT), (LEFT, LEFT), (LEFT, LEFT), (LEFT, LEFT), (LEFT, LEFT)),
+    (_NO_STATE, (LEFT, LEFT), (LEFT, LEFT), (LEFT, LEFT), (LEFT, LEFT), (LEFT, LEFT), (LEFT, LEFT), (LEFT, LEFT), (LEFT, LEFT)),
     # k=7 corridor: spec/wall_following.yaml:58 (Table 1 row 7)
-    ((FORWARD, FORWARD), (FORWARD, FORWARD), (FORWARD, FORWARD), (FORWARD, FORWARD), (FORWARD, FORWARD), (FORWARD, FORWARD), (FORWARD, FORWARD), (FORWARD, FORWARD)),
+    (_NO_STATE, (FORWARD, FORWARD), (FORWARD, FORWARD), (FORWARD, FORWARD), (FORWARD, FORWARD), (FORWARD, FORWARD), (FORWARD, FORWARD), (FORWARD, FORWARD), (FORWARD, FORWARD)),
     # k=8 dead_end: spec/wall_following.yaml:59 (Table 1 row 8), :70 (cw), :78 (ccw)
-    ((RIGHT, LEFT), (RIGHT, RIGHT), (RIGHT, LEFT), (LEFT, LEFT), (RIGHT, RIGHT), (LEFT, LEFT), (RIGHT, LEFT), (RIGHT, LEFT)),
+    (_NO_STATE, (RIGHT, LEFT), (RIGHT, RIGHT), (RIGHT, LEFT), (LEFT, LEFT), (RIGHT, RIGHT), (LEFT, LEFT), (RIGHT, LEFT), (RIGHT, LEFT)),
 )
 
 
@@ -84,16 +88,8 @@ def decide(k: int, k1: int, fx: int) -> int:
     """The action for state k after k1 with counter fx."""
     if not (1 <= k <= NUM_STATES and 1 <= k1 <= NUM_STATES):
         return STOP  # spec/wall_following.yaml:97
-    return _RULES[k - 1][k1 - 1][0 if fx >= 0 else 1]
+    return _RULES[k][k1][fx < 0]  # index 0 clockwise, 1 counter-clockwise
 
-
-def _count(fx: int, k1: int) -> int:
-    """spec/wall_following.yaml:84: the counter after a step whose previous state was k1."""
-    if k1 in (2,):
-        return fx + 1 if fx < FX_MAX else fx
-    if k1 in (4,):
-        return fx - 1 if fx > FX_MIN else fx
-    return fx
 
 
 class Controller:
@@ -106,9 +102,43 @@ class Controller:
         self.fx = 0
 
     def step(self, k: int) -> int:
-        if not 1 <= k <= NUM_STATES:
-            return STOP  # spec/wall_following.yaml:97
-        action = decide(k, self.k1, self.fx)
-        self.fx = _count(self.fx, self.k1)
-        self.k1 = k
-        return action
+        # decide() and the counter update, inlined: a call costs more than the lookup.
+        k1 = self.k1
+        if 0 < k <= 8 and 0 < k1 <= 8:  # NUM_STATES
+            self.k1 = k
+            fx = self.fx
+            # spec/wall_following.yaml:84: the counter moves on the previous state.
+            if k1 == 2:
+                if fx < 127:
+                    self.fx = fx + 1
+            elif k1 == 4:
+                if fx > -128:
+                    self.fx = fx - 1
+            return _RULES[k][k1][fx < 0]  # index 0 clockwise, 1 counter-clockwise
+        if 0 < k <= 8:
+            self.k1 = k  # a k1 out of range (set from outside) decides stop and moves no counter
+        return STOP  # spec/wall_following.yaml:97
+
+    def run(self, ks: Iterable[int]) -> list[int]:
+        """Batch step: ``[self.step(k) for k in ks]``, with the state in locals."""
+        k1, fx = self.k1, self.fx
+        rules = _RULES
+        actions: list[int] = []
+        append = actions.append
+        for k in ks:
+            if not 0 < k <= 8:
+                append(STOP)  # spec/wall_following.yaml:97
+                continue
+            if 0 < k1 <= 8:
+                append(rules[k][k1][fx < 0])
+                if k1 == 2:
+                    if fx < 127:
+                        fx = fx + 1
+                elif k1 == 4:
+                    if fx > -128:
+                        fx = fx - 1
+            else:
+                append(STOP)
+            k1 = k
+        self.k1, self.fx = k1, fx
+        return actions

@@ -205,3 +205,19 @@ fn step_sequences_match_vectors() {
         assert_eq!((i64::from(c.k1), i64::from(c.fx)), (last.get("k1").int(), last.get("fx").int()), "final state of {name}");
     }
 }
+
+#[test]
+fn run_sequences_match_vectors() {
+    // The batch call must give exactly the per-step results the vectors record.
+    for seq in vectors().get("sequences").list() {
+        let steps: Vec<u8> = expand(seq.get("steps")).iter().map(|&k| k as u8).collect();
+        let mut actions = vec![0i8; steps.len()];
+        let mut c = Controller::new();
+        let last = c.run(&steps, &mut actions);
+        let got: Vec<i64> = actions.iter().map(|&a| i64::from(a)).collect();
+        assert_eq!(got, expand(seq.get("actions")), "batch actions of a sequence");
+        assert_eq!(Some(&last), actions.last(), "run returns the last action");
+        let last_state = seq.get("final");
+        assert_eq!((i64::from(c.k1), i64::from(c.fx)), (last_state.get("k1").int(), last_state.get("fx").int()), "batch final state");
+    }
+}

@@ -146,6 +146,37 @@ impl Controller {
     }
 }
 
+/// The batch step's counter, per k1 - 1 (spec/wall_following.yaml:84): how fx moves.
+const FX_MOVE: [i8; 8] = [0, 1, 0, -1, 0, 0, 0, 0];
+/// The value at which a saturating move stops, per k1 - 1.
+const FX_STOP: [i8; 8] = [0, FX_MAX, 0, FX_MIN, 0, 0, 0, 0];
+
+impl Controller {
+    /// Batch step: `actions[i] = self.step(ks[i])` for the first `min(ks.len(), actions.len())`
+    /// inputs, the state held in locals and the counter moved without a branch. Returns the last
+    /// action, or `STOP` for an empty input.
+    pub fn run(&mut self, ks: &[u8], actions: &mut [i8]) -> i8 {
+        let (mut k1, mut fx) = (self.k1, self.fx);
+        let mut action = STOP;
+        for (&k, out) in ks.iter().zip(actions.iter_mut()) {
+            action = STOP; // spec/wall_following.yaml:97
+            if valid(k) {
+                if valid(k1) {
+                    let col = usize::from(k1 - 1);
+                    action = lookup(k, k1, fx >= 0);
+                    if fx != FX_STOP[col] {
+                        fx += FX_MOVE[col];
+                    }
+                }
+                k1 = k;
+            }
+            *out = action;
+        }
+        (self.k1, self.fx) = (k1, fx);
+        action
+    }
+}
+
 /// The C ABI of `wallfollow.h`: the one module allowed raw pointers.
 #[allow(unsafe_code)]
 pub mod ffi {
@@ -177,6 +208,22 @@ pub mod ffi {
         match s.as_mut() {
             Some(state) => state.step(k),
             None => super::STOP,
+        }
+    }
+
+    /// Batch step, as `wf_run` in `wallfollow.h`: returns the last action, or
+    /// `stop` when `n` is 0 or a pointer is null.
+    ///
+    /// # Safety
+    /// `s` must point to a valid `wf_state_t`, `ks` to `n` readable bytes and `actions` to `n`
+    /// writable bytes, none of them overlapping.
+    #[no_mangle]
+    pub unsafe extern "C" fn wf_run(s: *mut Controller, ks: *const u8, actions: *mut i8, n: usize) -> i8 {
+        match s.as_mut() {
+            Some(state) if n > 0 && !ks.is_null() && !actions.is_null() => {
+                state.run(core::slice::from_raw_parts(ks, n), core::slice::from_raw_parts_mut(actions, n))
+            }
+            _ => super::STOP,
         }
     }
 }
