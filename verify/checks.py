@@ -153,9 +153,12 @@ class Checker:
                 {"sensors": flags(m, s)},
                 [str(self.spec.locations["states"])],
             )
+        predicates = [enc.predicate(k, s) for k in self.spec.state_ids]
+        if len(predicates) > 1 and _solve(z3.AtLeast(*predicates, 2)) is None:
+            return  # no sensor values match two states: one query instead of one per pair
         for a in self.spec.state_ids:
             for b in self.spec.state_ids:
-                if a < b:
+                if a < b:  # there is an overlap: the first pair in order names it, as it always has
                     m = _solve(enc.predicate(a, s), enc.predicate(b, s))
                     if m is not None:
                         raise _Failed(

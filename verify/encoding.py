@@ -6,7 +6,7 @@ table with holes still has a total encoding that the checks can reason about.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 
 import z3
 
@@ -21,6 +21,8 @@ class Encoding:
     def __init__(self, spec: Spec) -> None:
         self.spec = spec
         self.n = len(spec.states)
+        self._grids: dict[tuple[str, int, int], z3.ExprRef] = {}
+        self._predicates: dict[tuple[int, ...], z3.BoolRef] = {}
 
     # -- sensors and states -------------------------------------------------
     def sensor_vars(self, prefix: str) -> dict[str, z3.BoolRef]:
@@ -31,7 +33,10 @@ class Encoding:
         return z3.And(*[sensors[name] if value else z3.Not(sensors[name]) for name, value in cube])
 
     def predicate(self, k: int, sensors: dict[str, z3.BoolRef]) -> z3.BoolRef:
-        return z3.Or(*[self.cube(c, sensors) for c in self.spec.state(k).cubes])
+        key = (k, *(v.get_id() for v in sensors.values()))
+        if key not in self._predicates:  # the checks ask for each state over the same sensors often
+            self._predicates[key] = z3.Or(*[self.cube(c, sensors) for c in self.spec.state(k).cubes])
+        return self._predicates[key]
 
     def in_state(self, k: z3.ArithRef, sensors: dict[str, z3.BoolRef]) -> z3.BoolRef:
         """k is a state whose predicate holds for these sensor values."""
@@ -41,45 +46,46 @@ class Encoding:
         return z3.And(k >= 1, k <= self.n)
 
     # -- tables -------------------------------------------------------------
-    def _grid(
-        self, k: z3.ArithRef, k1: z3.ArithRef, leaf: dict[tuple[int, int], z3.ExprRef], default: z3.ExprRef
-    ) -> z3.ExprRef:
-        term = default
-        for i in reversed(self.spec.state_ids):
-            row = default
-            for j in reversed(self.spec.state_ids):
-                if (i, j) in leaf:
-                    row = z3.If(k1 == j, leaf[(i, j)], row)
-            term = z3.If(k == i, row, term)
-        return term
+    # A table is a nested if-then-else over (k, k1): N^2 leaves, 16 384 at 7 sensors.  Built
+    # through z3's Python API that costs about a second per table, so each one is written as
+    # SMT-LIB text and parsed by z3 in one call (the very same term, node for node), and kept:
+    # every check of a run asks for the same few tables.
+    def _grid(self, name: str, k: z3.ArithRef, k1: z3.ArithRef) -> z3.ExprRef:
+        key = (name, k.get_id(), k1.get_id())
+        if key not in self._grids:
+            leaf, default = self._leaves(name)
+            self._grids[key] = _parse_grid(k, k1, leaf, default, self.spec.state_ids)
+        return self._grids[key]
+
+    def _leaves(self, name: str) -> tuple[dict[tuple[int, int], int | bool], int | bool]:
+        """The cells of one named table and its value elsewhere."""
+        spec = self.spec
+        if name == "fx":
+            return {key: c.value == FX for key, c in spec.table.items()}, False
+        if name.startswith("tiebreak"):
+            listed: Direction = "cw" if name == "tiebreak cw" else "ccw"
+            return dict.fromkeys(spec.tiebreak[listed], True), False
+        if name == "fixed":
+            return {key: spec.code(c.value) for key, c in spec.table.items() if c.value != FX}, HOLE
+        way: Direction = "cw" if name == "by cw" else "ccw"
+        return {
+            key: spec.code(c.value)
+            for key, c in spec.tiebreak[way].items()
+            if key in spec.table and spec.table[key].value == FX
+        }, HOLE
 
     def is_fx(self, k: z3.ArithRef, k1: z3.ArithRef) -> z3.BoolRef:
-        cells = {key: z3.BoolVal(c.value == FX) for key, c in self.spec.table.items()}
-        return self._grid(k, k1, cells, z3.BoolVal(False))
+        term: z3.BoolRef = self._grid("fx", k, k1)
+        return term
 
     def has_tiebreak(self, way: Direction, k: z3.ArithRef, k1: z3.ArithRef) -> z3.BoolRef:
-        cells = {key: z3.BoolVal(True) for key in self.spec.tiebreak[way]}
-        return self._grid(k, k1, cells, z3.BoolVal(False))
-
-    def _codes(self, cells: dict[tuple[int, int], str]) -> dict[tuple[int, int], z3.ExprRef]:
-        return {key: z3.IntVal(self.spec.code(v)) for key, v in cells.items()}
+        term: z3.BoolRef = self._grid(f"tiebreak {way}", k, k1)
+        return term
 
     def action(self, k: z3.ArithRef, k1: z3.ArithRef, cw: z3.BoolRef) -> z3.ArithRef:
         """The resolved action code of valid (k, k1), or HOLE where the tables give none."""
-        hole = z3.IntVal(HOLE)
-        fixed = {key: c.value for key, c in self.spec.table.items() if c.value != FX}
-        by_way = {
-            way: {
-                key: c.value
-                for key, c in self.spec.tiebreak[way].items()
-                if key in self.spec.table and self.spec.table[key].value == FX
-            }
-            for way in ("cw", "ccw")
-        }
-        table = self._grid(k, k1, self._codes(fixed), hole)
-        tie = z3.If(
-            cw, self._grid(k, k1, self._codes(by_way["cw"]), hole), self._grid(k, k1, self._codes(by_way["ccw"]), hole)
-        )
+        table = self._grid("fixed", k, k1)  # built in this order, as the checks always have
+        tie = z3.If(cw, self._grid("by cw", k, k1), self._grid("by ccw", k, k1))
         return z3.If(self.is_fx(k, k1), tie, table)
 
     def decide(self, k: z3.ArithRef, k1: z3.ArithRef, fx: z3.BitVecRef) -> z3.ArithRef:
@@ -116,3 +122,38 @@ class Encoding:
         )
         result = z3.If(up, fx + one, z3.If(down, fx - one, fx))
         return result, overflow
+
+
+def _literal(value: int | bool) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    # SMT-LIB has no negative literals and ``(- 2)`` parses as an application, not the numeral
+    # the Python API makes: negative codes go in as placeholders, substituted after parsing.
+    return str(value) if value >= 0 else f"|code {value}|"
+
+
+def _parse_grid(
+    k: z3.ArithRef, k1: z3.ArithRef, leaf: dict[tuple[int, int], int | bool], default: int | bool, ids: Sequence[int]
+) -> z3.ExprRef:
+    """``If(k == i, If(k1 == j, leaf[i, j], ... default), ... default)`` over the state ids, in
+    the order the checks have always built it."""
+    kn, k1n = k.decl().name(), k1.decl().name()
+    term = _literal(default)
+    for i in reversed(ids):
+        row = _literal(default)
+        for j in reversed(ids):
+            if (i, j) in leaf:
+                row = f"(ite (= {k1n} {j}) {_literal(leaf[(i, j)])} {row})"
+        term = f"(ite (= {kn} {i}) {row} {term})"
+    # The comparisons first, in the order the Python API used to make them: z3 numbers its
+    # terms as they are made, and which of several counterexamples it finds depends on that.
+    atoms = [k1 == j for j in reversed(ids)] + [k == i for i in reversed(ids)]
+    sort = "Bool" if isinstance(default, bool) else "Int"
+    negatives = sorted({v for v in leaf.values() if not isinstance(v, bool) and v < 0})
+    decls = [f"(declare-const {kn} Int)", f"(declare-const {k1n} Int)"]
+    decls += [f"(declare-const |code {v}| Int)" for v in negatives]
+    text = f"{''.join(decls)}(declare-const |grid value| {sort})(assert (= |grid value| {term}))"
+    parsed = z3.parse_smt2_string(text)[0].arg(1)
+    grid = z3.substitute(parsed, *[(z3.Int(f"code {v}"), z3.IntVal(v)) for v in negatives]) if negatives else parsed
+    del atoms  # the grid holds them now
+    return grid
