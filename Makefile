@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-$(shell sha256sum pyproject.toml | cut -c1-12)
 
-.PHONY: demo test lint bench fuzz report generate clean
+.PHONY: demo test test-slow lint bench fuzz report generate clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -20,7 +20,11 @@ demo: $(STAMP)
 
 test: $(STAMP) lint
 	$(BIN)/wallspec generate --check
-	$(BIN)/pytest -n 2 -q
+	$(BIN)/pytest -n 2 -q -m "not slow"
+
+# The few long tests (kill-at-any-moment, loader fuzzing, a full failing report); CI runs them too.
+test-slow: $(STAMP)
+	$(BIN)/pytest -n 2 -q -m slow
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -17,6 +17,8 @@ import shutil
 import time
 from pathlib import Path
 
+import pytest
+
 from tests.conftest import PAPER, ROOT
 from tests.support.cli_server import CliServer
 
@@ -66,6 +68,7 @@ def staging(out: Path) -> list[Path]:
     return sorted(out.parent.glob(f".{out.name}.staging-*"))
 
 
+@pytest.mark.slow
 def test_killed_generate_leaves_old_or_new_tree(cli: CliServer, tmp_path: Path) -> None:
     base = PAPER.read_text(encoding="utf-8")
     specs = {}

@@ -41,6 +41,7 @@ def scratch(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return tmp_path_factory.mktemp("fuzz")
 
 
+@pytest.mark.slow
 @FUZZ
 @given(spec_mutations())
 def test_mutated_spec_is_accepted_or_refused_cleanly(scratch: Path, content: bytes) -> None:

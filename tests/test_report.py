@@ -36,6 +36,7 @@ def test_a_passing_report_writes_four_consistent_files(tmp_path: Path) -> None:
     assert "data:image/png;base64," in html and "<script" not in html and "http" not in html.split("<body>")[1]
 
 
+@pytest.mark.slow
 def test_a_failing_proof_shows_in_all_four_files(tmp_path: Path) -> None:
     result = run_cli("report", str(FIXTURES / "broken" / "mirror_broken.yaml"), "--out", str(tmp_path), *FAST)
     assert result.returncode == 1
