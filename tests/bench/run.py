@@ -5,7 +5,13 @@
 - firmware: wf_step cycles, flash and RAM on an ATmega2560 in simavr, against the
   hand-written nested-if version (targets: <= 60 cycles, <= 320 B flash, <= 5 B state);
 - host: wf_decide calls per second for C and Rust against nested-if C (target >= 200 M/s),
-  and the generated Python decide against the reference semantics (target >= 2 M/s).
+  and the generated Python decide against the reference semantics (target >= 2 M/s); the batch
+  call wf_run in C and Rust against wf_decide (target >= 600 M steps/s), Python Controller.run
+  and step against a naive dict-lookup controller (targets >= 6 M/s, step faster than the dict);
+- sim: real-time factor of a full lap with the compiled lidar against the numpy one (today's
+  loop), `wallspec sim` start-up, and campaign rooms per CPU-minute against today's jobs
+  (numpy lidar, plots of failed rooms);
+- checker CPU time at 3..7 sensors (target < 5 s at 7) and on the paper spec (< 0.5 s).
 
 Figures are the median of several runs; the machine is noisy, so compare the ratios.
 Results also go to build/bench.json.
@@ -14,7 +20,9 @@ Results also go to build/bench.json.
 from __future__ import annotations
 
 import json
+import math
 import random
+import resource
 import statistics
 import subprocess
 import sys
@@ -52,12 +60,12 @@ def record(area: str, figure: str, value: float, unit: str, baseline: float | No
                  "ratio": ratio, "target": target, "met": met})
 
 
-def median_time(fn: Callable[[], object], runs: int = 5) -> float:
+def median_time(fn: Callable[[], object], runs: int = 5, clock: Callable[[], float] = time.perf_counter) -> float:
     times = []
     for _ in range(runs):
-        start = time.perf_counter()
+        start = clock()
         fn()
-        times.append(time.perf_counter() - start)
+        times.append(clock() - start)
     return statistics.median(times)
 
 
@@ -67,13 +75,18 @@ def bench_checker() -> None:
     check = median_time(lambda: subprocess.run([wallspec, "check"], cwd=ROOT, check=True, capture_output=True))
     record("checker", "wallspec check, paper spec, with start-up", check, "s", python_start,
            "< 2 s", check < 2.0)
+    paper = load(ROOT / "spec" / "wall_following.yaml")
+    paper_cpu = median_time(partial(run_checks, paper), clock=time.process_time)
+    record("checker", "all checks, paper spec, CPU without start-up", paper_cpu, "s", target="< 0.5",
+           met=paper_cpu < 0.5)
     with tempfile.TemporaryDirectory() as tmp:
         base = None
-        for n in range(3, 7):
+        for n in range(3, 8):
             spec = load(write(synthetic(n), Path(tmp) / f"s{n}.yaml"))
-            seconds = median_time(partial(run_checks, spec), runs=3 if n < 6 else 1)
+            seconds = median_time(partial(run_checks, spec), runs=3 if n < 6 else 1, clock=time.process_time)
             base = base or seconds
-            record("checker", f"all checks, {n} sensors / {2 ** n} states", seconds, "s", base)
+            record("checker", f"all checks CPU, {n} sensors / {2 ** n} states", seconds, "s", base,
+                   "< 5" if n == 7 else "", seconds < 5.0 if n == 7 else None)
 
 
 def bench_firmware() -> None:
@@ -97,10 +110,10 @@ def bench_firmware() -> None:
                "<= 5", gen.ram_bytes <= 5)
 
 
-def _native_rate(objects: list[str], tmp: Path, name: str, extra: list[str] | None = None) -> float:
+def _native_rate(objects: list[str], tmp: Path, name: str, driver: str = "decide_bench.c") -> float:
     exe = tmp / name
-    subprocess.run(["gcc", "-O2", "-std=c99", f"-I{GENERATED / 'c'}", str(ROOT / "tests" / "bench" / "decide_bench.c"),
-                    *objects, "-o", str(exe), *(extra or [])], check=True)
+    subprocess.run(["gcc", "-O2", "-std=c99", f"-I{GENERATED / 'c'}", str(ROOT / "tests" / "bench" / driver),
+                    *objects, "-o", str(exe)], check=True)
     rates = []
     for _ in range(5):
         out = subprocess.run([str(exe), "200000000"], check=True, capture_output=True, text=True).stdout.split()
@@ -119,6 +132,11 @@ def bench_host() -> None:
         rust_rate = _native_rate([str(lib.absolute())], tmp, "rust")  # no soname: linked by its full path
         record("host", "Rust wf_decide (cdylib)", rust_rate / 1e6, "M calls/s", baseline / 1e6, ">= 200",
                rust_rate >= 200e6)
+        drivers = (("C", [str(GENERATED / "c" / "wallfollow.c")]), ("Rust (cdylib)", [str(lib.absolute())]))
+        for label, objects in drivers:
+            run_rate = _native_rate(objects, tmp, f"run_{label[0]}", "run_bench.c")
+            record("host", f"{label} wf_run, uniform random k", run_rate / 1e6, "M steps/s", c_rate / 1e6,
+                   ">= 600", run_rate >= 600e6)
     module = load_python(spec, GENERATED)
     from wallspec.spec.semantics import decide as reference_decide
 
@@ -134,50 +152,132 @@ def bench_host() -> None:
     reference_rate = rate(lambda k, k1, fx: reference_decide(spec, k, k1, fx))
     record("host", "Python decide", python_rate / 1e6, "M calls/s", reference_rate / 1e6, ">= 2",
            python_rate >= 2e6)
+    bench_python_steps(module)
+
+
+def bench_python_steps(module: Any) -> None:
+    """Controller.run and .step of the generated module against a naive controller that looks
+    every action up in a dict; best of many interleaved rounds (the machine is shared)."""
+    rng = random.Random(2020)
+    ks = [rng.randint(1, 8) for _ in range(10000)]
+    table = {(k, k1, cw): module.decide(k, k1, 0 if cw else -1)
+             for k in range(1, 9) for k1 in range(1, 9) for cw in (True, False)}
+
+    def naive(ks: list[int]) -> list[int]:
+        k1, fx, out = 1, 0, []
+        for k in ks:
+            out.append(table[(k, k1, fx >= 0)])
+            if k1 == 2:
+                fx = min(fx + 1, 127)
+            elif k1 == 4:
+                fx = max(fx - 1, -128)
+            k1 = k
+        return out
+
+    def stepped(ks: list[int]) -> list[int]:
+        step = module.Controller().step
+        return [step(k) for k in ks]
+
+    def batch(ks: list[int]) -> list[int]:
+        actions: list[int] = module.Controller().run(ks)
+        return actions
+
+    assert naive(ks) == stepped(ks) == batch(ks)
+    best: dict[str, float] = {}
+    for _ in range(20):
+        for name, fn in (("naive", naive), ("step", stepped), ("run", batch)):
+            best[name] = min(best.get(name, math.inf), timeit.timeit(partial(fn, ks), number=3) / 3)
+    rates = {name: len(ks) / seconds / 1e6 for name, seconds in best.items()}
+    record("host", "Python Controller.run", rates["run"], "M steps/s", rates["naive"], ">= 6", rates["run"] >= 6)
+    record("host", "Python Controller.step", rates["step"], "M steps/s", rates["naive"], "> dict loop",
+           rates["step"] > rates["naive"])
 
 
 def bench_sim() -> None:
-    """Real-time factor of a full lap per world (one process), where the time goes, and the
-    numpy lidar against pymunk's segment_query_first."""
+    """Real-time factor of a full lap per world (one process, C controller), compiled lidar against
+    the numpy one measured in the same run; where the time goes; one scan of each caster against
+    pymunk's segment_query_first; `wallspec sim` start-up."""
     import numpy as np
     import pymunk
 
     from wallspec.sim.controllers import controller, robot_from_spec
-    from wallspec.sim.lidar import RayCaster, pymunk_scan
-    from wallspec.sim.run import simulate
+    from wallspec.sim.lidar import LidarConfig, RayCaster, pymunk_scan
+    from wallspec.sim.lidar_native import NativeCaster, native_library
+    from wallspec.sim.run import SimConfig, simulate
     from wallspec.sim.world import WALL_RADIUS_M, builtin_world, builtin_world_names
 
     spec = load(ROOT / "spec" / "wall_following.yaml")
     robot = robot_from_spec(spec)
-    factors = []
+    factors: dict[str, list[float]] = {"compiled": [], "numpy": []}
     for name in builtin_world_names():
         world = builtin_world(name)
-        best = None
+        best: dict[str, Any] = {}
         for _ in range(3):
-            r = simulate(world, robot, controller("c", spec, GENERATED, BUILD), impl="c", seed=0, max_time_s=900.0)
-            best = r if best is None or r.real_time_factor > best.real_time_factor else best
-        assert best is not None
-        factors.append(best.real_time_factor)
-        total = best.time_physics_s + best.time_lidar_s + best.time_controller_s
-        record("sim", f"{name}: real-time factor of a lap (C)", best.real_time_factor, "x")
+            for kind in ("numpy", "compiled"):
+                config = SimConfig(lidar=LidarConfig(caster=kind))
+                r = simulate(world, robot, controller("c", spec, GENERATED, BUILD), impl="c", seed=0,
+                             max_time_s=900.0, config=config)
+                if kind not in best or r.real_time_factor > best[kind].real_time_factor:
+                    best[kind] = r
+        assert best["compiled"].actions_sha256 == best["numpy"].actions_sha256, name
+        for kind in factors:
+            factors[kind].append(best[kind].real_time_factor)
+        fast = best["compiled"]
+        record("sim", f"{name}: real-time factor of a lap (C)", fast.real_time_factor, "x",
+               best["numpy"].real_time_factor)
+        total = fast.time_physics_s + fast.time_lidar_s + fast.time_controller_s
         for part in ("physics", "lidar", "controller"):
-            share = 100 * getattr(best, f"time_{part}_s") / total
-            record("sim", f"{name}: share of loop time in {part}", share, "%")
-    median = float(np.median(factors))
-    record("sim", "median real-time factor over the worlds", median, "x", target=">= 1000", met=median >= 1000)
+            record("sim", f"{name}: share of loop time in {part}", 100 * getattr(fast, f"time_{part}_s") / total, "%")
+    median = float(np.median(factors["compiled"]))
+    record("sim", "median real-time factor over the worlds (compiled lidar)", median, "x",
+           float(np.median(factors["numpy"])), ">= 4000", median >= 4000)
     world = builtin_world("complex_room")
     caster = RayCaster.from_world(world, WALL_RADIUS_M, 360, 10.0)
+    lib = native_library()
+    assert lib is not None, "the compiled caster does not build"
+    native = NativeCaster(caster, lib)
     space = pymunk.Space()
     for ax, ay, bx, by in world.wall_segments().tolist():
         space.add(pymunk.Segment(space.static_body, (ax, ay), (bx, by), WALL_RADIUS_M))
     x, y, h = world.start.x, world.start.y, world.start.heading_rad
     numpy_s = min(timeit.repeat(lambda: caster.cast(x, y, h), number=200, repeat=5)) / 200
+    native_s = min(timeit.repeat(lambda: native.cast(x, y, h), number=2000, repeat=5)) / 2000
     pymunk_s = min(timeit.repeat(lambda: pymunk_scan(space, x, y, h, 360, 10.0), number=20, repeat=5)) / 20
     record("sim", "lidar scan, numpy caster (360 beams)", numpy_s * 1e3, "ms", pymunk_s * 1e3)
+    record("sim", "lidar scan, compiled caster (360 beams)", native_s * 1e3, "ms", numpy_s * 1e3)
+    wallspec = str(Path(sys.executable).with_name("wallspec"))
+    imports = median_time(lambda: subprocess.run([sys.executable, "-c", "import wallspec.cli"], check=True))
+    startup = median_time(lambda: subprocess.run(
+        [wallspec, "sim", "--world", "simple_room", "--impl", "c", "--max-time", "0.1", "--json"],
+        cwd=ROOT, check=False, capture_output=True))
+    record("sim", "wallspec sim start-up (0.1 s run, C)", startup, "s", imports)
+
+
+def bench_campaign() -> None:
+    """Rooms x targets per CPU-minute (this process and its workers) of a campaign as it runs now
+    (compiled lidar, no plots, spec and targets loaded once per worker) against today's jobs
+    (numpy lidar, failed rooms plotted); the same rooms and targets, in one run."""
+    from wallspec.sim.campaign import Faults, run_campaign
+
+    def cpu() -> float:
+        own, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+        return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
+
+    rates = {}
+    impls, rooms = ("python", "c", "rust"), 4
+    with tempfile.TemporaryDirectory() as tmp:
+        for label, plots, caster in (("today", "failed", "numpy"), ("now", "none", "compiled")):
+            start = cpu()
+            result = run_campaign(str(ROOT / "spec" / "wall_following.yaml"), impls, rooms, 0, Faults(),
+                                  out_dir=Path(tmp) / label, generated=GENERATED, build=BUILD,
+                                  plots=plots, caster=caster)  # type: ignore[arg-type]
+            rates[label] = len(result["runs"]) / ((cpu() - start) / 60.0)
+    record("campaign", f"rooms x targets per CPU-minute ({rooms} rooms x {len(impls)})", rates["now"], "runs/min",
+           rates["today"], ">= 4x", rates["now"] >= 4 * rates["today"])
 
 
 def main() -> int:
-    for section in (bench_checker, bench_firmware, bench_host, bench_sim):
+    for section in (bench_checker, bench_firmware, bench_host, bench_sim, bench_campaign):
         console.print(f"[bold]{section.__name__.removeprefix('bench_')}[/] ...")
         section()
     table = Table(title="wallspec bench (baseline measured in the same run)")
