@@ -7,6 +7,8 @@ Ray casting
     lidar, or one of its round end caps.  All beams and all segments are handled at once in
     numpy (no Python work per beam), about 40x faster than 360 calls of pymunk's
     ``segment_query_first``, with which it agrees to ~1e-12 m (``tests/sim/test_sim_lidar.py``).
+    :mod:`sim.lidar_native` runs the same algorithm on the same primitives in C, with the noise,
+    in one foreign call per scan; the numpy caster stays the fallback and the reference.
     The one known difference is chipmunk's: from a point within the wall radius of a wall's
     extended centre line, beyond the wall's end, chipmunk may report a ray at the face line
     although it entered the capsule earlier through the end cap; we report the cap.
