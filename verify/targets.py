@@ -36,6 +36,7 @@ class Stepper(Protocol):
     @property
     def fx(self) -> int: ...
     def step(self, k: int) -> int: ...
+    def run(self, ks: Sequence[int]) -> list[int]: ...
 
 
 class Target(Protocol):
@@ -84,7 +85,9 @@ class _CController:
     def __init__(self, lib: NativeLibrary) -> None:
         self._lib = lib
         self._state = lib.state_type()
-        lib.fn("init")(ctypes.byref(self._state))
+        self._ref = ctypes.byref(self._state)  # built once: a ctypes call costs per argument object
+        self._step = lib.fn("step")
+        lib.fn("init")(self._ref)
 
     @property
     def k1(self) -> int:
@@ -95,7 +98,14 @@ class _CController:
         return int(self._state.fx)
 
     def step(self, k: int) -> int:
-        return int(self._lib.fn("step")(ctypes.byref(self._state), k))
+        return int(self._step(self._ref, k))
+
+    def run(self, ks: Sequence[int]) -> list[int]:
+        """One ``<prefix>_run`` call for the whole sequence."""
+        n = len(ks)
+        actions = (ctypes.c_int8 * n)()
+        self._lib.fn("run")(self._ref, (ctypes.c_uint8 * n)(*ks), actions, n)
+        return list(actions)
 
 
 class NativeLibrary:
@@ -116,20 +126,28 @@ class NativeLibrary:
             "classify": (ctypes.c_uint8, [ctypes.c_uint8] * len(spec.sensors)),
             "decide": (ctypes.c_int8, [ctypes.c_uint8, ctypes.c_uint8, ctypes.c_int32]),
             "step": (ctypes.c_int8, [pointer, ctypes.c_uint8]),
+            "run": (
+                ctypes.c_int8,
+                [pointer, ctypes.POINTER(ctypes.c_uint8), ctypes.POINTER(ctypes.c_int8), ctypes.c_size_t],
+            ),
         }
+        self._fns: dict[str, Any] = {}  # looked up once: attribute lookup on a CDLL is slow
         for short, (restype, argtypes) in signatures.items():
             fn = self.fn(short)
             fn.restype, fn.argtypes = restype, argtypes
+        self._classify, self._decide = self.fn("classify"), self.fn("decide")
 
     def fn(self, short: str) -> Any:
         """The ctypes function ``<prefix>_<short>``."""
-        return getattr(self._lib, f"{self._prefix}_{short}")
+        if short not in self._fns:
+            self._fns[short] = getattr(self._lib, f"{self._prefix}_{short}")
+        return self._fns[short]
 
     def classify(self, flags: Sequence[bool]) -> int:
-        return int(self.fn("classify")(*[int(bool(f)) for f in flags]))
+        return int(self._classify(*[int(bool(f)) for f in flags]))
 
     def decide(self, k: int, k1: int, fx: int) -> int:
-        return int(self.fn("decide")(k, k1, fx))
+        return int(self._decide(k, k1, fx))
 
     def controller(self) -> Stepper:
         return _CController(self)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 import typer
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
@@ -16,7 +16,7 @@ from wallspec.spec import Spec
 from .common import refuse
 
 if TYPE_CHECKING:
-    from wallspec.sim.campaign import Faults
+    from wallspec.sim.campaign import Faults, Plots
 
 
 def faults_or_exit(model: Spec, noise: float, dropout: float, blind: str, latency: int) -> Faults:
@@ -49,7 +49,7 @@ def campaign_out_or_exit(out_dir: Path) -> None:
 
 
 def run_campaign_command(
-    model: Spec, count: int, seed: int, impl: str | None, faults: Faults, max_time: float, out_dir: Path
+    model: Spec, count: int, seed: int, impl: str | None, faults: Faults, max_time: float, out_dir: Path, plots: str
 ) -> None:
     from wallspec.sim.campaign import run_campaign
     from wallspec.verify.targets import BuildError
@@ -76,6 +76,7 @@ def run_campaign_command(
                     max_time_s=max_time,
                     out_dir=out_dir,
                     progress=lambda done, _total: bar.update(task, completed=done),
+                    plots=cast("Plots", plots),
                 )
         except BuildError as e:
             refuse(f"cannot build a generated target: {e}", "see the build output above")

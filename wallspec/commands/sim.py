@@ -71,13 +71,15 @@ def sim(
     out_dir: Annotated[Path, typer.Option("--out", help="campaign: campaign.json and failing rooms")] = Path(
         "reports/campaign"
     ),
+    plots: Annotated[
+        Literal["none", "failed", "all"], typer.Option("--plots", help="campaign: plot none | failed | all rooms")
+    ] = "none",
 ) -> None:
     """Closed loop in pymunk: lidar -> classify -> step -> motion, until a strict lap.
     Exit 0 on a strict lap (all of them with --all), 1 otherwise, 2 on bad input.
     With --campaign N: N random rooms for each target (--impl, or python, c and rust with
     --all or by default), with the given faults; exit 1 on any collision or disagreement."""
     from wallspec.sim.controllers import controller, robot_from_spec
-    from wallspec.sim.plots import plot_run
     from wallspec.sim.run import simulate
     from wallspec.verify.targets import BuildError
 
@@ -101,7 +103,7 @@ def sim(
     criteria = criteria_or_exit(lap_coverage)
     if campaign:
         campaign_out_or_exit(out_dir)
-        run_campaign_command(model, campaign, seed, None if run_all else impl, faults, max_time, out_dir)
+        run_campaign_command(model, campaign, seed, None if run_all else impl, faults, max_time, out_dir, plots)
     if not run_all and not impl:
         refuse("--impl is required", f"use one of {', '.join(IMPLEMENTATIONS)} (or --all)")
     if not run_all and not world:
@@ -138,6 +140,8 @@ def sim(
                 bar.update(task, completed=max_time)
                 results.append(result)
                 if plot is not None:
+                    from wallspec.sim.plots import plot_run  # matplotlib only when asked to plot
+
                     plot_run(result, w, plot, {a.code: a.name for a in model.actions})
     summaries = [{**r.summary(), "spec": model.path} for r in results]
     if as_json:
