@@ -11,16 +11,35 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from pathlib import Path
+from typing import Protocol
 
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon as PolygonPatch
 
-from wallspec.sim.run import RunResult
+from wallspec.sim.geometry import FloatArray
+from wallspec.sim.run import IntArray, RunResult
 from wallspec.sim.world import World
 
 FORMATS = ("png", "svg")
+
+
+class Decisions(Protocol):
+    """What the k(t) and decision plots read: a simulated run or a replayed bag."""
+
+    @property
+    def world(self) -> str: ...
+    @property
+    def impl(self) -> str: ...
+    @property
+    def t(self) -> FloatArray: ...
+    @property
+    def k(self) -> IntArray: ...
+    @property
+    def k1(self) -> IntArray: ...
+    @property
+    def action(self) -> IntArray: ...
 
 
 def _save(fig: Figure, stem: Path) -> list[Path]:
@@ -75,7 +94,7 @@ def plot_trajectory(result: RunResult, world: World, stem: str | Path) -> list[P
     return _save(fig, Path(stem))
 
 
-def plot_k(result: RunResult, stem: str | Path) -> list[Path]:
+def plot_k(result: Decisions, stem: str | Path) -> list[Path]:
     """The state k over time, one value per scan (the paper plots it per sample)."""
     fig = Figure(figsize=(9, 3))
     ax = fig.add_subplot()
@@ -90,7 +109,7 @@ def plot_k(result: RunResult, stem: str | Path) -> list[Path]:
 
 
 def plot_decisions(
-    result: RunResult,
+    result: Decisions,
     stem: str | Path,
     start: int | None = None,
     count: int = 100,

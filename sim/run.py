@@ -47,6 +47,24 @@ ProgressFn = Callable[[float, float], None]
 
 
 @dataclass(frozen=True)
+class ScanSample:
+    """What the loop saw and did at one scan, for recorders: ``simulate(on_scan=...)``."""
+
+    index: int
+    t_s: float
+    pose: tuple[float, float, float]  # x, y, unwrapped heading (rad)
+    ranges: FloatArray  # the scan as the lidar returned it (noise, dropouts, blinding)
+    k: int
+    k1: int
+    action: int
+    v_mps: float
+    omega_radps: float
+
+
+ScanHook = Callable[[ScanSample], None]
+
+
+@dataclass(frozen=True)
 class Blind:
     """A sensor fault: every beam of one sector reads NaN for ``duration_s`` from ``at_s``."""
 
@@ -161,8 +179,10 @@ def simulate(
     max_time_s: float,
     progress: ProgressFn | None = None,
     config: SimConfig | None = None,
+    on_scan: ScanHook | None = None,
 ) -> RunResult:
-    """Run ``controller`` in ``world`` until the strict lap or ``max_time_s``."""
+    """Run ``controller`` in ``world`` until the strict lap or ``max_time_s``; ``on_scan`` is
+    called once per scan, after the controller stepped."""
     cfg = config or SimConfig()
     segments = world.wall_segments()
     start = (world.start.x, world.start.y, world.start.heading_rad)
@@ -218,6 +238,9 @@ def simulate(
         ks.append(k)
         k1s.append(prev_k)
         acts.append(action)
+        if on_scan is not None:
+            v_cmd, omega_cmd = motions.get(action, (math.nan, math.nan))  # an unknown code fails below
+            on_scan(ScanSample(i, i * scan_dt, (x, y, h), ranges, k, prev_k, action, v_cmd, omega_cmd))
         prev_k = k
         t_lidar += c1 - c0
         t_ctrl += c2 - c1

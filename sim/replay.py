@@ -1,0 +1,263 @@
+"""Replaying a recorded run through the rule base: every scan -> (k, k1, f_x, action, v, omega).
+
+The rule base sees the bag's scans through a :class:`ScanStepper`: one call per scan, from the
+raw ranges (metres, ``inf`` = no return, ``0``/``NaN`` = invalid) and the scan's angles to
+the decision. :class:`SectorStepper` is today's: the simulator's sector perception
+(:class:`sim.lidar.Perception`) in front of a controller from :mod:`sim.controllers`. A
+stepper over the generated perception (``wf_perceive`` / ``wf_command`` in C and Rust,
+``perceive`` / ``command`` in Python) only has to implement the same ``step``.
+
+When the bag holds velocity commands, each scan is paired with the first command recorded
+at or after it and before the next scan (the command that answered it), the command is read
+back as the action whose motion it matches, and every scan where that differs from the rule
+base's action is a :class:`Disagreement`.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import tempfile
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from wallspec.sim.controllers import TargetController
+from wallspec.sim.geometry import FloatArray
+from wallspec.sim.lidar import Perception
+from wallspec.sim.robot import RobotConfig
+from wallspec.sim.rosbag_io import Command, Recording
+from wallspec.sim.run import actions_digest
+
+IntArray = NDArray[np.int64]
+
+#: Below this a recorded speed counts as zero when reading a command back as an action.
+STILL_MPS = 1e-3
+STILL_RADPS = 1e-3
+
+
+class ReplayError(Exception):
+    """A scan the rule base cannot be run on; one line, what and how to fix it."""
+
+
+@dataclass(frozen=True)
+class ScanDecision:
+    """The rule base's answer to one scan; ``k1`` and ``fx`` are the history it decided with."""
+
+    k: int
+    k1: int
+    fx: int
+    action: int
+    v_mps: float
+    omega_radps: float
+
+
+class ScanStepper(Protocol):
+    """One scan in, one decision out; the stepper keeps the history (k1, f_x) between calls."""
+
+    def step(self, ranges: FloatArray, angle_min: float, angle_increment: float) -> ScanDecision: ...
+
+
+class SectorStepper:
+    """Today's perception (:class:`sim.lidar.Perception`, the spec's sectors and threshold) in
+    front of one implementation's controller; the motion is the action's declared command."""
+
+    def __init__(self, robot: RobotConfig, controller: TargetController) -> None:
+        self._robot = robot
+        self._controller = controller
+        self._perception: dict[tuple[int, float, float], Perception] = {}
+
+    def _perceive(self, n: int, angle_min: float, angle_increment: float) -> Perception:
+        key = (n, angle_min, angle_increment)
+        if key not in self._perception:
+            angles = np.degrees(angle_min + np.arange(n) * angle_increment)
+            try:
+                self._perception[key] = Perception(self._robot.sectors, angles, self._robot.threshold_m)
+            except ValueError as e:
+                raise ReplayError(f"{e} — the scan's field of view must cover every sector of the spec") from None
+        return self._perception[key]
+
+    def step(self, ranges: FloatArray, angle_min: float, angle_increment: float) -> ScanDecision:
+        flags = self._perceive(len(ranges), angle_min, angle_increment).flags(ranges)
+        ctl = self._controller
+        k1, fx = ctl.k1, ctl.fx
+        k = ctl.classify(flags)
+        action = ctl.step(k)
+        v, omega = self._robot.motions[action]
+        return ScanDecision(k, k1, fx, action, v, omega)
+
+
+@dataclass(frozen=True)
+class Disagreement:
+    scan: int
+    t_s: float
+    k: int
+    k1: int
+    fx: int
+    action: str  # the rule base's
+    recorded: str  # the action the recorded command matches, or "unknown"
+    recorded_v_mps: float
+    recorded_omega_radps: float
+
+
+@dataclass
+class ReplayLog:
+    """Per-scan decisions of one replay. ``world`` and ``impl`` name it in the plots."""
+
+    world: str
+    impl: str
+    t: FloatArray
+    k: IntArray
+    k1: IntArray
+    fx: IntArray
+    action: IntArray
+    v: FloatArray
+    omega: FloatArray
+    recorded: list[Command | None]  # the command that answered each scan; all None without a command topic
+    disagreements: list[Disagreement]
+    has_commands: bool
+
+
+def replay(
+    recording: Recording,
+    stepper: ScanStepper,
+    impl: str,
+    motions: Mapping[int, tuple[float, float]],
+    action_names: Mapping[int, str],
+) -> ReplayLog:
+    """Run ``stepper`` over every scan; ``motions`` (the spec's action code -> (v, omega)) reads
+    the recorded commands back as actions."""
+    decisions = [stepper.step(s.ranges, s.angle_min, s.angle_increment) for s in recording.scans]
+    t = np.asarray([s.t_s for s in recording.scans])
+    recorded = answering_commands(t, recording.commands or [])
+    log = ReplayLog(
+        world=recording.path.name,
+        impl=impl,
+        t=t,
+        k=np.asarray([d.k for d in decisions], dtype=np.int64),
+        k1=np.asarray([d.k1 for d in decisions], dtype=np.int64),
+        fx=np.asarray([d.fx for d in decisions], dtype=np.int64),
+        action=np.asarray([d.action for d in decisions], dtype=np.int64),
+        v=np.asarray([d.v_mps for d in decisions]),
+        omega=np.asarray([d.omega_radps for d in decisions]),
+        recorded=recorded,
+        disagreements=[],
+        has_commands=recording.commands is not None,
+    )
+    for i, (d, cmd) in enumerate(zip(decisions, recorded, strict=True)):
+        if cmd is None:
+            continue
+        seen = action_of(cmd, motions)
+        if seen != d.action:
+            log.disagreements.append(
+                Disagreement(
+                    i,
+                    float(t[i]),
+                    d.k,
+                    d.k1,
+                    d.fx,
+                    action_names.get(d.action, str(d.action)),
+                    "unknown" if seen is None else action_names.get(seen, str(seen)),
+                    cmd.v_mps,
+                    cmd.omega_radps,
+                )
+            )
+    return log
+
+
+def answering_commands(t: FloatArray, commands: list[Command]) -> list[Command | None]:
+    """For scan i, the first command at or after t[i] and before t[i + 1] (None if there is none)."""
+    times = np.asarray([c.t_s for c in commands])
+    first = np.searchsorted(times, t, side="left")
+    ends = np.append(t[1:], math.inf)
+    return [commands[j] if j < len(commands) and times[j] < end else None for j, end in zip(first, ends, strict=True)]
+
+
+def _sign(x: float, still: float) -> int:
+    return 0 if abs(x) < still else (1 if x > 0 else -1)
+
+
+def action_of(cmd: Command, motions: Mapping[int, tuple[float, float]]) -> int | None:
+    """The action whose motion has the command's direction (signs of v and omega), the nearest
+    one if several do; None if no action moves that way."""
+    signs = (_sign(cmd.v_mps, STILL_MPS), _sign(cmd.omega_radps, STILL_RADPS))
+    same = [
+        code for code, (v, w) in motions.items() if (_sign(v, STILL_MPS), _sign(w, STILL_RADPS)) == signs
+    ]
+    if not same:
+        return None
+    return min(same, key=lambda c: math.hypot(motions[c][0] - cmd.v_mps, motions[c][1] - cmd.omega_radps))
+
+
+def summary(log: ReplayLog, action_names: Mapping[int, str]) -> dict[str, Any]:
+    compared = sum(c is not None for c in log.recorded)
+    counts = {name: int(np.sum(log.action == code)) for code, name in action_names.items()}
+    return {
+        "bag": log.world,
+        "impl": log.impl,
+        "scans": len(log.t),
+        "duration_s": float(log.t[-1]) if len(log.t) else 0.0,
+        "actions": counts,
+        "actions_sha256": actions_digest(log.action),
+        "commands": (
+            {"compared": compared, "agree": compared - len(log.disagreements), "disagree": len(log.disagreements)}
+            if log.has_commands
+            else None
+        ),
+    }
+
+
+def rows(log: ReplayLog, action_names: Mapping[int, str]) -> list[dict[str, Any]]:
+    """One row per scan: the CSV and JSON records."""
+    out = []
+    disagree = {d.scan for d in log.disagreements}
+    for i in range(len(log.t)):
+        cmd = log.recorded[i]
+        out.append(
+            {
+                "scan": i,
+                "t_s": round(float(log.t[i]), 9),
+                "k": int(log.k[i]),
+                "k1": int(log.k1[i]),
+                "fx": int(log.fx[i]),
+                "action": int(log.action[i]),
+                "action_name": action_names.get(int(log.action[i]), str(log.action[i])),
+                "v_mps": float(log.v[i]),
+                "omega_radps": float(log.omega[i]),
+                "cmd_v_mps": None if cmd is None else cmd.v_mps,
+                "cmd_omega_radps": None if cmd is None else cmd.omega_radps,
+                "agrees": None if cmd is None else i not in disagree,
+            }
+        )
+    return out
+
+
+def render_files(log: ReplayLog, action_names: Mapping[int, str], meta: Mapping[str, Any]) -> dict[str, bytes]:
+    """replay.csv, replay.json and the k(t) and decision plots (PNG and SVG), in memory."""
+    from wallspec.sim.plots import plot_decisions, plot_k
+
+    table = rows(log, action_names)
+    text = io.StringIO()
+    writer = csv.DictWriter(text, fieldnames=list(table[0]), lineterminator="\n")
+    writer.writeheader()
+    writer.writerows({k: "" if v is None else v for k, v in r.items()} for r in table)
+    document = {
+        **meta,
+        **summary(log, action_names),
+        "disagreements": [asdict(d) for d in log.disagreements],
+        "per_scan": table,
+    }
+    files = {
+        "replay.csv": text.getvalue().encode(),
+        "replay.json": (json.dumps(document, indent=2, allow_nan=False) + "\n").encode(),
+    }
+    with tempfile.TemporaryDirectory() as tmp:
+        plots = plot_k(log, Path(tmp) / "k") + plot_decisions(log, Path(tmp) / "decisions", action_names=action_names)
+        files.update({p.name: p.read_bytes() for p in plots})
+    return files
