@@ -145,41 +145,9 @@ class McapRecorder:
 
     def __call__(self, sample: ScanSample) -> None:
         """The ``simulate(on_scan=...)`` hook."""
-        types = _TYPESTORE.types
         t_ns = _ns(sample.t_s)
-        sec, nanosec = divmod(t_ns, 1_000_000_000)
-        stamp = types["builtin_interfaces/msg/Time"](sec=sec, nanosec=nanosec)
-        header = types["std_msgs/msg/Header"]
-        n = len(sample.ranges)
-        step = 2.0 * math.pi / n
-        scan = types["sensor_msgs/msg/LaserScan"](
-            header=header(stamp=stamp, frame_id=ROBOT_FRAME),
-            angle_min=0.0,
-            angle_max=(n - 1) * step,
-            angle_increment=step,
-            time_increment=0.0,
-            scan_time=1.0 / self._lidar.rate_hz,
-            range_min=0.0,
-            range_max=self._lidar.range_m,
-            ranges=np.asarray(sample.ranges, dtype=np.float32),
-            intensities=np.zeros(0, dtype=np.float32),
-        )
-        self._ros("/scan", t_ns, scan)
-        x, y, heading = sample.pose
-        vector3, quaternion = types["geometry_msgs/msg/Vector3"], types["geometry_msgs/msg/Quaternion"]
-        transform = types["geometry_msgs/msg/TransformStamped"](
-            header=header(stamp=stamp, frame_id=MAP_FRAME),
-            child_frame_id=ROBOT_FRAME,
-            transform=types["geometry_msgs/msg/Transform"](
-                translation=vector3(x=x, y=y, z=0.0),
-                rotation=quaternion(x=0.0, y=0.0, z=math.sin(heading / 2), w=math.cos(heading / 2)),
-            ),
-        )
-        self._ros("/tf", t_ns, types["tf2_msgs/msg/TFMessage"](transforms=[transform]))
-        twist = types["geometry_msgs/msg/Twist"](
-            linear=vector3(x=sample.v_mps, y=0.0, z=0.0), angular=vector3(x=0.0, y=0.0, z=sample.omega_radps)
-        )
-        self._ros("/cmd_vel", t_ns, twist)
+        for topic, msg in ros_messages(sample, self._lidar).items():
+            self._ros(topic, t_ns, msg)
         decision = {
             "scan": sample.index,
             "k": sample.k,
@@ -190,3 +158,39 @@ class McapRecorder:
         }
         self._json("/wallspec/decision", t_ns, decision)
         self._fx = self._controller.fx
+
+
+def ros_messages(sample: ScanSample, lidar: LidarConfig) -> dict[str, object]:
+    """One scan's ROS 2 messages, by topic: the LaserScan, the pose as TF and the Twist."""
+    types = _TYPESTORE.types
+    sec, nanosec = divmod(_ns(sample.t_s), 1_000_000_000)
+    stamp = types["builtin_interfaces/msg/Time"](sec=sec, nanosec=nanosec)
+    header = types["std_msgs/msg/Header"]
+    n = len(sample.ranges)
+    step = 2.0 * math.pi / n  # beam i points i * 360 / n degrees counter-clockwise from the heading
+    scan = types["sensor_msgs/msg/LaserScan"](
+        header=header(stamp=stamp, frame_id=ROBOT_FRAME),
+        angle_min=0.0,
+        angle_max=(n - 1) * step,
+        angle_increment=step,
+        time_increment=0.0,
+        scan_time=1.0 / lidar.rate_hz,
+        range_min=0.0,
+        range_max=lidar.range_m,
+        ranges=np.asarray(sample.ranges, dtype=np.float32),
+        intensities=np.zeros(0, dtype=np.float32),
+    )
+    x, y, heading = sample.pose
+    vector3, quaternion = types["geometry_msgs/msg/Vector3"], types["geometry_msgs/msg/Quaternion"]
+    transform = types["geometry_msgs/msg/TransformStamped"](
+        header=header(stamp=stamp, frame_id=MAP_FRAME),
+        child_frame_id=ROBOT_FRAME,
+        transform=types["geometry_msgs/msg/Transform"](
+            translation=vector3(x=x, y=y, z=0.0),
+            rotation=quaternion(x=0.0, y=0.0, z=math.sin(heading / 2), w=math.cos(heading / 2)),
+        ),
+    )
+    twist = types["geometry_msgs/msg/Twist"](
+        linear=vector3(x=sample.v_mps, y=0.0, z=0.0), angular=vector3(x=0.0, y=0.0, z=sample.omega_radps)
+    )
+    return {"/scan": scan, "/tf": types["tf2_msgs/msg/TFMessage"](transforms=[transform]), "/cmd_vel": twist}

@@ -244,9 +244,11 @@ def report(
     raise typer.Exit(0 if result.passed else 1)
 
 
+from wallspec.replay_command import replay  # noqa: E402
 from wallspec.sim_command import sim  # noqa: E402  (it needs load_or_exit above)
 
 app.command()(sim)
+app.command()(replay)
 
 
 def main() -> None:

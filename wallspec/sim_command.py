@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
@@ -21,6 +24,10 @@ from wallspec.verify.targets import IMPLEMENTATIONS
 
 if TYPE_CHECKING:
     from wallspec.sim.campaign import Faults
+    from wallspec.sim.controllers import TargetController
+    from wallspec.sim.lidar import LidarConfig
+    from wallspec.sim.run import ScanHook
+    from wallspec.sim.world import World
 
 
 SIM_IMPLS = IMPLEMENTATIONS
@@ -52,6 +59,7 @@ def sim(
     out_dir: Annotated[Path, typer.Option("--out", help="campaign: campaign.json and failing rooms")] = Path(
         "reports/campaign"
     ),
+    record: Annotated[Path | None, typer.Option("--record", help="write the run as MCAP (opens in Foxglove)")] = None,
 ) -> None:
     """Closed loop in pymunk: lidar -> classify -> step -> motion, until a strict lap.
     Exit 0 on a strict lap (all of them with --all), 1 otherwise, 2 on bad input.
@@ -70,6 +78,12 @@ def sim(
         (seed < 0, f"--seed {seed}: use a whole number >= 0"),
         (campaign < 0, f"--campaign {campaign}: use a number of rooms >= 1"),
         (bool(campaign) and bool(world), "--world does not go with --campaign, which draws its own rooms"),
+        (record is not None and (run_all or bool(campaign)), "--record takes one run: give --world and --impl"),
+        (
+            record is not None and not os.access(record.absolute().parent, os.W_OK),
+            f"--record {record}: cannot write into {record and record.absolute().parent} — "
+            "give a path in an existing, writable directory",
+        ),
     ):
         if bad:
             err.print(f"sim: {message}")
@@ -111,16 +125,19 @@ def sim(
                 except BuildError as e:
                     err.print(f"{name}: cannot build the generated target — {e}", markup=False)
                     raise typer.Exit(2) from None
-                result = simulate(
-                    w,
-                    robot,
-                    ctl,
-                    impl=name,
-                    seed=seed,
-                    max_time_s=max_time,
-                    progress=partial(_advance, bar, task),
-                    config=faults.config(seed),
-                )
+                config = faults.config(seed)
+                with recording_or_exit(record, w, ctl, config.lidar, model) as on_scan:
+                    result = simulate(
+                        w,
+                        robot,
+                        ctl,
+                        impl=name,
+                        seed=seed,
+                        max_time_s=max_time,
+                        progress=partial(_advance, bar, task),
+                        config=config,
+                        on_scan=on_scan,
+                    )
                 bar.update(task, completed=max_time)
                 results.append(result)
                 if plot is not None:
@@ -157,7 +174,34 @@ def sim(
         out.print(grid)
         if plot is not None:
             out.print(f"plots in {plot}")
+        if record is not None:
+            out.print(f"recorded {summaries[0]['scans']} scans in {record}", markup=False)
     raise typer.Exit(0 if all(r.lap_completed for r in results) else 1)
+
+
+@contextmanager
+def recording_or_exit(
+    path: Path | None, world: World, ctl: TargetController, lidar: LidarConfig, model: Spec
+) -> Iterator[ScanHook | None]:
+    """An MCAP recorder as the run's scan hook, written beside ``path`` and renamed over it only
+    when the run is complete; a path that cannot be written is one line and exit 2."""
+    if path is None:
+        yield None
+        return
+    from wallspec.sim.record import McapRecorder
+
+    partial_path = path.with_name(f".{path.name}.partial")
+    try:
+        stream = partial_path.open("wb")
+    except OSError as e:
+        err.print(f"--record {path}: cannot write ({e.strerror}) — check the directory and its permissions")
+        raise typer.Exit(2) from None
+    try:
+        with stream, McapRecorder(stream, world, ctl, lidar, {a.code: a.name for a in model.actions}) as recorder:
+            yield recorder
+        partial_path.replace(path)
+    finally:
+        partial_path.unlink(missing_ok=True)
 
 
 def faults_or_exit(model: Spec, noise: float, dropout: float, blind: str, latency: int) -> Faults:

@@ -1,0 +1,187 @@
+"""`wallspec replay`: bags written with rosbags from a simulator run give back the simulator's
+actions; recorded commands that differ are reported where they differ; bad bags exit 2."""
+
+from __future__ import annotations
+
+import csv
+import json
+import shutil
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tests.conftest import ROOT
+from tests.sim.conftest import paper_robot, paper_spec
+from tests.support.bags import write_ros1_bag, write_ros2_bag
+from tests.support.cli_server import CliServer
+from wallspec.sim.controllers import controller
+from wallspec.sim.run import RunResult, ScanSample, SimConfig, simulate
+from wallspec.sim.world import resolve_world
+
+CONFIG = SimConfig()
+ALL_TOPICS = ("/scan", "/tf", "/cmd_vel")
+
+
+@dataclass(frozen=True)
+class Run:
+    result: RunResult
+    samples: list[ScanSample]
+
+
+@pytest.fixture(scope="module")
+def run() -> Run:
+    """30 s in the simple room with the generated C controller, every scan kept."""
+    samples: list[ScanSample] = []
+    ctl = controller("c", paper_spec(), ROOT / "generated", ROOT / "build")
+    result = simulate(
+        resolve_world("simple_room"),
+        paper_robot(),
+        ctl,
+        impl="c",
+        seed=3,
+        max_time_s=30.0,
+        config=CONFIG,
+        on_scan=lambda s: samples.append(replace(s, ranges=s.ranges.copy())),
+    )
+    assert len(samples) == result.scans == 300
+    assert len(set(result.action.tolist())) >= 2  # the run turns as well as drives
+    return Run(result, samples)
+
+
+def bag_of(kind: str, path: Path, samples: list[ScanSample], topics: tuple[str, ...] = ALL_TOPICS) -> Path:
+    if kind == "ros1":
+        return write_ros1_bag(path.with_suffix(".bag"), samples, CONFIG.lidar, topics)
+    return write_ros2_bag(path, samples, CONFIG.lidar, kind, topics)
+
+
+def replay_json(cli: CliServer, bag: Path, out: Path, *extra: str) -> tuple[int, dict[str, object]]:
+    done = cli.run("replay", str(bag), "--out", str(out), "--json", *extra, cwd=ROOT, timeout=300)
+    assert done.stderr == "" or done.returncode != 2, done.stderr
+    return done.returncode, json.loads(done.stdout)
+
+
+@pytest.mark.parametrize("kind", ["sqlite3", "mcap", "ros1"])
+def test_bag_round_trip_gives_the_simulators_actions(cli: CliServer, run: Run, tmp_path: Path, kind: str) -> None:
+    bag = bag_of(kind, tmp_path / "bag", run.samples)
+    out = tmp_path / "out"
+    code, summary = replay_json(cli, bag, out)
+    assert code == 0
+    assert summary["scans"] == 300
+    assert summary["actions_sha256"] == run.result.actions_sha256
+    assert summary["commands"] == {"compared": 300, "agree": 300, "disagree": 0}
+    with (out / "replay.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert [int(r["action"]) for r in rows] == run.result.action.tolist()
+    assert [int(r["k"]) for r in rows] == run.result.k.tolist()
+    assert [int(r["k1"]) for r in rows] == run.result.k1.tolist()
+    document = json.loads((out / "replay.json").read_text())
+    assert [r["action"] for r in document["per_scan"]] == run.result.action.tolist()
+    assert document["per_scan"][0]["fx"] == 0 and document["per_scan"][0]["k1"] == 1  # the spec's initial history
+    assert np.allclose([r["t_s"] for r in document["per_scan"]], run.result.t, atol=1e-9)
+    for name in ("k.png", "k.svg", "decisions.png", "decisions.svg"):
+        assert (out / name).stat().st_size > 1000
+
+
+def test_the_python_target_replays_the_same_actions(cli: CliServer, run: Run, tmp_path: Path) -> None:
+    bag = bag_of("mcap", tmp_path / "bag", run.samples, ("/scan",))
+    code, summary = replay_json(cli, bag, tmp_path / "out", "--impl", "python")
+    assert code == 0 and summary["commands"] is None
+    assert summary["actions_sha256"] == run.result.actions_sha256
+
+
+def test_commands_that_differ_are_reported_where_they_differ(cli: CliServer, run: Run, tmp_path: Path) -> None:
+    forward = paper_spec().action("forward")
+    changed = [*[i for i in range(100, 300) if run.samples[i].action != forward.code][:5], 250]
+    samples = [
+        replace(s, v_mps=forward.v_mps, omega_radps=forward.omega_radps) if s.index in changed else s
+        for s in run.samples
+    ]
+    bag = bag_of("sqlite3", tmp_path / "bag", samples)
+    code, summary = replay_json(cli, bag, tmp_path / "out")
+    assert code == 1
+    expected = [i for i in changed if run.samples[i].action != forward.code]
+    assert summary["commands"] == {"compared": 300, "agree": 300 - len(expected), "disagree": len(expected)}
+    document = json.loads((tmp_path / "out" / "replay.json").read_text())
+    assert [d["scan"] for d in document["disagreements"]] == expected
+    assert {d["recorded"] for d in document["disagreements"]} == {"forward"}
+    human = cli.run("replay", str(bag), "--out", str(tmp_path / "out2"), cwd=ROOT)
+    assert human.returncode == 1
+    assert f"{len(expected)} disagree" in human.stdout
+    runs: list[list[int]] = []
+    for i in expected:  # consecutive scans are listed as one span
+        if runs and runs[-1][-1] == i - 1:
+            runs[-1].append(i)
+        else:
+            runs.append([i])
+    for span in runs:
+        where = f"scan {span[0]} (" if len(span) == 1 else f"scans {span[0]}-{span[-1]} ("
+        assert f"  {where}" in human.stdout
+    assert human.stdout.count("recorded forward") == len(runs)
+
+
+def test_a_missing_command_topic_means_nothing_to_compare(cli: CliServer, run: Run, tmp_path: Path) -> None:
+    bag = bag_of("sqlite3", tmp_path / "bag", run.samples[:50], ("/scan",))
+    done = cli.run("replay", str(bag), "--out", str(tmp_path / "out"), cwd=ROOT)
+    assert done.returncode == 0, done.stderr
+    assert "no /cmd_vel in the bag, nothing to compare" in done.stdout
+
+
+def one_line_exit_2(cli: CliServer, bag: Path, out: Path, *extra: str) -> str:
+    done = cli.run("replay", str(bag), "--out", str(out), *extra, cwd=ROOT)
+    assert done.returncode == 2, (done.stdout, done.stderr)
+    assert len(done.stderr.strip().splitlines()) == 1 and "Traceback" not in done.stderr, done.stderr
+    assert not out.exists()  # nothing written
+    return done.stderr.strip()
+
+
+def test_a_missing_topic_exits_2_naming_the_topics_there(cli: CliServer, run: Run, tmp_path: Path) -> None:
+    bag = bag_of("mcap", tmp_path / "bag", run.samples[:20])
+    line = one_line_exit_2(cli, bag, tmp_path / "out", "--topic", "/front_scan")
+    assert "no topic /front_scan" in line and "/scan (sensor_msgs/msg/LaserScan)" in line and "--topic" in line
+
+
+@pytest.mark.parametrize(
+    ("option", "topic", "wanted"),
+    [("--topic", "/tf", "sensor_msgs/msg/LaserScan"), ("--cmd-topic", "/scan", "geometry_msgs/msg/Twist")],
+)
+def test_a_topic_of_the_wrong_type_exits_2(
+    cli: CliServer, run: Run, tmp_path: Path, option: str, topic: str, wanted: str
+) -> None:
+    bag = bag_of("sqlite3", tmp_path / "bag", run.samples[:20])
+    line = one_line_exit_2(cli, bag, tmp_path / "out", option, topic)
+    assert f"topic {topic} is" in line and wanted in line and option in line
+
+
+def truncate(path: Path, keep: float) -> None:
+    data = path.read_bytes()
+    path.write_bytes(data[: int(len(data) * keep)])
+
+
+@pytest.mark.parametrize("kind", ["sqlite3", "mcap", "ros1"])
+@pytest.mark.parametrize("keep", [0.5, 0.97])
+def test_a_truncated_bag_exits_2(cli: CliServer, run: Run, tmp_path: Path, kind: str, keep: float) -> None:
+    bag = bag_of(kind, tmp_path / "bag", run.samples[:100])
+    files = [bag] if bag.is_file() else [p for p in bag.iterdir() if p.suffix in (".db3", ".mcap")]
+    assert len(files) == 1
+    truncate(files[0], keep)
+    line = one_line_exit_2(cli, bag, tmp_path / "out")
+    assert line.startswith(f"{bag}: ") and "damaged or truncated" in line
+
+
+def test_not_a_bag_exits_2(cli: CliServer, tmp_path: Path) -> None:
+    junk = tmp_path / "run.bag"
+    junk.write_bytes(b"#ROSBAG V2.0\n" + bytes(range(256)) * 4)
+    assert "damaged or truncated" in one_line_exit_2(cli, junk, tmp_path / "out")
+    directory = tmp_path / "empty_dir"
+    directory.mkdir()
+    assert one_line_exit_2(cli, directory, tmp_path / "out").startswith(f"{directory}: ")
+    assert "no such file" in one_line_exit_2(cli, tmp_path / "nope", tmp_path / "out")
+
+
+def test_a_bag_without_metadata_is_refused(cli: CliServer, run: Run, tmp_path: Path) -> None:
+    bag = bag_of("mcap", tmp_path / "bag", run.samples[:20])
+    (bag / "metadata.yaml").unlink()
+    shutil.rmtree(tmp_path / "out", ignore_errors=True)
+    assert one_line_exit_2(cli, bag, tmp_path / "out").startswith(f"{bag}: ")

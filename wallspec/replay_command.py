@@ -1,0 +1,124 @@
+"""`wallspec replay`: run the rule base over a recorded bag's lidar scans."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated
+
+import typer
+
+from wallspec.console import err, out
+from wallspec.spec import DEFAULT_SPEC
+from wallspec.verify.targets import IMPLEMENTATIONS
+
+if TYPE_CHECKING:
+    from wallspec.sim.replay import Disagreement
+
+MAX_LISTED = 20  # disagreement spans printed; replay.json has every scan
+
+
+def spans(disagreements: list[Disagreement]) -> list[tuple[Disagreement, Disagreement]]:
+    """Runs of consecutive scans that disagree the same way, as (first, last)."""
+    runs: list[tuple[Disagreement, Disagreement]] = []
+    for d in disagreements:
+        if runs and runs[-1][1].scan == d.scan - 1 and (runs[-1][1].action, runs[-1][1].recorded) == (
+            d.action,
+            d.recorded,
+        ):
+            runs[-1] = (runs[-1][0], d)
+        else:
+            runs.append((d, d))
+    return runs
+
+
+def replay(
+    bag: Annotated[Path, typer.Argument(help="a ROS 2 bag directory (sqlite3 or MCAP) or a ROS 1 .bag file")],
+    topic: Annotated[str, typer.Option("--topic", help="the sensor_msgs/LaserScan topic")] = "/scan",
+    cmd_topic: Annotated[str, typer.Option("--cmd-topic", help="the geometry_msgs/Twist topic, if recorded")] = (
+        "/cmd_vel"
+    ),
+    impl: Annotated[str, typer.Option("--impl", help="reference | python | c | rust")] = "c",
+    spec_path: Annotated[Path, typer.Option("--spec", help="the rule base")] = Path(DEFAULT_SPEC),
+    out_dir: Annotated[Path, typer.Option("--out", help="where replay.csv, replay.json and the plots go")] = Path(
+        "reports/replay"
+    ),
+    as_json: Annotated[bool, typer.Option("--json", help="the summary as JSON on stdout")] = False,
+) -> None:
+    """Replay a bag's lidar scans through the rule base: per-scan k, k1, f_x and action as CSV
+    and JSON, the k(t) and decision plots, and where the recorded commands disagree.
+    Exit 0 when every recorded command agrees (or none is recorded), 1 when some disagree,
+    2 on bad input (no bag, a damaged bag, a missing topic, a topic of the wrong type)."""
+    from wallspec.cli import load_or_exit, writes_or_exit
+    from wallspec.codegen.writer import write_tree
+    from wallspec.sim.controllers import controller, robot_from_spec
+    from wallspec.sim.replay import ReplayError, SectorStepper, render_files, summary
+    from wallspec.sim.replay import replay as run_replay
+    from wallspec.sim.rosbag_io import BagError, read_bag
+    from wallspec.verify.targets import BuildError
+
+    model = load_or_exit(spec_path)
+    if impl not in IMPLEMENTATIONS:
+        err.print(f"--impl: unknown implementation '{impl}' — use one of {', '.join(IMPLEMENTATIONS)}")
+        raise typer.Exit(2)
+    names = {a.code: a.name for a in model.actions}
+    robot = robot_from_spec(model)
+    try:
+        with err.status(f"replay: reading {bag}"):
+            recording = read_bag(bag, topic, cmd_topic)
+        ctl = controller(impl, model)
+        # The one place that picks the perception: swap SectorStepper for a stepper over the
+        # generated perception here (see sim/replay.py).
+        stepper = SectorStepper(robot, ctl)
+        with err.status(f"replay: {len(recording.scans)} scans through {impl}"):
+            log = run_replay(recording, stepper, impl, robot.motions, names)
+    except (BagError, ReplayError) as e:
+        err.print(str(e), markup=False)
+        raise typer.Exit(2) from None
+    except BuildError as e:
+        err.print(f"{impl}: cannot build the generated target — {e}", markup=False)
+        raise typer.Exit(2) from None
+    meta = {"bag_path": str(bag), "topic": topic, "cmd_topic": cmd_topic}
+    meta |= {"spec": model.path, "spec_sha256": model.sha256}
+    files = render_files(log, names, meta)
+    with writes_or_exit(out_dir):
+        write_tree(out_dir, files)
+    result = {**meta, **summary(log, names), "out": str(out_dir), "files": sorted(files)}
+    if as_json:
+        sys.stdout.write(json.dumps(result, indent=2) + "\n")
+    else:
+        counts = ", ".join(f"{name} {n}" for name, n in result["actions"].items())
+        out.print(
+            f"replay {bag}: {result['scans']} scans on {topic} over {result['duration_s']:.1f} s through {impl} "
+            f"(spec sha256 {model.sha256[:12]})",
+            markup=False,
+        )
+        out.print(f"actions: {counts}; actions sha256 {result['actions_sha256'][:12]}", markup=False)
+        cmds = result["commands"]
+        if cmds is None:
+            out.print(f"commands: no {cmd_topic} in the bag, nothing to compare", markup=False)
+        else:
+            out.print(
+                f"commands on {cmd_topic}: {cmds['compared']} scans answered, {cmds['agree']} agree, "
+                f"{cmds['disagree']} disagree",
+                markup=False,
+            )
+            runs = spans(log.disagreements)
+            for first, last in runs[:MAX_LISTED]:
+                where = (
+                    f"scan {first.scan} ({first.t_s:.1f} s)"
+                    if first is last
+                    else f"scans {first.scan}-{last.scan} ({first.t_s:.1f}-{last.t_s:.1f} s)"
+                )
+                out.print(
+                    f"  {where}: rule base {first.action}, "
+                    f"recorded {first.recorded} "
+                    f"(k={first.k}, k1={first.k1}, fx={first.fx}; v={first.recorded_v_mps:.2f} m/s, "
+                    f"omega={first.recorded_omega_radps:.2f} rad/s)",
+                    markup=False,
+                )
+            if len(runs) > MAX_LISTED:
+                out.print(f"  ... and {len(runs) - MAX_LISTED} more spans (all in replay.json)", markup=False)
+        out.print(f"wrote {', '.join(str(out_dir / f) for f in sorted(files))}", markup=False)
+    raise typer.Exit(1 if log.disagreements else 0)
