@@ -172,19 +172,19 @@ def cargo_target_dir(generated: Path, build: Path) -> Path:
 
 
 def build_rust(spec: Spec, generated: Path, build: Path) -> Path:
-    """``cargo build --release`` of generated/rust; the cdylib is copied to a name unique to
+    """``cargo build --release`` of generated/rust/cdylib; the cdylib is copied to a name unique to
     its sources, so a process never dlopens a stale library of the same path."""
     crate = generated / "rust"
     if shutil.which("cargo") is None:
         raise BuildError("cargo is not installed — install Rust (rustup or Debian's cargo)")
-    sources = [crate / "Cargo.toml", crate / "src" / "lib.rs"]
+    sources = [crate / "Cargo.toml", crate / "src" / "lib.rs", crate / "cdylib" / "Cargo.toml"]
     out = build / f"lib{spec.name}-rust-{_digest(sources)}.so"
     if not out.exists():
         target_dir = cargo_target_dir(generated, build)
         env = {**os.environ, "CARGO_TARGET_DIR": str(target_dir)}
-        _run(["cargo", "build", "--release", "--quiet", "--offline"], cwd=crate, env=env)
+        _run(["cargo", "build", "--release", "--quiet", "--offline"], cwd=crate / "cdylib", env=env)
         tmp = out.with_suffix(f".{os.getpid()}.tmp")
-        shutil.copyfile(target_dir / "release" / f"lib{spec.name}.so", tmp)
+        shutil.copyfile(target_dir / "release" / f"lib{spec.name}_ffi.so", tmp)
         os.replace(tmp, out)
     return out
 

@@ -5,16 +5,91 @@
 //! DO NOT EDIT: change the spec and run `wallspec generate`.
 //!
 //! Source: Jiang L., Zhang Y.-F., Zhu J.-Y., Lei B., Wang H., Gao X.-M. Research on efficient algorithm of robot along the wall combined with historical motion state. Acta Automatica Sinica, 2020, 46(6): 1166-1177. DOI 10.16383/j.aas.c190365
+//!
+//! # Features
+//!
+//! - `std`: a std library (the crate is `no_std` without it), for host programs.
+//! - `panic-handler`: a `no_std` panic handler that spins, for a `no_std` program that has
+//!   none (the cdylib in `cdylib/` uses it); firmware with its own `#[panic_handler]` leaves
+//!   it off.
+//!
+//! The crate's version, `0.2.0+spec.28f2f5e0835a`, carries the first 12 hex digits of the spec's sha256
+//! as build metadata: two rule bases never share a version.
 #![cfg_attr(not(any(test, feature = "std")), no_std)]
 #![deny(unsafe_code)]
 
+/// The sha256 of the spec this crate was generated from.
 pub const SPEC_SHA256: &str = "28f2f5e0835aaa23dd1f8fad7919c828700318dbcbe0165a8ceab2c14af32f10";
 
-// Actions, coded as in the paper's plots.
-pub const STOP: i8 = 1;
-pub const FORWARD: i8 = 0;
-pub const RIGHT: i8 = -1;
-pub const LEFT: i8 = -2;
+/// An action of the rule base. The discriminant is the action's code, as in the paper's
+/// plots and in the C ABI (`wf_decide` and `wf_step` return it as `int8_t`).
+#[repr(i8)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Action {
+    /// `stop`: v = 0.0 m/s, omega = 0.0 rad/s.
+    Stop = 1,
+    /// `forward`: v = 0.2 m/s, omega = 0.0 rad/s.
+    Forward = 0,
+    /// `right`: v = 0.0 m/s, omega = -0.3 rad/s.
+    Right = -1,
+    /// `left`: v = 0.0 m/s, omega = 0.3 rad/s.
+    Left = -2,
+}
+
+impl Action {
+    /// Every action, in the spec's order.
+    pub const ALL: [Action; 4] = [Action::Stop, Action::Forward, Action::Right, Action::Left];
+
+    /// The action's code (the C ABI's `int8_t`).
+    pub const fn code(self) -> i8 {
+        self as i8
+    }
+
+    /// The action with this code, if there is one.
+    pub const fn from_code(code: i8) -> Option<Action> {
+        match code {
+            1 => Some(Action::Stop),
+            0 => Some(Action::Forward),
+            -1 => Some(Action::Right),
+            -2 => Some(Action::Left),
+            _ => None,
+        }
+    }
+
+    /// The motion command: (v m/s, omega rad/s counter-clockwise positive).
+    pub const fn motion(self) -> (f32, f32) {
+        match self {
+            Action::Stop => (0.0, 0.0),
+            Action::Forward => (0.2, 0.0),
+            Action::Right => (0.0, -0.3),
+            Action::Left => (0.0, 0.3),
+        }
+    }
+}
+
+impl From<Action> for i8 {
+    fn from(action: Action) -> i8 {
+        action.code()
+    }
+}
+
+impl TryFrom<i8> for Action {
+    type Error = i8;
+
+    /// The action with this code; the code itself when there is none.
+    fn try_from(code: i8) -> Result<Action, i8> {
+        Action::from_code(code).ok_or(code)
+    }
+}
+
+/// The code of [`Action::Stop`].
+pub const STOP: i8 = Action::Stop.code();
+/// The code of [`Action::Forward`].
+pub const FORWARD: i8 = Action::Forward.code();
+/// The code of [`Action::Right`].
+pub const RIGHT: i8 = Action::Right.code();
+/// The code of [`Action::Left`].
+pub const LEFT: i8 = Action::Left.code();
 
 /// Motion command of each action: (code, v m/s, omega rad/s counter-clockwise positive).
 pub const MOTION: [(i8, f32, f32); 4] = [
@@ -33,11 +108,14 @@ pub const SENSORS: [(&str, f32, f32); 3] = [
     ("right", -120.0, -30.0),
 ];
 
+/// The number of states k (1..=8).
 pub const NUM_STATES: u8 = 8;
+/// The name of each state, `STATE_NAMES[k - 1]`.
 pub const STATE_NAMES: [&str; 8] = ["clear", "left_wall", "front_wall", "right_wall", "left_front", "right_front", "corridor", "dead_end"];
 
 /// The rotation counter fx: 8 bits, saturating; fx >= 0 means clockwise.
 pub const FX_MIN: i8 = i8::MIN;
+/// The largest value of the rotation counter fx.
 pub const FX_MAX: i8 = i8::MAX;
 
 /// Sensor flags as a bit index (front = bit 0, left = bit 1, right = bit 2) -> state.
@@ -151,8 +229,10 @@ impl Controller {
 pub mod ffi {
     use super::Controller;
 
+    /// `wf_init`: k1 = 1, fx = 0; a NULL `s` is ignored.
+    ///
     /// # Safety
-    /// `s` must point to a writable `wf_state_t`.
+    /// `s` must be NULL or point to a writable `wf_state_t`.
     #[no_mangle]
     pub unsafe extern "C" fn wf_init(s: *mut Controller) {
         if let Some(state) = s.as_mut() {
@@ -160,18 +240,22 @@ pub mod ffi {
         }
     }
 
+    /// `wf_classify`: nonzero = obstacle; returns k.
     #[no_mangle]
     pub extern "C" fn wf_classify(front: u8, left: u8, right: u8) -> u8 {
         super::classify(front != 0, left != 0, right != 0)
     }
 
+    /// `wf_decide`: the action code for state k after k1 with counter fx.
     #[no_mangle]
     pub extern "C" fn wf_decide(k: u8, k1: u8, fx: i32) -> i8 {
         super::decide(k, k1, fx)
     }
 
+    /// `wf_step`: one controller step; a NULL `s` gives the invalid-input action.
+    ///
     /// # Safety
-    /// `s` must point to a valid `wf_state_t`.
+    /// `s` must be NULL or point to a valid `wf_state_t`.
     #[no_mangle]
     pub unsafe extern "C" fn wf_step(s: *mut Controller, k: u8) -> i8 {
         match s.as_mut() {
@@ -181,7 +265,9 @@ pub mod ffi {
     }
 }
 
-#[cfg(not(any(test, feature = "std")))]
+/// A no_std panic handler that spins: only with the opt-in `panic-handler` feature, so
+/// firmware that brings its own handler links the crate without a clash.
+#[cfg(all(feature = "panic-handler", not(any(test, feature = "std"))))]
 #[panic_handler]
 fn panic(_: &core::panic::PanicInfo) -> ! {
     loop {
