@@ -4,11 +4,13 @@ natively through `cargo test`. Hypothesis then drives all of them with random se
 
 from __future__ import annotations
 
+import hashlib
 import os
 import re
 import shutil
 import subprocess
 import sys
+import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -16,7 +18,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from tests.conftest import ROOT
+from tests.conftest import PAPER, ROOT
 from wallspec.spec import Spec
 from wallspec.verify.conformance import c_header, read_vectors, run_vectors
 from wallspec.verify.targets import (
@@ -190,7 +192,12 @@ def test_python_module_is_pip_installable(tmp_path: Path) -> None:
         check=False,
     )
     assert result.returncode == 0, result.stderr
-    assert [p.name for p in (tmp_path / "dist").glob("*.whl")] == ["wallfollow-0.1.0-py3-none-any.whl"]
+    version = f"0.2.0+spec.{hashlib.sha256(PAPER.read_bytes()).hexdigest()[:12]}"  # the spec-derived version
+    (wheel,) = (tmp_path / "dist").glob("*.whl")
+    assert wheel.name == f"wallfollow-{version}-py3-none-any.whl"
+    with zipfile.ZipFile(wheel) as z:
+        assert "wallfollow/py.typed" in z.namelist()
+        assert f"\nVersion: {version}\n" in z.read(f"wallfollow-{version}.dist-info/METADATA").decode()
 
 
 # -- every target, random input ------------------------------------------------------------

@@ -1,6 +1,6 @@
 """The generated packages as a user drops them in: the Rust crate in a no_std firmware crate
 with its own panic handler, `cargo package` and `cargo doc` without warnings, the `Action`
-enum, and the Python wheel with py.typed and the spec-derived version."""
+enum. (The wheel's py.typed and spec-derived version: tests/test_conformance.py.)"""
 
 from __future__ import annotations
 
@@ -9,10 +9,8 @@ import os
 import re
 import shutil
 import subprocess
-import sys
 import tarfile
 import tomllib
-import zipfile
 from pathlib import Path
 
 import pytest
@@ -26,7 +24,6 @@ CRATE = GENERATED / "rust"
 HAS_CARGO = shutil.which("cargo") is not None
 needs_cargo = pytest.mark.skipif(not HAS_CARGO, reason="cargo is not installed")
 # The version pinned by the issue, from the spec file's bytes.
-PIP_WHEEL = [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q"]
 SPEC_VERSION = f"0.2.0+spec.{hashlib.sha256(PAPER.read_bytes()).hexdigest()[:12]}"
 
 
@@ -169,22 +166,3 @@ def test_cargo_doc_renders_without_warnings(tmp_path: Path) -> None:
     assert "warning" not in done.stderr.lower(), done.stderr
     page = (tmp_path / "target" / "doc" / "wallfollow" / "enum.Action.html").read_text()
     assert "The discriminant is the action" in page
-
-
-def test_the_wheel_holds_py_typed_and_the_spec_version(tmp_path: Path) -> None:
-    source = tmp_path / "python"
-    shutil.copytree(GENERATED / "python", source)  # pip would leave build/ beside the generated files
-    done = subprocess.run(
-        [*PIP_WHEEL, str(source), "-w", str(tmp_path)],
-        capture_output=True,
-        text=True,
-        check=False,
-        timeout=300,
-    )
-    assert done.returncode == 0, done.stderr
-    (wheel,) = tmp_path.glob("*.whl")
-    assert wheel.name == f"wallfollow-{SPEC_VERSION}-py3-none-any.whl"
-    with zipfile.ZipFile(wheel) as z:
-        assert "wallfollow/py.typed" in z.namelist()
-        metadata = z.read(f"wallfollow-{SPEC_VERSION}.dist-info/METADATA").decode()
-    assert f"\nVersion: {SPEC_VERSION}\n" in metadata

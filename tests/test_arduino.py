@@ -1,0 +1,95 @@
+"""generated/c/ as an Arduino and a PlatformIO library, and its example sketch built the way the
+Arduino IDE builds it for an Arduino Mega 2560: the .ino becomes C++ behind `#include
+<Arduino.h>`, compiled with avr-g++ against the Arduino AVR core and avr-libc, linked with
+the library and the core; here with every warning an error in the sketch and the library."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from tests.conftest import PAPER, ROOT
+
+LIBRARY = ROOT / "generated" / "c"
+SKETCH = LIBRARY / "examples" / "WallFollow" / "WallFollow.ino"
+CORE = Path("/usr/share/arduino/hardware/arduino/avr")  # Debian's arduino-core-avr
+SPEC_VERSION = f"0.2.0+spec.{hashlib.sha256(PAPER.read_bytes()).hexdigest()[:12]}"
+# The AVR core's platform.txt and boards.txt (mega, cpu atmega2560), as the IDE expands them.
+BOARD = ["-mmcu=atmega2560", "-DF_CPU=16000000L", "-DARDUINO=10807", "-DARDUINO_AVR_MEGA2560", "-DARDUINO_ARCH_AVR"]
+CPP_FLAGS = ["-c", "-g", "-Os", "-std=gnu++11", "-fpermissive", "-fno-exceptions", "-ffunction-sections"]
+CPP_FLAGS += ["-fdata-sections", "-fno-threadsafe-statics", "-Wno-error=narrowing", "-flto"]
+C_FLAGS = ["-c", "-g", "-Os", "-std=gnu11", "-ffunction-sections", "-fdata-sections", "-flto", "-fno-fat-lto-objects"]
+STRICT = ["-Wall", "-Wextra", "-Werror"]
+INCLUDES = ["-I", str(CORE / "cores" / "arduino"), "-I", str(CORE / "variants" / "mega"), "-I", str(LIBRARY)]
+
+
+def properties(path: Path) -> dict[str, str]:
+    lines = [line for line in path.read_text().splitlines() if line and not line.startswith("#")]
+    return dict(line.split("=", 1) for line in lines)
+
+
+def test_library_properties_has_every_required_field() -> None:
+    props = properties(LIBRARY / "library.properties")
+    required = {"name", "version", "author", "maintainer", "sentence", "paragraph", "category", "url", "architectures"}
+    assert required <= set(props) and all(props[k] for k in required)
+    assert props["name"] == "wallfollow" and props["version"] == SPEC_VERSION
+    assert props["includes"] == "wallfollow.h" and (LIBRARY / "wallfollow.h").is_file()
+    assert props["url"] == "https://doi.org/10.16383/j.aas.c190365"  # the paper
+    assert not (LIBRARY / "src").exists()  # flat layout: the sources sit beside library.properties
+
+
+def test_library_json_is_a_platformio_manifest_of_the_same_library() -> None:
+    manifest = json.loads((LIBRARY / "library.json").read_text())
+    assert manifest["name"] == "wallfollow" and manifest["version"] == SPEC_VERSION
+    assert manifest["headers"] == "wallfollow.h" and manifest["frameworks"] == "*"
+    build = manifest["build"]
+    assert (LIBRARY / build["srcDir"] / "wallfollow.c").is_file() and build["srcFilter"] == ["+<wallfollow.c>"]
+    (example,) = manifest["examples"]
+    assert [LIBRARY / example["base"] / f for f in example["files"]] == [SKETCH]
+
+
+def test_the_sketch_runs_scan_perceive_step_motor() -> None:
+    loop = SKETCH.read_text().split("void loop()")[1]
+    order = [loop.index(call) for call in ("read_scan()", "wf_perceive(", "wf_step(", "drive(v_mmps")]
+    assert order == sorted(order)
+
+
+def run(cmd: list[str]) -> None:
+    done = subprocess.run(cmd, capture_output=True, text=True, check=False, timeout=300)
+    assert done.returncode == 0 and "warning" not in done.stderr, f"{' '.join(cmd)}\n{done.stderr}"
+
+
+@pytest.mark.skipif(
+    shutil.which("avr-g++") is None or not (CORE / "cores" / "arduino" / "Arduino.h").is_file(),
+    reason="needs avr-g++ (gcc-avr) and the Arduino AVR core (arduino-core-avr); .ci/run installs both",
+)
+def test_the_example_sketch_builds_for_the_mega_2560(tmp_path: Path) -> None:
+    sketch = tmp_path / "WallFollow.ino.cpp"
+    sketch.write_text(f'#include <Arduino.h>\n#line 1 "{SKETCH}"\n{SKETCH.read_text()}')
+    objects = [tmp_path / "sketch.o", tmp_path / "wallfollow.o"]
+    run(["avr-g++", *CPP_FLAGS, *STRICT, *BOARD, *INCLUDES, str(sketch), "-o", str(objects[0])])
+    run(["avr-gcc", *C_FLAGS, *STRICT, *BOARD, *INCLUDES, str(LIBRARY / "wallfollow.c"), "-o", str(objects[1])])
+    core = tmp_path / "core"
+    core.mkdir()
+    for source in sorted((CORE / "cores" / "arduino").iterdir()):  # the core, with the IDE's default warnings
+        obj = core / f"{source.name}.o"
+        if source.suffix == ".cpp":
+            # Debian's avr-gcc 5.4 <float.h> leaves DECIMAL_DIG out of C++11, which the core's
+            # WString.cpp needs (the IDE's own avr-gcc 7.3 defines it): give it the compiler's value.
+            cmd = ["avr-g++", *CPP_FLAGS, "-w", "-DDECIMAL_DIG=__DECIMAL_DIG__", *BOARD, *INCLUDES]
+        elif source.suffix in (".c", ".S"):
+            cmd = ["avr-gcc", *C_FLAGS, "-w", *BOARD, *INCLUDES, *(["-x", "assembler-with-cpp"] * (source.suffix == ".S"))]
+        else:
+            continue
+        run([*cmd, str(source), "-o", str(obj)])
+    elf = tmp_path / "WallFollow.elf"
+    link = ["avr-gcc", "-w", "-Os", "-g", "-flto", "-fuse-linker-plugin", "-Wl,--gc-sections", "-mmcu=atmega2560"]
+    run([*link, "-o", str(elf), *map(str, objects), *sorted(map(str, core.glob("*.o"))), "-lm"])
+    size = subprocess.run(["avr-size", "-A", str(elf)], capture_output=True, text=True, check=True).stdout
+    text = int(next(line.split()[1] for line in size.splitlines() if line.startswith(".text")))
+    assert 0 < text < 253952  # fits the Mega's flash beside its bootloader (boards.txt maximum_size)
