@@ -82,8 +82,10 @@ def test_the_example_sketch_builds_for_the_mega_2560(tmp_path: Path) -> None:
             # Debian's avr-gcc 5.4 <float.h> leaves DECIMAL_DIG out of C++11, which the core's
             # WString.cpp needs (the IDE's own avr-gcc 7.3 defines it): give it the compiler's value.
             cmd = ["avr-g++", *CPP_FLAGS, "-w", "-DDECIMAL_DIG=__DECIMAL_DIG__", *BOARD, *INCLUDES]
-        elif source.suffix in (".c", ".S"):
-            cmd = ["avr-gcc", *C_FLAGS, "-w", *BOARD, *INCLUDES, *(["-x", "assembler-with-cpp"] * (source.suffix == ".S"))]
+        elif source.suffix == ".c":
+            cmd = ["avr-gcc", *C_FLAGS, "-w", *BOARD, *INCLUDES]
+        elif source.suffix == ".S":
+            cmd = ["avr-gcc", *C_FLAGS, "-w", "-x", "assembler-with-cpp", *BOARD, *INCLUDES]
         else:
             continue
         run([*cmd, str(source), "-o", str(obj)])
