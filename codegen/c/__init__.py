@@ -33,12 +33,13 @@ def emit(view: View) -> dict[str, str]:
         "index_type": "uint8_t" if len(view.spec.states) ** 2 <= 256 else "uint16_t",
     }
     name = view.spec.name
-    library = {**context, "version": package_version(view.spec.sha256), "url": _url(view)}
+    version, url = package_version(view.spec.sha256), _url(view)
+    library = {**context, "version": version, "url": url}
     return {
         f"c/{name}.h": _ENV.get_template("wallfollow.h.j2").render(context),
         f"c/{name}.c": _ENV.get_template("wallfollow.c.j2").render(context),
         "c/library.properties": _ENV.get_template("library.properties.j2").render(library),
-        "c/library.json": _platformio(view, library["version"], library["url"]),
+        "c/library.json": _platformio(view, version, url),
         "c/examples/WallFollow/WallFollow.ino": _ENV.get_template("WallFollow.ino.j2").render(library),
     }
 
