@@ -1,7 +1,8 @@
 """Reading recorded robot runs: sensor_msgs/LaserScan and geometry_msgs/Twist from a bag.
 
-Any bag ``rosbags`` opens without a ROS installation: a ROS 2 bag directory (sqlite3 or MCAP
-storage, with its ``metadata.yaml``) or a ROS 1 ``.bag`` file. Times are the bag's receive
+Any bag ``rosbags`` opens without a ROS installation -- a ROS 2 bag directory (sqlite3 or MCAP
+storage, with its ``metadata.yaml``) or a ROS 1 ``.bag`` file -- and a single ``.mcap`` file
+with ROS 2 (CDR) channels, such as ``wallspec sim --record`` writes. Times are the bag's receive
 times in seconds; scans and commands share that clock, so a command can be matched to the
 scan it answered. Everything that is wrong with the input -- a path that is no bag, a
 truncated or corrupt file, a missing topic, a topic of the wrong type -- raises
@@ -13,12 +14,16 @@ from __future__ import annotations
 import sqlite3
 import struct
 from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
+from mcap.exceptions import McapError
+from mcap.reader import McapReader, make_reader
 from rosbags.highlevel import AnyReader, AnyReaderError
+from rosbags.typesys import Stores, get_typestore
 
 from wallspec.sim.geometry import FloatArray
 
@@ -26,7 +31,8 @@ SCAN_TYPE = "sensor_msgs/msg/LaserScan"
 COMMAND_TYPES = ("geometry_msgs/msg/Twist", "geometry_msgs/msg/TwistStamped")
 
 # What a damaged bag raises from deep inside the readers: bad structure, short reads, bad CDR.
-_DAMAGE = (AnyReaderError, sqlite3.Error, struct.error, EOFError, ValueError, KeyError, IndexError, AssertionError)
+_DAMAGE: tuple[type[Exception], ...] = (AnyReaderError, McapError, sqlite3.Error, struct.error, EOFError, OSError)
+_DAMAGE += (ValueError, KeyError, IndexError, AssertionError)
 
 
 class BagError(Exception):
@@ -61,23 +67,28 @@ class Recording:
     commands: list[Command] | None
 
 
+class _Source(Protocol):
+    topics: dict[str, str]  # topic -> message type
+
+    def messages(self, topic: str) -> Iterator[tuple[float, Any]]: ...
+
+
 def read_bag(path: Path, scan_topic: str, command_topic: str | None) -> Recording:
     """All scans on ``scan_topic`` and, when the bag has it, all commands on ``command_topic``."""
     if not path.exists():
-        raise BagError(f"{path}: no such file or directory — give a ROS 2 bag directory or a ROS 1 .bag file")
+        raise BagError(f"{path}: no such file or directory — give a ROS 2 bag directory, a .mcap or a ROS 1 .bag file")
+    opener = _mcap_file if path.is_file() and path.suffix == ".mcap" else _rosbags
     try:
-        with AnyReader([path]) as reader:
-            topics = {c.topic: c.msgtype for c in reader.connections}
-            _require(path, topics, scan_topic, (SCAN_TYPE,), "--topic")
-            has_commands = command_topic is not None and command_topic in topics
-            if has_commands:
-                assert command_topic is not None
-                _require(path, topics, command_topic, COMMAND_TYPES, "--cmd-topic")
-            scans = [_scan(t, msg) for t, msg in _messages(reader, scan_topic)]
-            commands = [_command(t, msg) for t, msg in _messages(reader, command_topic)] if has_commands else None
+        with opener(path) as source:
+            _require(path, source.topics, scan_topic, (SCAN_TYPE,), "--topic")
+            recorded = command_topic if command_topic in source.topics else None
+            if recorded is not None:
+                _require(path, source.topics, recorded, COMMAND_TYPES, "--cmd-topic")
+            scans = [_scan(t, msg) for t, msg in source.messages(scan_topic)]
+            commands = [_command(t, msg) for t, msg in source.messages(recorded)] if recorded is not None else []
     except BagError:
         raise
-    except (*_DAMAGE, OSError) as e:
+    except _DAMAGE as e:
         detail = str(e).splitlines()[0] if str(e) else type(e).__name__
         raise BagError(f"{path}: not a readable bag ({detail}) — it is damaged or truncated; record it again") from None
     if not scans:
@@ -86,8 +97,50 @@ def read_bag(path: Path, scan_topic: str, command_topic: str | None) -> Recordin
     return Recording(
         path,
         [Scan(s.t_s - t0, s.ranges, s.angle_min, s.angle_increment) for s in scans],
-        None if commands is None else [Command(c.t_s - t0, c.v_mps, c.omega_radps) for c in commands],
+        [Command(c.t_s - t0, c.v_mps, c.omega_radps) for c in commands] if recorded is not None else None,
     )
+
+
+@dataclass
+class _RosbagsSource:
+    reader: AnyReader
+    topics: dict[str, str]
+
+    def messages(self, topic: str) -> Iterator[tuple[float, Any]]:
+        connections = [c for c in self.reader.connections if c.topic == topic]
+        for connection, timestamp, raw in self.reader.messages(connections=connections):
+            yield timestamp * 1e-9, self.reader.deserialize(raw, connection.msgtype)
+
+
+@contextmanager
+def _rosbags(path: Path) -> Iterator[_Source]:
+    with AnyReader([path]) as reader:
+        yield _RosbagsSource(reader, {c.topic: c.msgtype for c in reader.connections})
+
+
+_ROS2 = get_typestore(Stores.ROS2_HUMBLE)  # LaserScan and Twist are the same in every ROS 2 release
+
+
+@dataclass
+class _McapSource:
+    reader: McapReader
+    topics: dict[str, str]
+
+    def messages(self, topic: str) -> Iterator[tuple[float, Any]]:
+        for schema, channel, message in self.reader.iter_messages(topics=[topic]):
+            if channel.message_encoding != "cdr" or schema is None:
+                raise BagError(f"{topic} is {channel.message_encoding}-encoded, not ROS 2 CDR — record it as ROS 2")
+            yield message.log_time * 1e-9, _ROS2.deserialize_cdr(message.data, schema.name)
+
+
+@contextmanager
+def _mcap_file(path: Path) -> Iterator[_Source]:
+    with path.open("rb") as stream:
+        reader = make_reader(stream)
+        summary = reader.get_summary()
+        if summary is None:
+            raise McapError("no summary section")
+        yield _McapSource(reader, {c.topic: summary.schemas[c.schema_id].name for c in summary.channels.values()})
 
 
 def _require(path: Path, topics: dict[str, str], topic: str, types: tuple[str, ...], option: str) -> None:
@@ -97,12 +150,6 @@ def _require(path: Path, topics: dict[str, str], topic: str, types: tuple[str, .
     if topics[topic] not in types:
         wanted = " or ".join(types)
         raise BagError(f"{path}: topic {topic} is {topics[topic]}, not {wanted} — pick another with {option}")
-
-
-def _messages(reader: AnyReader, topic: str | None) -> Iterator[tuple[float, Any]]:
-    connections = [c for c in reader.connections if c.topic == topic]
-    for connection, timestamp, raw in reader.messages(connections=connections):
-        yield timestamp * 1e-9, reader.deserialize(raw, connection.msgtype)
 
 
 def _scan(t_s: float, msg: Any) -> Scan:

@@ -102,3 +102,34 @@ def test_record_refuses_many_runs_and_unwritable_paths(cli: CliServer, tmp_path:
     done = cli.run("sim", "--world", "corners", "--impl", "python", "--max-time", "1", "--record", str(bad), cwd=ROOT)
     assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1 and "--record" in done.stderr
     assert not bad.parent.exists()
+
+
+def test_a_recorded_run_replays_to_the_same_actions(
+    cli: CliServer, recorded: tuple[dict[str, Any], Path], tmp_path: Path
+) -> None:
+    summary, path = recorded
+    done = cli.run("replay", str(path), "--impl", "python", "--out", str(tmp_path / "out"), "--json", cwd=ROOT)
+    assert done.returncode == 0, done.stderr
+    replayed = json.loads(done.stdout)
+    assert replayed["scans"] == summary["scans"] and replayed["actions_sha256"] == summary["actions_sha256"]
+    assert replayed["commands"] == {"compared": summary["scans"], "agree": summary["scans"], "disagree": 0}
+
+
+@pytest.mark.parametrize("keep", [0.3, 0.9, 0.999])
+def test_a_truncated_mcap_file_exits_2(
+    cli: CliServer, recorded: tuple[dict[str, Any], Path], tmp_path: Path, keep: float
+) -> None:
+    data = recorded[1].read_bytes()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[: int(len(data) * keep)])
+    done = cli.run("replay", str(cut), "--out", str(tmp_path / "out"), cwd=ROOT)
+    assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1, done.stderr
+    assert done.stderr.startswith(f"{cut}: ") and "damaged or truncated" in done.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_json_channel_is_the_wrong_type_for_a_scan(
+    cli: CliServer, recorded: tuple[dict[str, Any], Path], tmp_path: Path
+) -> None:
+    done = cli.run("replay", str(recorded[1]), "--topic", "/walls", "--out", str(tmp_path / "out"), cwd=ROOT)
+    assert done.returncode == 2 and "topic /walls is foxglove.SceneUpdate, not sensor_msgs/msg/LaserScan" in done.stderr
