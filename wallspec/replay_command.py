@@ -5,16 +5,16 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from wallspec.console import err, out
+from wallspec.console import err
 from wallspec.spec import DEFAULT_SPEC
 from wallspec.verify.targets import IMPLEMENTATIONS
 
 if TYPE_CHECKING:
-    from wallspec.sim.replay import Disagreement
+    from wallspec.sim.replay import Disagreement, ReplayLog
 
 MAX_LISTED = 20  # disagreement spans printed; replay.json has every scan
 
@@ -31,6 +31,38 @@ def spans(disagreements: list[Disagreement]) -> list[tuple[Disagreement, Disagre
         else:
             runs.append((d, d))
     return runs
+
+
+def report_lines(log: ReplayLog, result: dict[str, Any], topic: str, cmd_topic: str, impl: str) -> list[str]:
+    counts = ", ".join(f"{name} {n}" for name, n in result["actions"].items())
+    lines = [
+        f"replay {result['bag_path']}: {result['scans']} scans on {topic} over {result['duration_s']:.1f} s "
+        f"through {impl} (spec sha256 {result['spec_sha256'][:12]})",
+        f"actions: {counts}; actions sha256 {result['actions_sha256'][:12]}",
+    ]
+    cmds = result["commands"]
+    if cmds is None:
+        lines.append(f"commands: no {cmd_topic} in the bag, nothing to compare")
+    else:
+        lines.append(
+            f"commands on {cmd_topic}: {cmds['compared']} scans answered, {cmds['agree']} agree, "
+            f"{cmds['disagree']} disagree"
+        )
+        runs = spans(log.disagreements)
+        for first, last in runs[:MAX_LISTED]:
+            where = (
+                f"scan {first.scan} ({first.t_s:.1f} s)"
+                if first is last
+                else f"scans {first.scan}-{last.scan} ({first.t_s:.1f}-{last.t_s:.1f} s)"
+            )
+            lines.append(
+                f"  {where}: rule base {first.action}, recorded {first.recorded} (k={first.k}, k1={first.k1}, "
+                f"fx={first.fx}; v={first.recorded_v_mps:.2f} m/s, omega={first.recorded_omega_radps:.2f} rad/s)"
+            )
+        if len(runs) > MAX_LISTED:
+            lines.append(f"  ... and {len(runs) - MAX_LISTED} more spans (all in replay.json)")
+    lines.append(f"wrote {len(result['files'])} files into {result['out']}: {', '.join(result['files'])}")
+    return lines
 
 
 def replay(
@@ -88,37 +120,5 @@ def replay(
     if as_json:
         sys.stdout.write(json.dumps(result, indent=2) + "\n")
     else:
-        counts = ", ".join(f"{name} {n}" for name, n in result["actions"].items())
-        out.print(
-            f"replay {bag}: {result['scans']} scans on {topic} over {result['duration_s']:.1f} s through {impl} "
-            f"(spec sha256 {model.sha256[:12]})",
-            markup=False,
-        )
-        out.print(f"actions: {counts}; actions sha256 {result['actions_sha256'][:12]}", markup=False)
-        cmds = result["commands"]
-        if cmds is None:
-            out.print(f"commands: no {cmd_topic} in the bag, nothing to compare", markup=False)
-        else:
-            out.print(
-                f"commands on {cmd_topic}: {cmds['compared']} scans answered, {cmds['agree']} agree, "
-                f"{cmds['disagree']} disagree",
-                markup=False,
-            )
-            runs = spans(log.disagreements)
-            for first, last in runs[:MAX_LISTED]:
-                where = (
-                    f"scan {first.scan} ({first.t_s:.1f} s)"
-                    if first is last
-                    else f"scans {first.scan}-{last.scan} ({first.t_s:.1f}-{last.t_s:.1f} s)"
-                )
-                out.print(
-                    f"  {where}: rule base {first.action}, "
-                    f"recorded {first.recorded} "
-                    f"(k={first.k}, k1={first.k1}, fx={first.fx}; v={first.recorded_v_mps:.2f} m/s, "
-                    f"omega={first.recorded_omega_radps:.2f} rad/s)",
-                    markup=False,
-                )
-            if len(runs) > MAX_LISTED:
-                out.print(f"  ... and {len(runs) - MAX_LISTED} more spans (all in replay.json)", markup=False)
-        out.print(f"wrote {', '.join(str(out_dir / f) for f in sorted(files))}", markup=False)
+        sys.stdout.write("\n".join(report_lines(log, result, topic, cmd_topic, impl)) + "\n")  # unwrapped
     raise typer.Exit(1 if log.disagreements else 0)
