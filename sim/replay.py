@@ -34,6 +34,7 @@ from wallspec.sim.lidar import Perception
 from wallspec.sim.robot import RobotConfig
 from wallspec.sim.rosbag_io import Command, Recording
 from wallspec.sim.run import actions_digest
+from wallspec.spec.jsonable import finite
 
 IntArray = NDArray[np.int64]
 
@@ -185,7 +186,9 @@ def _sign(x: float, still: float) -> int:
 
 def action_of(cmd: Command, motions: Mapping[int, tuple[float, float]]) -> int | None:
     """The action whose motion has the command's direction (signs of v and omega), the nearest
-    one if several do; None if no action moves that way."""
+    one if several do; None if no action moves that way (or the command is not finite)."""
+    if not (math.isfinite(cmd.v_mps) and math.isfinite(cmd.omega_radps)):
+        return None
     signs = (_sign(cmd.v_mps, STILL_MPS), _sign(cmd.omega_radps, STILL_RADPS))
     same = [
         code for code, (v, w) in motions.items() if (_sign(v, STILL_MPS), _sign(w, STILL_RADPS)) == signs
@@ -255,7 +258,7 @@ def render_files(log: ReplayLog, action_names: Mapping[int, str], meta: Mapping[
     }
     files = {
         "replay.csv": text.getvalue().encode(),
-        "replay.json": (json.dumps(document, indent=2, allow_nan=False) + "\n").encode(),
+        "replay.json": (json.dumps(finite(document), indent=2, allow_nan=False) + "\n").encode(),
     }
     with tempfile.TemporaryDirectory() as tmp:
         plots = plot_k(log, Path(tmp) / "k") + plot_decisions(log, Path(tmp) / "decisions", action_names=action_names)

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import shutil
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -17,6 +18,8 @@ from tests.sim.conftest import paper_robot, paper_spec
 from tests.support.bags import write_ros1_bag, write_ros2_bag
 from tests.support.cli_server import CliServer
 from wallspec.sim.controllers import controller
+from wallspec.sim.replay import action_of, answering_commands
+from wallspec.sim.rosbag_io import Command
 from wallspec.sim.run import RunResult, ScanSample, SimConfig, simulate
 from wallspec.sim.world import resolve_world
 
@@ -185,3 +188,23 @@ def test_a_bag_without_metadata_is_refused(cli: CliServer, run: Run, tmp_path: P
     (bag / "metadata.yaml").unlink()
     shutil.rmtree(tmp_path / "out", ignore_errors=True)
     assert one_line_exit_2(cli, bag, tmp_path / "out").startswith(f"{bag}: ")
+
+
+def test_a_command_reads_back_as_the_action_that_moves_that_way() -> None:
+    motions = paper_robot().motions  # forward (0.2, 0), right (0, -0.3), left (0, 0.3), stop (0, 0)
+    names = {a.code: a.name for a in paper_spec().actions}
+
+    def seen(v: float, omega: float) -> str | None:
+        code = action_of(Command(0.0, v, omega), motions)
+        return None if code is None else names[code]
+
+    assert seen(0.15, 0.0) == "forward" and seen(0.2, 0.0005) == "forward"
+    assert seen(0.0, -0.1) == "right" and seen(0.0, 0.3) == "left" and seen(0.0, 0.0) == "stop"
+    assert seen(0.1, 0.3) is None  # no action of the paper turns while driving on
+    assert seen(-0.2, 0.0) is None and seen(math.nan, 0.0) is None and seen(0.0, math.inf) is None
+
+
+def test_each_scan_is_answered_by_the_first_command_before_the_next_scan() -> None:
+    commands = [Command(t, 0.2, 0.0) for t in (0.05, 0.1, 0.12, 0.25)]
+    answered = answering_commands(np.array([0.0, 0.1, 0.2, 0.3]), commands)
+    assert answered == [commands[0], commands[1], commands[3], None]
