@@ -12,7 +12,7 @@ import typer
 from typer._click.exceptions import ClickException, UsageError  # typer's own click
 
 from wallspec import __version__
-from wallspec.commands import check, diff, generate, report, sim, table
+from wallspec.commands import check, diff, generate, replay, report, sim, table
 from wallspec.commands.common import emit, error_json
 from wallspec.console import problem
 
@@ -24,6 +24,7 @@ COMMANDS: dict[str, Callable[..., Any]] = {
     "diff": diff.diff,
     "sim": sim.sim,
     "report": report.report,
+    "replay": replay.replay,
 }
 
 app = typer.Typer(

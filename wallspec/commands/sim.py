@@ -21,6 +21,7 @@ from wallspec.verify.targets import IMPLEMENTATIONS
 
 from .campaign import campaign_out_or_exit, faults_or_exit, run_campaign_command
 from .common import DEFAULT_SPEC_PATH, emit, envelope, load_or_exit, readable_file_or_exit, refuse
+from .record import record_path_or_exit, recording_or_exit
 
 if TYPE_CHECKING:
     from wallspec.sim.laps import LapCriteria
@@ -74,6 +75,7 @@ def sim(
     plots: Annotated[
         Literal["none", "failed", "all"], typer.Option("--plots", help="campaign: plot none | failed | all rooms")
     ] = "none",
+    record: Annotated[Path | None, typer.Option("--record", help="write the run as MCAP (opens in Foxglove)")] = None,
 ) -> None:
     """Closed loop in pymunk: lidar -> classify -> step -> motion, until a strict lap.
     Exit 0 on a strict lap (all of them with --all), 1 otherwise, 2 on bad input.
@@ -99,6 +101,10 @@ def sim(
     ):
         if bad:
             refuse(message, fix)
+    if record is not None:
+        if run_all or campaign:
+            refuse("--record takes one run", "give --world and --impl, without --all or --campaign")
+        record_path_or_exit(record)
     faults = faults_or_exit(model, noise, dropout, blind, latency)
     criteria = criteria_or_exit(lap_coverage)
     if campaign:
@@ -127,16 +133,19 @@ def sim(
                     ctl = controller(name, model)
                 except BuildError as e:
                     refuse(f"{name}: cannot build the generated target: {e}", "see the build output above")
-                result = simulate(
-                    w,
-                    robot,
-                    ctl,
-                    impl=name,
-                    seed=seed,
-                    max_time_s=max_time,
-                    progress=partial(_advance, bar, task),
-                    config=replace(faults.config(seed), criteria=criteria),
-                )
+                config = replace(faults.config(seed), criteria=criteria)
+                with recording_or_exit(record, w, ctl, config.lidar, model) as on_scan:
+                    result = simulate(
+                        w,
+                        robot,
+                        ctl,
+                        impl=name,
+                        seed=seed,
+                        max_time_s=max_time,
+                        progress=partial(_advance, bar, task),
+                        config=config,
+                        on_scan=on_scan,
+                    )
                 bar.update(task, completed=max_time)
                 results.append(result)
                 if plot is not None:
@@ -150,6 +159,8 @@ def sim(
         _print_table(model, summaries)
         if plot is not None:
             out.print(f"plots in {plot}", markup=False)
+        if record is not None:
+            out.print(f"recorded {summaries[0]['scans']} scans in {record}", markup=False)
     raise typer.Exit(0 if all(r.lap_completed for r in results) else 1)
 
 

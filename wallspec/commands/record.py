@@ -1,0 +1,52 @@
+"""`wallspec sim --record run.mcap`: the run as MCAP, written whole or not at all."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from wallspec.spec import Spec
+
+from .common import refuse
+
+if TYPE_CHECKING:
+    from wallspec.sim.controllers import TargetController
+    from wallspec.sim.lidar import LidarConfig
+    from wallspec.sim.run import ScanHook
+    from wallspec.sim.world import World
+
+
+def record_path_or_exit(path: Path) -> None:
+    """Refuse, before the run, a recording that could not be written."""
+    parent = path.absolute().parent
+    if path.is_dir():
+        refuse("is a directory", "give a file name, e.g. run.mcap", file=f"--record {path}")
+    if not (parent.is_dir() and os.access(parent, os.W_OK | os.X_OK)):
+        refuse(f"cannot write into {parent}", "give a path in an existing, writable directory", file=f"--record {path}")
+
+
+@contextmanager
+def recording_or_exit(
+    path: Path | None, world: World, ctl: TargetController, lidar: LidarConfig, model: Spec
+) -> Iterator[ScanHook | None]:
+    """An MCAP recorder as the run's scan hook, written beside ``path`` and renamed over it only
+    when the run is complete; a path that cannot be written is one line and exit 2."""
+    if path is None:
+        yield None
+        return
+    from wallspec.sim.record import McapRecorder
+
+    partial_path = path.with_name(f".{path.name}.partial")
+    try:
+        stream = partial_path.open("wb")
+    except OSError as e:
+        refuse(f"cannot write ({e.strerror})", "check the directory and its permissions", file=f"--record {path}")
+    try:
+        with stream, McapRecorder(stream, world, ctl, lidar, {a.code: a.name for a in model.actions}) as recorder:
+            yield recorder
+        partial_path.replace(path)
+    finally:
+        partial_path.unlink(missing_ok=True)
