@@ -17,7 +17,15 @@ Identifier = Annotated[
     Field(description="lower-case letters, digits and '_', starting with a letter"),
 ]
 StateId = Annotated[int, Field(ge=1, le=255, description="a state number k")]
-Cube = dict[Identifier, bool]
+# List sizes are capped at what a valid spec can use, so a flood of entries is refused at
+# once: 7 sensors give at most 2^7 states, and 16 actions.
+MAX_SENSORS = 7
+MAX_STATES = 2**MAX_SENSORS
+MAX_ACTIONS = 16
+MAX_INVARIANTS = 1000
+MAX_EXAMPLES = 1000
+Cube = Annotated[dict[Identifier, bool], Field(max_length=MAX_SENSORS)]
+StateList = Annotated[list[StateId], Field(max_length=MAX_STATES)]
 
 
 # Physical quantities are rendered as f32 literals and as integer milli-unit macros; past
@@ -57,12 +65,14 @@ class Sensor(_Strict):
 
 class Sensing(_Strict):
     threshold_m: Positive = Field(description="an obstacle closer than this is 'present'")
-    sensors: list[Sensor] = Field(min_length=1, max_length=7)
+    sensors: list[Sensor] = Field(min_length=1, max_length=MAX_SENSORS)
 
 
 class State(_Strict):
     name: Identifier
-    when: Cube | list[Cube] = Field(description="sensor values that define the state; a list means any of them")
+    when: Cube | Annotated[list[Cube], Field(max_length=MAX_STATES)] = Field(
+        description="sensor values that define the state; a list means any of them"
+    )
 
 
 class Action(_Strict):
@@ -72,16 +82,16 @@ class Action(_Strict):
 
 
 class Table(_Strict):
-    columns: list[StateId] = Field(description="the previous state k1 of each column")
-    rows: dict[StateId, list[Identifier]] = Field(
-        description="current state k -> action per column, or 'fx' where the counter decides"
+    columns: StateList = Field(description="the previous state k1 of each column")
+    rows: dict[StateId, Annotated[list[Identifier], Field(max_length=MAX_STATES)]] = Field(
+        max_length=MAX_STATES, description="current state k -> action per column, or 'fx' where the counter decides"
     )
 
 
 class TiebreakTable(_Strict):
-    columns: list[StateId]
-    rows: dict[StateId, list[Identifier | None]] = Field(
-        description="current state k -> action per column; null where Table 1 decides"
+    columns: StateList
+    rows: dict[StateId, Annotated[list[Identifier | None], Field(max_length=MAX_STATES)]] = Field(
+        max_length=MAX_STATES, description="current state k -> action per column; null where Table 1 decides"
     )
 
 
@@ -91,10 +101,10 @@ class Tiebreak(_Strict):
 
 
 class Counter(_Strict):
-    width_bits: Literal[8, 16, 32]
+    width_bits: int = Field(ge=1, le=32, description="bits of the signed counter (C and Rust store 8, 16 or 32)")
     saturate: bool = Field(description="clamp at the bounds instead of wrapping")
-    increment_when_k1: list[StateId]
-    decrement_when_k1: list[StateId]
+    increment_when_k1: StateList
+    decrement_when_k1: StateList
     clockwise_when_at_least: int = Field(description="counter >= this means clockwise")
 
 
@@ -115,16 +125,16 @@ class Invariant(_Strict):
     doc: str = Field(max_length=300)
     when: Cube = Field(description="sensor values under which the invariant applies")
     unless: Cube | None = Field(default=None, description="exception to 'when'")
-    forbid: list[Identifier] = Field(min_length=1, description="actions never chosen")
+    forbid: list[Identifier] = Field(min_length=1, max_length=MAX_ACTIONS, description="actions never chosen")
 
 
 class Mirror(_Strict):
-    sensors: dict[Identifier, Identifier]
-    actions: dict[Identifier, Identifier]
+    sensors: dict[Identifier, Identifier] = Field(max_length=MAX_SENSORS)
+    actions: dict[Identifier, Identifier] = Field(max_length=MAX_ACTIONS)
 
 
 class Properties(_Strict):
-    invariants: list[Invariant] = Field(default_factory=list)
+    invariants: list[Invariant] = Field(default_factory=list, max_length=MAX_INVARIANTS)
     mirror: Mirror | None = None
 
 
@@ -144,12 +154,12 @@ class SpecDocument(_Strict):
 
     meta: Meta
     sensing: Sensing
-    states: dict[StateId, State] = Field(min_length=1)
-    actions: dict[Identifier, Action] = Field(min_length=1, max_length=16)
+    states: dict[StateId, State] = Field(min_length=1, max_length=MAX_STATES)
+    actions: dict[Identifier, Action] = Field(min_length=1, max_length=MAX_ACTIONS)
     table: Table
     tiebreak: Tiebreak | None = Field(default=None, description="needed when Table 1 has 'fx'")
     counter: Counter
     initial: Initial
     invalid_input: InvalidInput
     properties: Properties = Field(default_factory=Properties)
-    examples: list[Example] = Field(default_factory=list)
+    examples: list[Example] = Field(default_factory=list, max_length=MAX_EXAMPLES)

@@ -67,8 +67,9 @@ class Problem:
 class SpecError(Exception):
     """A spec that cannot be loaded; carries every problem found, in file order."""
 
-    def __init__(self, problems: list[Problem]) -> None:
+    def __init__(self, problems: list[Problem], omitted: int = 0) -> None:
         unique = list(dict.fromkeys(problems))  # an alias repeats its anchor's problem
         ordered = sorted(unique, key=lambda p: (p.location.line, p.location.col))
         self.problems = ordered
+        self.omitted = omitted  # further problems that were counted but not collected
         super().__init__("\n".join(str(p) for p in ordered))

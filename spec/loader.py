@@ -16,7 +16,7 @@ from . import document as doc
 from .errors import Location, Problem, SpecError
 from .model import DIRECTIONS, FX, Action, Cell, Counter, Direction, Example, Invariant, Mirror, Sensor, Spec, State
 from .reserved import clash
-from .yamlsafe import Path_, Positions, read
+from .yamlsafe import MAX_PROBLEMS, Path_, Positions, read
 
 _TYPE_WORDS = {
     "int_type": "a whole number",
@@ -140,15 +140,24 @@ def _real_path(data: Any, loc: tuple[Any, ...]) -> tuple[Path_, bool]:
     return tuple(path), is_key
 
 
-def _problem(data: Any, positions: Positions, err: Any) -> tuple[Path_, Problem]:
+def _where(data: Any, positions: Positions, err: Any) -> tuple[Path_, Location]:
+    """The document path a pydantic error is about, and the position to report."""
     path, is_key = _real_path(data, tuple(err["loc"]))
+    kind = err["type"]
+    if kind == "missing":
+        return path, positions.of(path[:-1])
+    if is_key or kind in ("extra_forbidden", "invalid_key"):
+        return path, positions.key_of(path)
+    return path, positions.of(path)
+
+
+def _problem(data: Any, path: Path_, where: Location, err: Any) -> Problem:
+    is_key = "[key]" in err["loc"]
     kind = err["type"]
     value = err.get("input")
     ctx = err.get("ctx") or {}
     name = str(path[-1]) if path else "the document"
-    where = positions.key_of(path) if (is_key or kind in ("extra_forbidden", "invalid_key")) else positions.of(path)
     if kind == "missing":
-        where = positions.of(path[:-1])
         what, fix = f"missing key '{name}'", "add it (see spec/wall_following.yaml for an example)"
     elif kind == "extra_forbidden":
         model = _model_at(path[:-1])
@@ -185,7 +194,7 @@ def _problem(data: Any, positions: Positions, err: Any) -> tuple[Path_, Problem]
         what, fix = f"'{name}' is too long", f"keep it under {ctx.get('max_length')} characters"
     else:
         what, fix = f"'{name}': {err['msg']}", "see spec/schema.json for the expected shape"
-    return path, Problem(where, what, fix)
+    return Problem(where, what, fix)
 
 
 def _shape(data: Any, positions: Positions) -> doc.SpecDocument:
@@ -202,17 +211,20 @@ def _shape(data: Any, positions: Positions) -> doc.SpecDocument:
     try:
         return doc.SpecDocument.model_validate(data)
     except ValidationError as e:
-        found = [_problem(data, positions, err) for err in e.errors()]
-        # Union types report one error per branch; keep the most specific per place.
-        found.sort(key=lambda pp: -len(pp[0]))
-        kept: list[Problem] = []
-        paths: list[Path_] = []
-        for path, problem in found:
-            if any(p[: len(path)] == path for p in paths):
+        found = [(*_where(data, positions, err), err) for err in e.errors(include_url=False)]
+        # Union types report one error per branch; keep the most specific per place:
+        # drop an error whose path leads to another kept one (longest paths first).
+        found.sort(key=lambda pwe: (-len(pwe[0]), pwe[2]["type"] in _TYPE_WORDS))  # a wrong type last
+        covered: set[Path_] = set()
+        kept: list[tuple[Path_, Location, Any]] = []
+        for path, where, err in found:
+            if path in covered:
                 continue
-            paths.append(path)
-            kept.append(problem)
-        raise SpecError(kept) from None
+            covered.update(path[:i] for i in range(len(path) + 1))
+            kept.append((path, where, err))
+        kept.sort(key=lambda pwe: (pwe[1].line, pwe[1].col))  # file order, as SpecError reports
+        problems = [_problem(data, path, where, err) for path, where, err in kept[:MAX_PROBLEMS]]
+        raise SpecError(problems, len(kept) - len(problems)) from None
 
 
 class _Resolver:
@@ -222,6 +234,7 @@ class _Resolver:
         self.d = d
         self.pos = pos
         self.problems: list[Problem] = []
+        self.omitted = 0  # problems past MAX_PROBLEMS, counted only
         self.n = len(d.states)
         self.valid = set(range(1, self.n + 1))
         self.sensor_names = {s.name for s in d.sensing.sensors}
@@ -229,6 +242,9 @@ class _Resolver:
 
     # -- reporting helpers ----------------------------------------------------
     def bad(self, path: Path_, what: str, fix: str, key: bool = False) -> None:
+        if len(self.problems) >= MAX_PROBLEMS:
+            self.omitted += 1
+            return
         where = self.pos.key_of(path) if key else self.pos.of(path)
         self.problems.append(Problem(where, what, fix))
 
@@ -507,7 +523,7 @@ class _Resolver:
         counter = self.counter()
         invariants, mirror, examples = self.invariants(), self.mirror(), self.examples()
         if self.problems:
-            raise SpecError(self.problems)
+            raise SpecError(self.problems, self.omitted)
         return Spec(
             path=file,
             sha256=hashlib.sha256(raw).hexdigest(),

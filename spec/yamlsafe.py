@@ -9,19 +9,38 @@ from __future__ import annotations
 
 import io
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
+from _ruamel_yaml import CParser  # ruamel.yaml.clib: libyaml
 from ruamel.yaml import YAML
 from ruamel.yaml.composer import MaxDepthExceededError
 from ruamel.yaml.error import MarkedYAMLError, YAMLError
+from ruamel.yaml.events import (
+    DocumentStartEvent,
+    MappingEndEvent,
+    MappingStartEvent,
+    ScalarEvent,
+    SequenceEndEvent,
+    SequenceStartEvent,
+)
 from ruamel.yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+from ruamel.yaml.resolver import VersionedResolver
+from ruamel.yaml.tag import Tag
 
 from .errors import Location, Problem, SpecError
 
 MAX_BYTES = 1_000_000
 MAX_DEPTH = 32
+# Problems collected before the reader stops looking: a flood of bad entries is refused
+# after this many, in linear time (the CLI prints the first 20).
+MAX_PROBLEMS = 100
+YAML_VERSION = (1, 2)
+# A YAML error this far into the text keeps libyaml's wording: re-reading that much with
+# the pure parser, for its clearer message, would take over a second.
+PURE_RETRY_CHARS = 200_000
 _PLAIN_TAGS = {f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null", "map", "seq")}
 _KIND_OF_TAG: dict[str, type[Node]] = {
     **{f"tag:yaml.org,2002:{t}": ScalarNode for t in ("str", "int", "float", "bool", "null")},
@@ -30,6 +49,8 @@ _KIND_OF_TAG: dict[str, type[Node]] = {
 }
 _KIND_NAME: dict[type[Node], str] = {ScalarNode: "single value", MappingNode: "mapping", SequenceNode: "list"}
 _MERGE = "tag:yaml.org,2002:merge"
+_STR = "tag:yaml.org,2002:str"
+_INT = "tag:yaml.org,2002:int"
 _FLATTEN = "flatten the structure"
 _HOW_TO_WRITE = {
     "int": "write a whole number such as 3",
@@ -126,12 +147,16 @@ class _Builder:
     def __init__(self, file: str, constructor: Any, text: str) -> None:
         self.positions = Positions(file)
         self.problems: list[Problem] = []
+        self.omitted = 0  # problems past MAX_PROBLEMS, counted only
         self._constructor = constructor
         self._file = file
         self._text = text
 
     def _problem(self, node: Node, what: str, fix: str) -> None:
-        self.problems.append(Problem(_loc(self._file, node), what, fix))
+        if len(self.problems) < MAX_PROBLEMS:
+            self.problems.append(Problem(_loc(self._file, node), what, fix))
+        else:
+            self.omitted += 1
 
     def _explicit_tag(self, node: Node) -> bool:
         """Whether the file writes the tag (``!!x``), rather than the resolver inferring it.
@@ -156,22 +181,23 @@ class _Builder:
                 node, f"YAML anchor '&{node.anchor}' is not allowed", "write every value out in full"
             )
             return None
-        if node.tag not in _PLAIN_TAGS:
+        tag = node.tag  # a property that builds the tag text: read it once
+        if tag not in _PLAIN_TAGS:
             self._tag_problem(node)
             return None
         if depth > MAX_DEPTH:
             self._problem(node, f"nesting deeper than {MAX_DEPTH} levels", _FLATTEN)
             return None
-        kind = _KIND_OF_TAG[node.tag]
+        kind = _KIND_OF_TAG[tag]
         if not isinstance(node, kind):  # e.g. `!!str {a: 1}` or `!!map text`
             self._problem(
                 node,
-                f"YAML tag '{_short_tag(node.tag)}' does not fit a {_KIND_NAME.get(type(node), 'node')}",
+                f"YAML tag '{_short_tag(tag)}' does not fit a {_KIND_NAME.get(type(node), 'node')}",
                 "remove the tag",
             )
             return None
         if isinstance(node, ScalarNode):
-            return self._scalar(node)
+            return self._scalar(node, tag)
         if isinstance(node, SequenceNode):
             return [self.build(item, (*path, i), depth + 1) for i, item in enumerate(node.value)]
         if isinstance(node, MappingNode):
@@ -179,11 +205,18 @@ class _Builder:
         self._problem(node, "unsupported YAML node", "use plain mappings, lists and scalars")
         return None
 
-    def _scalar(self, node: ScalarNode) -> Any:
+    def _scalar(self, node: ScalarNode, tag: str) -> Any:
         try:
-            value = self._constructor.construct_object(node, deep=True)
+            # Text and plain decimals directly: the constructor's layers cost more than the
+            # parse in a file of many names.
+            if tag == _STR:
+                value = node.value
+            elif tag == _INT and node.value.isascii() and node.value.isdigit():
+                value = int(node.value)  # YAML 1.2 reads 010 as 10, like int()
+            else:
+                value = self._constructor.construct_object(node, deep=True)
         except Exception:  # any constructor failure is the spec's fault, e.g. `!!bool maybe`
-            kind = _short_tag(node.tag)[2:]
+            kind = _short_tag(tag)[2:]
             self._problem(
                 node, f"cannot read {_quote(node.value)} as {kind}", _HOW_TO_WRITE.get(kind, "remove the tag")
             )
@@ -204,13 +237,14 @@ class _Builder:
             if getattr(key_node, "anchor", None):
                 self._problem(key_node, f"YAML anchor '&{key_node.anchor}' is not allowed", "remove it")
                 continue
-            if isinstance(key_node, ScalarNode) and key_node.tag not in _PLAIN_TAGS:
+            key_tag = key_node.tag
+            if isinstance(key_node, ScalarNode) and key_tag not in _PLAIN_TAGS:
                 self._tag_problem(key_node)
                 continue
             if not isinstance(key_node, ScalarNode):
                 self._problem(key_node, "a mapping key must be a plain scalar", "use a name or a number as the key")
                 continue
-            key = self._scalar(key_node)
+            key = self._scalar(key_node, key_tag)
             if not isinstance(key, str | int) or isinstance(key, bool):
                 self._problem(
                     key_node, f"key {_quote(key_node.value)} must be a name or a whole number", "rename the key"
@@ -261,6 +295,99 @@ def read_capped(path: Path, file: str) -> bytes:
     return raw
 
 
+class _Resolver12(VersionedResolver):
+    """The YAML 1.2 resolver, fast: the prescan has refused any other version, so the
+    per-scalar version lookup goes, and each first character's patterns are looked up once
+    and each tag built once (ruamel builds a Tag per node and decodes its text each time)."""
+
+    _candidates: ClassVar[dict[str, tuple[tuple[Tag, Callable[[str], Any]], ...]]] = {}
+
+    @property
+    def processing_version(self) -> tuple[int, int]:
+        return YAML_VERSION
+
+    def resolve(self, kind: Any, value: Any, implicit: Any) -> Any:
+        if kind is ScalarNode and implicit[0]:
+            first = value[:1]
+            candidates = self._candidates.get(first)
+            if candidates is None:
+                table = self.versioned_resolver
+                patterns = [*table.get(first, []), *table.get(None, [])]
+                candidates = tuple((Tag(suffix=tag), regexp.match) for tag, regexp in patterns)
+                self._candidates[first] = candidates
+            for tag, match in candidates:
+                if match(value):
+                    return tag
+        return super().resolve(kind, value, (False, False))
+
+
+def _compose_pure(yaml: YAML, text: str, file: str) -> Any:
+    # Stop composing at the builder's limit: ruamel's composer recurses per level, and a
+    # few thousand '[' would otherwise take seconds to reach Python's recursion limit.
+    yaml.max_depth = MAX_DEPTH + 1
+    try:
+        return yaml.compose(io.StringIO(text))
+    except MaxDepthExceededError as e:
+        where = _loc(file, e.problem_mark) if e.problem_mark is not None else Location(file, 1, 1)
+        raise SpecError([Problem(where, f"nesting deeper than {MAX_DEPTH} levels", _FLATTEN)]) from None
+    except MarkedYAMLError as e:
+        raise SpecError([_syntax_problem(file, e)]) from None
+    except RecursionError:
+        raise SpecError([Problem(Location(file, 1, 1), "nesting too deep to read", _FLATTEN)]) from None
+    except YAMLError as e:
+        first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        raise _fail(file, 1, 1, f"YAML error: {first}", "fix the YAML syntax") from None
+
+
+def _syntax_problem(file: str, e: Any) -> Problem:
+    mark = e.problem_mark or e.context_mark
+    where = _loc(file, mark) if mark is not None else Location(file, 1, 1)
+    what = (e.problem or e.context or "invalid YAML").strip()
+    if e.problem and e.context and e.context_mark is not None and e.context_mark.line != where.line - 1:
+        # The error surfaces where the parser gives up, often far below an unclosed
+        # bracket or quote; the construct it was reading points back towards the cause.
+        what += f" ({e.context.strip()} from line {e.context_mark.line + 1})"
+    return Problem(where, f"YAML syntax error: {what}", "fix the YAML syntax at this point")
+
+
+def _prescan(text: str, file: str) -> None:
+    """One pass over the parse events before composing, raising SpecError on what must not
+    reach the composer: nesting past MAX_DEPTH (libyaml's composer recurses once per level
+    without a limit), anchors (its nodes do not keep them, and an alias would be expanded),
+    and a YAML version other than 1.2 (``%YAML 1.1`` would read ``yes`` as a boolean and
+    ``010`` as 8)."""
+    parser = CParser(text)
+    # Per open collection: how many nodes it holds so far, or -1 for a list (in a mapping
+    # an even count means the next node is a key). A node inside sits at len(open_) + 1.
+    open_: list[int] = []
+    anchors: list[Problem] = []
+    try:
+        while parser.check_event():
+            event = parser.get_event()
+            if isinstance(event, DocumentStartEvent) and event.version not in (None, YAML_VERSION):
+                version = ".".join(map(str, event.version))
+                what = f"the document declares YAML {version}; specs are YAML 1.2"
+                raise SpecError([Problem(_loc(file, event), what, "remove the %YAML directive or write %YAML 1.2")])
+            if isinstance(event, MappingEndEvent | SequenceEndEvent):
+                open_.pop()
+            if not isinstance(event, ScalarEvent | MappingStartEvent | SequenceStartEvent):
+                continue
+            if len(open_) > MAX_DEPTH:
+                raise SpecError([Problem(_loc(file, event), f"nesting deeper than {MAX_DEPTH} levels", _FLATTEN)])
+            is_key = bool(open_) and open_[-1] >= 0 and open_[-1] % 2 == 0
+            if open_ and open_[-1] >= 0:
+                open_[-1] += 1
+            if event.anchor is not None and len(anchors) < MAX_PROBLEMS:
+                fix = "remove it" if is_key else "write every value out in full"
+                anchors.append(Problem(_loc(file, event), f"YAML anchor '&{event.anchor}' is not allowed", fix))
+            if not isinstance(event, ScalarEvent):
+                open_.append(0 if isinstance(event, MappingStartEvent) else -1)
+    finally:
+        parser.dispose()
+    if anchors:
+        raise SpecError(anchors)
+
+
 def read(path: Path, display: str | None = None, example: str = "spec/wall_following.yaml") -> Document:
     """Read a YAML file as plain data with positions; raises SpecError on any problem."""
     file = display or str(path)
@@ -273,29 +400,20 @@ def parse(raw: bytes, file: str, example: str = "spec/wall_following.yaml") -> D
     if len(raw) > MAX_BYTES:
         raise _fail(file, 1, 1, f"the text is over the {MAX_BYTES}-byte limit", "check you passed the right file")
     text = _decode(raw, file)
-    yaml = YAML(typ="safe", pure=True)
-    # Stop composing at the builder's limit: ruamel's composer recurses per level, and a
-    # few thousand '[' would otherwise take seconds to reach Python's recursion limit.
-    yaml.max_depth = MAX_DEPTH + 1
+    yaml = YAML(typ="safe", pure=False)  # libyaml's parser: the pure one takes seconds per megabyte
+    yaml.Resolver = _Resolver12
     try:
-        root = yaml.compose(io.StringIO(text))
-    except MaxDepthExceededError as e:
-        where = _loc(file, e.problem_mark) if e.problem_mark is not None else Location(file, 1, 1)
-        raise SpecError([Problem(where, f"nesting deeper than {MAX_DEPTH} levels", _FLATTEN)]) from None
-    except MarkedYAMLError as e:
-        mark = e.problem_mark or e.context_mark
-        where = _loc(file, mark) if mark is not None else Location(file, 1, 1)
-        what = (e.problem or e.context or "invalid YAML").strip()
-        if e.problem and e.context and e.context_mark is not None and e.context_mark.line != where.line - 1:
-            # The error surfaces where the parser gives up, often far below an unclosed
-            # bracket or quote; the construct it was reading points back towards the cause.
-            what += f" ({e.context.strip()} from line {e.context_mark.line + 1})"
-        raise SpecError([Problem(where, f"YAML syntax error: {what}", "fix the YAML syntax at this point")]) from None
-    except RecursionError:
-        raise SpecError([Problem(Location(file, 1, 1), "nesting too deep to read", "flatten the structure")]) from None
+        _prescan(text, file)
+        root = yaml.compose(text)
     except YAMLError as e:
-        first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
-        raise _fail(file, 1, 1, f"YAML error: {first}", "fix the YAML syntax") from None
+        mark = getattr(e, "problem_mark", None) or getattr(e, "context_mark", None)
+        if mark is not None and mark.index > PURE_RETRY_CHARS:
+            raise SpecError([_syntax_problem(file, e)]) from None
+        # The pure parser words its errors better and accepts a little more (escapes of
+        # lone surrogates, which the builder then explains); it stops at the error, so
+        # this costs what it reads up to there.
+        yaml = YAML(typ="safe", pure=True)
+        root = _compose_pure(yaml, text, file)
     if root is None:
         raise SpecError(
             [
@@ -309,5 +427,5 @@ def parse(raw: bytes, file: str, example: str = "spec/wall_following.yaml") -> D
     builder = _Builder(file, yaml.constructor, text)
     data = builder.build(root, ())
     if builder.problems:
-        raise SpecError(builder.problems)
+        raise SpecError(builder.problems, builder.omitted)
     return Document(data, builder.positions, raw)

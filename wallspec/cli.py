@@ -40,8 +40,9 @@ def load_or_exit(path: Path) -> Spec:
     except SpecError as e:
         for problem in e.problems[:20]:
             err.print(str(problem), markup=False)
-        if len(e.problems) > 20:
-            err.print(f"... and {len(e.problems) - 20} more problems", markup=False)
+        more = len(e.problems) - 20 + e.omitted
+        if more > 0:
+            err.print(f"... and {more} more problems", markup=False)
         raise typer.Exit(2) from None
 
 
