@@ -249,10 +249,9 @@ def sector_masks(sectors: Sequence[Sector], beam_angles_deg: FloatArray) -> Bool
         span = sec.to_deg - sec.from_deg
         rel = np.mod(ang - sec.from_deg, 360.0)
         # rel is in [0, 360); a beam exactly at to_deg may land at ~span or at ~0 after wrap.
-        inside = (rel <= span + 1e-9) | (rel >= 360.0 - 1e-9)
-        if not inside.any():
-            raise ValueError(f"sector {sec.name!r} [{sec.from_deg}, {sec.to_deg}] contains no lidar beam")
-        rows.append(inside)
+        # A sector narrower than the beam spacing may hold no beam: it never has a valid
+        # reading, so it counts as blocked, like a blind one.
+        rows.append((rel <= span + 1e-9) | (rel >= 360.0 - 1e-9))
     return np.stack(rows)
 
 

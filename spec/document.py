@@ -59,8 +59,16 @@ class Meta(_Strict):
 
 class Sensor(_Strict):
     name: Identifier
-    from_deg: Finite = Field(ge=-180, le=180, description="sector start, CCW from heading")
-    to_deg: Finite = Field(ge=-180, le=180, description="sector end, CCW from heading")
+    from_deg: Finite = Field(ge=-180, le=180, description="sector start, degrees CCW from the heading")
+    to_deg: Finite = Field(
+        ge=-180,
+        le=180,
+        description=(
+            "sector end: the sector is the half-open arc [from_deg, to_deg) swept counter-clockwise, "
+            "wrapping through 180 when from_deg > to_deg; -180 to 180 is the whole circle, and an empty arc "
+            "(from_deg == to_deg, or 180 to -180) is refused"
+        ),
+    )
 
 
 class Sensing(_Strict):

@@ -314,15 +314,17 @@ class _Resolver:
             seen.add(s.name)
             self.name_free((*path, "name"), s.name, "sensor name")
             self.sensor_name_free((*path, "name"), s.name)
-            if s.from_deg == s.to_deg:
+        sensors = tuple(Sensor(s.name, s.from_deg, s.to_deg, i) for i, s in enumerate(self.d.sensing.sensors))
+        for sensor in sensors:
+            if sensor.span_deg == 0:
                 self.bad(
-                    (*path, "to_deg"),
-                    "the sector is empty (from_deg == to_deg)",
-                    "make to_deg differ from from_deg (from > to wraps through 180)",
+                    ("sensing", "sensors", sensor.index, "to_deg"),
+                    f"the sector from {sensor.from_deg:g} to {sensor.to_deg:g} degrees is empty (one direction)",
+                    "a sector runs counter-clockwise from from_deg to to_deg; -180 to 180 is the whole circle",
                 )
         self.name_free(("meta", "name"), self.d.meta.name, "meta.name")
         self.name_free(("meta", "c_prefix"), self.d.meta.c_prefix, "meta.c_prefix")
-        return tuple(Sensor(s.name, s.from_deg, s.to_deg, i) for i, s in enumerate(self.d.sensing.sensors))
+        return sensors
 
     def states(self) -> tuple[State, ...]:
         ids = sorted(self.d.states)

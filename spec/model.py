@@ -18,10 +18,25 @@ FX = "fx"  # the Table 1 marker for "the counter decides"
 
 @dataclass(frozen=True)
 class Sensor:
+    """A sector: the half-open arc [from_deg, to_deg) swept counter-clockwise from from_deg,
+    in degrees from the heading; it wraps through 180 when from_deg > to_deg, and -180 to
+    180 is the whole circle. The loader refuses an empty arc (from_deg == to_deg, 180 to -180)."""
+
     name: str
     from_deg: float
     to_deg: float
     index: int  # position in the sensor tuple, also its bit in classify's index
+
+    @property
+    def span_deg(self) -> float:
+        """The arc's width in degrees, in [0, 360]."""
+        if (self.from_deg, self.to_deg) == (-180, 180):
+            return 360.0
+        return (self.to_deg - self.from_deg) % 360.0
+
+    def contains(self, angle_deg: float) -> bool:
+        """Whether a direction (degrees from the heading, any turn) lies in the arc."""
+        return (angle_deg - self.from_deg) % 360.0 < self.span_deg
 
 
 @dataclass(frozen=True)
@@ -68,6 +83,16 @@ class Counter:
     @property
     def max(self) -> int:
         return (1 << (self.width_bits - 1)) - 1
+
+    @property
+    def storage_bits(self) -> int:
+        """Bits of the fixed-width integer that holds the counter in C and Rust."""
+        return next(bits for bits in (8, 16, 32) if self.width_bits <= bits)
+
+    def clamp(self, fx: int) -> int:
+        """A counter set from outside its range (only possible in a wider store) is clamped
+        into it before a step counts: every target does this alike."""
+        return max(self.min, min(self.max, fx))
 
 
 @dataclass(frozen=True)

@@ -55,7 +55,7 @@ def update_counter(spec: Spec, fx: int, k1: int) -> int:
     """The counter after a step whose previous state was k1: saturating or wrapping."""
     c = spec.counter
     delta = (k1 in c.increment_when_k1) - (k1 in c.decrement_when_k1)
-    value = fx + delta
+    value = c.clamp(fx) + delta
     if c.saturate:
         return max(c.min, min(c.max, value))
     span = 1 << c.width_bits

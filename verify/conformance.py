@@ -39,8 +39,13 @@ def run_vectors(target: Target, vectors: dict[str, Any]) -> list[Mismatch]:
         got = target.decide(case["k"], case["k1"], case["fx"])
         if got != case["action"]:
             bad.append(Mismatch(f"decide({case['k']}, {case['k1']}, {case['fx']})", case["action"], got))
-    for seq in vectors["sequences"]:
+    limit = target.fx_bits
+    for seq in [*vectors["sequences"], *vectors.get("from_state", [])]:
         ctl = target.controller()
+        if "start" in seq:
+            if limit is not None and seq["start_bits"] > limit:
+                continue  # its stored counter cannot be set to this value
+            ctl.k1, ctl.fx = seq["start"]["k1"], seq["start"]["fx"]
         actions = [ctl.step(k) for k in expand(seq["steps"])]
         expected = expand(seq["actions"])
         if actions != expected:
@@ -77,7 +82,7 @@ def c_header(vectors: dict[str, Any], name: str, prefix: str) -> str:
         "typedef struct { uint8_t value; uint32_t repeat; } step_run_t;",
         "typedef struct { int8_t value; uint32_t repeat; } action_run_t;",
         "typedef struct { const char *name; uint32_t first_step, n_steps, first_action, n_actions;"
-        " uint8_t final_k1; int32_t final_fx; } sequence_t;",
+        " uint8_t final_k1; int32_t final_fx; uint8_t start_k1; int32_t start_fx; uint8_t start_bits; } sequence_t;",
     ]
     lines += _c_array(
         "classify_cases", "uint8_t", [", ".join(map(str, c["flags"])) + f", {c['k']}" for c in vectors["classify"]]
@@ -93,10 +98,16 @@ def c_header(vectors: dict[str, Any], name: str, prefix: str) -> str:
     steps: list[str] = []
     actions: list[str] = []
     seqs: list[str] = []
-    for seq in vectors["sequences"]:
+    for seq in [*vectors["sequences"], *vectors.get("from_state", [])]:
+        # start_bits 0: from wf_init; a start past 32 bits is for Python only.
+        start = seq.get("start", {"k1": 0, "fx": 0})
+        bits = seq.get("start_bits", 0)
+        if bits > 32:
+            continue
         seqs.append(
             f'{{"{seq["name"]}", {len(steps)}u, {len(seq["steps"])}u, {len(actions)}u, '
-            f"{len(seq['actions'])}u, {seq['final']['k1']}u, {_int32(seq['final']['fx'])}}}"
+            f"{len(seq['actions'])}u, {seq['final']['k1']}u, {_int32(seq['final']['fx'])}, "
+            f"{start['k1']}u, {_int32(start['fx'])}, {bits}u}}"
         )
         steps += [f"{{{v}u, {n}u}}" for v, n in seq["steps"]]
         actions += [f"{{{v}, {n}u}}" for v, n in seq["actions"]]

@@ -31,16 +31,18 @@ class BuildError(Exception):
 
 
 class Stepper(Protocol):
-    @property
-    def k1(self) -> int: ...
-    @property
-    def fx(self) -> int: ...
+    k1: int
+    fx: int
+
     def step(self, k: int) -> int: ...
 
 
 class Target(Protocol):
     @property
     def name(self) -> str: ...
+    @property
+    def fx_bits(self) -> int | None:
+        """Bits of the stored counter, or None when it holds any integer (Python)."""
 
     def classify(self, flags: Sequence[bool]) -> int: ...
     def decide(self, k: int, k1: int, fx: int) -> int: ...
@@ -51,6 +53,7 @@ class Target(Protocol):
 class Reference:
     spec: Spec
     name: str = "reference"
+    fx_bits: int | None = None
 
     def classify(self, flags: Sequence[bool]) -> int:
         return semantics.classify(self.spec, flags)
@@ -66,6 +69,7 @@ class Reference:
 class PythonModule:
     module: ModuleType
     name: str = "python"
+    fx_bits: int | None = None
 
     def classify(self, flags: Sequence[bool]) -> int:
         return int(self.module.classify(*flags))
@@ -90,9 +94,17 @@ class _CController:
     def k1(self) -> int:
         return int(self._state.k1)
 
+    @k1.setter
+    def k1(self, value: int) -> None:
+        self._state.k1 = value
+
     @property
     def fx(self) -> int:
         return int(self._state.fx)
+
+    @fx.setter
+    def fx(self, value: int) -> None:
+        self._state.fx = value
 
     def step(self, k: int) -> int:
         return int(self._lib.fn("step")(ctypes.byref(self._state), k))
@@ -105,7 +117,8 @@ class NativeLibrary:
         self.name = name
         self.path = path
         self._lib = ctypes.CDLL(str(path))
-        fx_type = {8: ctypes.c_int8, 16: ctypes.c_int16, 32: ctypes.c_int32}[spec.counter.width_bits]
+        self.fx_bits: int | None = spec.counter.storage_bits
+        fx_type = {8: ctypes.c_int8, 16: ctypes.c_int16, 32: ctypes.c_int32}[spec.counter.storage_bits]
         self.state_type: type[ctypes.Structure] = type(
             "State", (ctypes.Structure,), {"_fields_": [("k1", ctypes.c_uint8), ("fx", fx_type)]}
         )

@@ -18,7 +18,8 @@ def emit(view: View) -> dict[str, str]:
         "v": view,
         "p": view.spec.c_prefix,
         "version": __version__,
-        "fx_type": _FX_TYPES[view.spec.counter.width_bits],
+        "fx_type": _FX_TYPES[view.spec.counter.storage_bits],
+        "full_width": view.spec.counter.width_bits == view.spec.counter.storage_bits,
     }
     return {
         "rust/Cargo.toml": _ENV.get_template("Cargo.toml.j2").render(context),

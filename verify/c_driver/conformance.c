@@ -34,6 +34,13 @@ int main(void)
         state_t s;
         uint32_t run = q->first_action, left_in_run = action_runs[run].repeat, r, n;
         INIT(&s);
+        if (q->start_bits > 0) {  /* a state set from outside, if the stored counter can hold it */
+            if (q->start_bits > 8u * sizeof s.fx) {
+                continue;
+            }
+            s.k1 = q->start_k1;
+            s.fx = q->start_fx;  /* fits: start_bits says so */
+        }
         for (r = q->first_step; r < q->first_step + q->n_steps; r++) {
             for (n = 0; n < step_runs[r].repeat; n++) {
                 int8_t got = STEP(&s, step_runs[r].value);

@@ -89,6 +89,7 @@ def decide(k: int, k1: int, fx: int) -> int:
 
 def _count(fx: int, k1: int) -> int:
     """spec/wall_following.yaml:84: the counter after a step whose previous state was k1."""
+    fx = min(max(fx, FX_MIN), FX_MAX)  # set from outside its range: clamped into it first
     if k1 in (2,):
         return fx + 1 if fx < FX_MAX else fx
     if k1 in (4,):

@@ -193,8 +193,17 @@ fn decide_matches_vectors() {
 
 #[test]
 fn step_sequences_match_vectors() {
-    for seq in vectors().get("sequences").list() {
+    let v = vectors();
+    for seq in v.get("sequences").list().iter().chain(v.get("from_state").list()) {
         let mut c = Controller::new();
+        if matches!(seq, Json::Map(fields) if fields.contains_key("start")) {
+            // A state set from outside, if the stored counter can hold it.
+            if seq.get("start_bits").int() > 8 * core::mem::size_of::<i8>() as i64 {
+                continue;
+            }
+            c.k1 = seq.get("start").get("k1").int() as u8;
+            c.fx = seq.get("start").get("fx").int() as i8;
+        }
         let got: Vec<i64> = expand(seq.get("steps")).iter().map(|&k| i64::from(c.step(k as u8))).collect();
         let name = match seq.get("name") {
             Json::Str(s) => s.as_str(),
