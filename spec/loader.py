@@ -15,7 +15,7 @@ from pydantic import BaseModel, ValidationError
 from . import document as doc
 from .errors import Location, Problem, SpecError
 from .model import DIRECTIONS, FX, Action, Cell, Counter, Direction, Example, Invariant, Mirror, Sensor, Spec, State
-from .reserved import clash
+from .reserved import c_identifiers, clash
 from .yamlsafe import MAX_PROBLEMS, Path_, Positions, read
 
 _TYPE_WORDS = {
@@ -505,6 +505,42 @@ class _Resolver:
                 )
         return Mirror(dict(m.sensors), dict(m.actions), self.pos.of(("properties", "mirror")))
 
+    def identifiers(self) -> None:
+        """No two spec names may become one identifier of the generated C, nor one that the
+        generator declares itself (header guard included)."""
+        d = self.d
+        first: dict[str, tuple[Path_, str] | None] = {}
+        found = c_identifiers(
+            d.meta.c_prefix,
+            d.meta.name,
+            [(name, (("actions", name), f"action name '{name}'")) for name in d.actions],
+            [(st.name, (("states", k, "name"), f"state name '{st.name}'")) for k, st in d.states.items()],
+            [
+                (s.name, (("sensing", "sensors", i, "name"), f"sensor name '{s.name}'"))
+                for i, s in enumerate(d.sensing.sensors)
+            ],
+            (("meta", "name"), f"meta.name '{d.meta.name}' (the header guard)"),
+        )
+        for ident, origin in found:
+            if ident not in first:
+                first[ident] = origin
+                continue
+            earlier = first[ident]
+            if origin is None or earlier == origin:
+                continue
+            path, what = origin
+            key = path[0] == "actions"
+            if earlier is None:
+                self.bad(path, f"{what} becomes {ident}, which the generated C defines too", "rename it", key=key)
+                continue
+            line = (self.pos.key_of(earlier[0]) if earlier[0][0] == "actions" else self.pos.of(earlier[0])).line
+            self.bad(
+                path,
+                f"{what} and {earlier[1]} (line {line}) both become {ident} in the generated C",
+                "rename one of them",
+                key=key,
+            )
+
     def examples(self) -> tuple[Example, ...]:
         examples: list[Example] = []
         for i, ex in enumerate(self.d.examples):
@@ -524,6 +560,7 @@ class _Resolver:
         tiebreak, tiebreak_rows = self.tiebreak()
         counter = self.counter()
         invariants, mirror, examples = self.invariants(), self.mirror(), self.examples()
+        self.identifiers()
         if self.problems:
             raise SpecError(self.problems, self.omitted)
         return Spec(

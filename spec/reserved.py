@@ -1,14 +1,26 @@
-"""Names a spec may not use: they would collide with C, Rust or Python in generated code."""
+"""Names a spec may not use: they would collide with C, Rust or Python in generated code,
+and the identifiers the generated C declares, to find two spec names that meet in one."""
 
 from __future__ import annotations
 
 import keyword
+from collections.abc import Iterable
+from typing import TypeVar
 
+# C99 to C23 keywords, preprocessor words, GNU C extensions (gnu99), and the keywords and
+# alternative operator spellings of C++ (the header is included from C++ through
+# `extern "C"`, where a parameter named `this` or `new` breaks it).
 C_KEYWORDS = frozenset(
     """
     auto break case char const continue default do double else enum extern float for goto if
     inline int long register restrict return short signed sizeof static struct switch typedef
     union unsigned void volatile while bool true false main include define
+    alignas alignof constexpr nullptr static_assert thread_local typeof typeof_unqual defined asm
+    and and_eq bitand bitor catch char8_t char16_t char32_t class compl concept consteval
+    constinit const_cast co_await co_return co_yield decltype delete dynamic_cast explicit
+    export friend mutable namespace new noexcept not not_eq operator or or_eq private
+    protected public reinterpret_cast requires static_cast template this throw try typeid
+    typename using virtual wchar_t xor xor_eq import module final override
 """.split()
 )
 RUST_KEYWORDS = frozenset(
@@ -29,11 +41,44 @@ GENERATED_LOCALS = frozenset(["k", "k1", "fx", "s", "cell", "index", "cw", "stat
 
 RESERVED = C_KEYWORDS | RUST_KEYWORDS | PYTHON_NAMES | GENERATED_LOCALS
 
+Origin = TypeVar("Origin")
+
+
+def c_identifiers(
+    prefix: str,
+    module: str,
+    actions: Iterable[tuple[str, Origin]],
+    states: Iterable[tuple[str, Origin]],
+    sensors: Iterable[tuple[str, Origin]],
+    module_origin: Origin,
+) -> list[tuple[str, Origin | None]]:
+    """Every file-scope identifier of the generated C (header and source), each with the
+    spec name it comes from (None for the generator's own). codegen/c renders these
+    names; tests/test_identifiers.py checks the list against its output."""
+    p, big = prefix, prefix.upper()
+    fixed = [
+        *(f"{big}_{n}" for n in ("SPEC_SHA256", "THRESHOLD_M", "THRESHOLD_MM", "NUM_STATES", "FX_MIN", "FX_MAX")),
+        *(f"{big}_{n}" for n in ("FLASH", "READ")),
+        *(f"{p}_{n}" for n in ("state_t", "init", "classify", "decide", "step", "state_of", "rules", "cell")),
+        "CODE_MIN",
+        "CELL",
+    ]
+    out: list[tuple[str, Origin | None]] = [(name, None) for name in fixed]
+    out.append((f"{module.upper()}_H", module_origin))  # the header guard
+    for name, origin in actions:
+        a = name.upper()
+        out += [(f"{big}_ACTION_{a}", origin)]
+        out += [(f"{big}_{a}_{unit}", origin) for unit in ("V_MPS", "OMEGA_RADPS", "V_MMPS", "OMEGA_MRADPS")]
+    out += [(f"{big}_STATE_{name.upper()}", origin) for name, origin in states]
+    for name, origin in sensors:
+        out += [(f"{big}_SENSOR_{name.upper()}_{end}", origin) for end in ("FROM_DEG", "TO_DEG")]
+    return out
+
 
 def clash(name: str) -> str | None:
     """Which language reserves ``name``, or None if it is free."""
     for label, names in (
-        ("a C keyword", C_KEYWORDS),
+        ("a C or C++ keyword", C_KEYWORDS),
         ("a Rust keyword or type", RUST_KEYWORDS),
         ("a Python keyword or builtin", PYTHON_NAMES),
         ("a name the generated code uses", GENERATED_LOCALS),

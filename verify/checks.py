@@ -190,13 +190,25 @@ class Checker:
         enc, k, k1 = self.enc, self.k, self.k1
         s = enc.sensor_vars("")
         fx = enc.counter_var("fx")
+        # The table and the state predicates are built and asserted once; each invariant is
+        # one push/pop on the same solver, so many invariants cost linear time, not
+        # invariants x table size.
+        act = enc.decide(k, k1, fx)
+        solver = z3.Solver()
+        solver.set("timeout", SOLVER_TIMEOUT_MS)
+        solver.add(enc.in_state(k, s), enc.valid(k1))
         for inv in self.spec.invariants:
             condition = [enc.cube(inv.when, s)]
             if inv.unless is not None:
                 condition.append(z3.Not(enc.cube(inv.unless, s)))
-            act = enc.decide(k, k1, fx)
             forbidden = z3.Or(*[act == self.spec.code(a) for a in sorted(inv.forbid)])
-            m = _solve(enc.in_state(k, s), enc.valid(k1), *condition, forbidden)
+            solver.push()
+            solver.add(*condition, forbidden)
+            verdict = solver.check()
+            if verdict == z3.unknown:
+                raise RuntimeError(f"z3 gave up: {solver.reason_unknown()}")
+            m = solver.model() if verdict == z3.sat else None
+            solver.pop()
             if m is not None:
                 ki, k1i, fxi = _int(m, k), _int(m, k1), _int(m, fx)
                 sensors = {n: z3.is_true(m.eval(v, model_completion=True)) for n, v in s.items()}

@@ -32,11 +32,8 @@ static const uint8_t wf_state_of[8] WF_FLASH = {
 /* One byte per (k, k1) cell: the clockwise action in the low nibble, the
  * counter-clockwise one in the high nibble, each stored as code - CODE_MIN. */
 #define CODE_MIN (-2)
-#define CELL(cw, ccw) ((uint8_t)(((cw) - CODE_MIN) | (((ccw) - CODE_MIN) << 4)))
-#define STOP WF_ACTION_STOP
-#define FORWARD WF_ACTION_FORWARD
-#define RIGHT WF_ACTION_RIGHT
-#define LEFT WF_ACTION_LEFT
+/* Named by action: pasted onto WF_ACTION_, so no bare action macro is defined. */
+#define CELL(cw, ccw) ((uint8_t)((WF_ACTION_##cw - CODE_MIN) | ((WF_ACTION_##ccw - CODE_MIN) << 4)))
 
 static const uint8_t wf_rules[8][8] WF_FLASH = {
     /* k=1 clear: spec/wall_following.yaml:52 (Table 1 row 1), :66 (cw), :74 (ccw) */
@@ -57,10 +54,6 @@ static const uint8_t wf_rules[8][8] WF_FLASH = {
     { CELL(RIGHT, LEFT), CELL(RIGHT, RIGHT), CELL(RIGHT, LEFT), CELL(LEFT, LEFT), CELL(RIGHT, RIGHT), CELL(LEFT, LEFT), CELL(RIGHT, LEFT), CELL(RIGHT, LEFT) },
 };
 
-#undef STOP
-#undef FORWARD
-#undef RIGHT
-#undef LEFT
 #undef CELL
 
 /* One cell of the rules: row = k - 1 and col = k1 - 1, both already in range. */
