@@ -106,7 +106,7 @@ EXPECTED: dict[str, tuple[int, int, str, int]] = {
     "python_object_new": (11, 16, "YAML tag '!!python/object/new:os.system' is not allowed", 1),
     "python_subprocess": (5, 10, "YAML tag '!!python/object/apply:subprocess.check_call' is not allowed", 1),
     "python_tag_via_directive": (7, 10, "YAML tag '!!python/object/apply:os.system' is not allowed", 1),
-    "reserved_c": (29, 13, "action name 'register' is a C keyword", 1),
+    "reserved_c": (29, 13, "action name 'register' is a C or C++ keyword", 1),
     "reserved_generated_local": (13, 14, "sensor name 'index' is a name the generated code uses", 1),
     "reserved_python": (13, 14, "sensor name 'lambda' is a Python keyword or builtin", 1),
     "reserved_rust": (18, 13, "state name 'match' is a Rust keyword or type", 1),

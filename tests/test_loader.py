@@ -26,7 +26,7 @@ INVALID = {
     "duplicate_code": (45, 16, "action code -1 is used by 'right' too"),
     "anchor_alias": (66, 11, "anchor '&cwrows' is not allowed"),
     "short_row": (56, 8, "row 4 has 7 cells for 8 columns"),
-    "reserved_name": (25, 14, "sensor name 'int' is a C keyword"),
+    "reserved_name": (25, 14, "sensor name 'int' is a C or C++ keyword"),
     "bad_identifier": (46, 3, "is not a valid name"),
     "negative_threshold": (22, 16, "out of range"),
     "tab_indent": (84, 1, "tab character in indentation"),
