@@ -172,7 +172,7 @@ def _from_state(spec: Spec) -> list[dict[str, Any]]:
         ("k1_not_a_state", [*ids, *ids], (0, spec.initial_fx)),
         ("k1_past_the_states", [*ids, *ids], (n + 1 if n < 255 else 0, spec.initial_fx)),
     ]
-    outside = sorted({c.max + 1, c.min - 1, 1000, -1000, INT32_MAX, INT32_MIN} - set(range(c.min, c.max + 1)))
+    outside = sorted(fx for fx in {c.max + 1, c.min - 1, 1000, -1000, INT32_MAX, INT32_MIN} if not c.min <= fx <= c.max)
     near += [(f"fx_set_outside_range_{fx}_after_{k1}", mixed, (k1, fx)) for fx in outside for k1 in (inc, dec)]
     return [_sequence(spec, name, steps, start) for name, steps, start in near]
 

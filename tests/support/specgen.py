@@ -135,3 +135,47 @@ def synthetic(n_sensors: int) -> dict[str, Any]:
         },
         invariants=PAPER_INVARIANTS,
     )
+
+
+def general(n_sensors: int, width: int = 16, saturate: bool = True) -> dict[str, Any]:
+    """A valid spec with N sensors (1..7) splitting the circle into equal sectors, 2^N
+    states and a counter of any width: every third cell is decided by the counter."""
+    step = 360 / n_sensors
+    sensors = [
+        {"name": f"s{i}", "from_deg": -180 + i * step, "to_deg": -180 + (i + 1) * step} for i in range(n_sensors)
+    ]
+    names = [s["name"] for s in sensors]
+    combos = list(product((False, True), repeat=n_sensors))
+    states = {i + 1: {"name": f"st{i + 1}", "when": dict(zip(names, c, strict=True))} for i, c in enumerate(combos)}
+    ids = list(states)
+    moves = ["forward", "right", "left"]
+    table = {k: ["fx" if (k + k1) % 3 == 0 else moves[(7 * k + k1) % 3] for k1 in ids] for k in ids}
+    cw: dict[int, list[str | None]] = {k: ["right" if c == "fx" else None for c in row] for k, row in table.items()}
+    ccw: dict[int, list[str | None]] = {k: ["left" if c == "fx" else None for c in row] for k, row in table.items()}
+    return document(
+        sensors=sensors,
+        states=states,
+        table=table,
+        cw=cw,
+        ccw=ccw,
+        columns=ids,
+        width=width,
+        saturate=saturate,
+        inc=[1],
+        dec=[2],
+    )
+
+
+def one_state(width: int = 16) -> dict[str, Any]:
+    """One sensor and one state that holds whatever it reads: a 1 x 1 table."""
+    return document(
+        sensors=[{"name": "s0", "from_deg": -45, "to_deg": 45}],
+        states={1: {"name": "only", "when": [{"s0": True}, {"s0": False}]}},
+        table={1: ["fx"]},
+        cw={1: ["right"]},
+        ccw={1: ["left"]},
+        columns=[1],
+        width=width,
+        inc=[1],
+        dec=[],
+    )
