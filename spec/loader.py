@@ -15,7 +15,7 @@ from pydantic import BaseModel, ValidationError
 from . import document as doc
 from .errors import Location, Problem, SpecError
 from .model import DIRECTIONS, FX, Action, Cell, Counter, Direction, Example, Invariant, Mirror, Sensor, Spec, State
-from .reserved import c_identifiers, clash
+from .reserved import C_HEADERS, c_identifiers, clash
 from .yamlsafe import MAX_PROBLEMS, Path_, Positions, read
 
 _TYPE_WORDS = {
@@ -323,6 +323,12 @@ class _Resolver:
                     "a sector runs counter-clockwise from from_deg to to_deg; -180 to 180 is the whole circle",
                 )
         self.name_free(("meta", "name"), self.d.meta.name, "meta.name")
+        if self.d.meta.name in C_HEADERS:
+            self.bad(
+                ("meta", "name"),
+                f"meta.name '{self.d.meta.name}' names a C or avr-libc header, which the generated header includes",
+                "choose another name",
+            )
         self.name_free(("meta", "c_prefix"), self.d.meta.c_prefix, "meta.c_prefix")
         return sensors
 

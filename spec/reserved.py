@@ -39,6 +39,16 @@ PYTHON_NAMES = frozenset(keyword.kwlist) | frozenset(
 # Names the generated code itself uses for parameters and locals.
 GENERATED_LOCALS = frozenset(["k", "k1", "fx", "s", "cell", "index", "cw", "state", "action", "controller"])
 
+# meta.name names the header: one named like a standard header would be found by the
+# header's own #include <stdint.h> once its directory is on the include path.
+C_HEADERS = frozenset(
+    """
+    assert complex ctype errno fenv float inttypes iso646 limits locale math setjmp signal stdalign
+    stdarg stdatomic stdbit stdbool stdckdint stddef stdint stdio stdlib stdnoreturn string tgmath
+    threads time uchar wchar wctype io pgmspace interrupt sfr_defs common version
+""".split()
+)
+
 RESERVED = C_KEYWORDS | RUST_KEYWORDS | PYTHON_NAMES | GENERATED_LOCALS
 
 Origin = TypeVar("Origin")
