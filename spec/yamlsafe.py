@@ -19,7 +19,6 @@ from ruamel.yaml import YAML
 from ruamel.yaml.composer import MaxDepthExceededError
 from ruamel.yaml.error import MarkedYAMLError, YAMLError
 from ruamel.yaml.events import (
-    DocumentStartEvent,
     MappingEndEvent,
     MappingStartEvent,
     ScalarEvent,
@@ -58,6 +57,7 @@ _HOW_TO_WRITE = {
     "bool": "write true or false",
 }
 _SURROGATE = re.compile("[\ud800-\udfff]")
+_DIRECTIVE = re.compile(r"^%YAML[ \t]+([^ \t\r\n#]*)", re.M)
 
 Path_ = tuple[str | int, ...]
 
@@ -350,12 +350,20 @@ def _syntax_problem(file: str, e: Any) -> Problem:
     return Problem(where, f"YAML syntax error: {what}", "fix the YAML syntax at this point")
 
 
+def _only_yaml_1_2(text: str, file: str) -> None:
+    """Refuse a %YAML directive other than 1.2: ``%YAML 1.1`` would read ``yes`` as a boolean
+    and ``010`` as 8, and ruamel's pure parser fails an assertion on ``%YAML 1.0``."""
+    for match in _DIRECTIVE.finditer(text):
+        if match.group(1) != "1.2":
+            line, col = _position(text, match.start())
+            what = f"the document declares YAML {_quote(match.group(1))}; specs are YAML 1.2"
+            raise _fail(file, line, col, what, "remove the %YAML directive or write %YAML 1.2")
+
+
 def _prescan(text: str, file: str) -> None:
     """One pass over the parse events before composing, raising SpecError on what must not
     reach the composer: nesting past MAX_DEPTH (libyaml's composer recurses once per level
-    without a limit), anchors (its nodes do not keep them, and an alias would be expanded),
-    and a YAML version other than 1.2 (``%YAML 1.1`` would read ``yes`` as a boolean and
-    ``010`` as 8)."""
+    without a limit) and anchors (its nodes do not keep them, and an alias would be expanded)."""
     parser = CParser(text)
     # Per open collection: how many nodes it holds so far, or -1 for a list (in a mapping
     # an even count means the next node is a key). A node inside sits at len(open_) + 1.
@@ -364,10 +372,6 @@ def _prescan(text: str, file: str) -> None:
     try:
         while parser.check_event():
             event = parser.get_event()
-            if isinstance(event, DocumentStartEvent) and event.version not in (None, YAML_VERSION):
-                version = ".".join(map(str, event.version))
-                what = f"the document declares YAML {version}; specs are YAML 1.2"
-                raise SpecError([Problem(_loc(file, event), what, "remove the %YAML directive or write %YAML 1.2")])
             if isinstance(event, MappingEndEvent | SequenceEndEvent):
                 open_.pop()
             if not isinstance(event, ScalarEvent | MappingStartEvent | SequenceStartEvent):
@@ -402,6 +406,7 @@ def parse(raw: bytes, file: str, example: str = "spec/wall_following.yaml") -> D
     text = _decode(raw, file)
     yaml = YAML(typ="safe", pure=False)  # libyaml's parser: the pure one takes seconds per megabyte
     yaml.Resolver = _Resolver12
+    _only_yaml_1_2(text, file)
     try:
         _prescan(text, file)
         root = yaml.compose(text)
