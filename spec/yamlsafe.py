@@ -360,6 +360,11 @@ def _only_yaml_1_2(text: str, file: str) -> None:
             raise _fail(file, line, col, what, "remove the %YAML directive or write %YAML 1.2")
 
 
+# Node events -> what _prescan pushes: 0 for a mapping, -1 for a list, nothing (-2) for a scalar.
+_NODE_EVENTS: dict[type, int] = {ScalarEvent: -2, MappingStartEvent: 0, SequenceStartEvent: -1}
+_END_EVENTS = (MappingEndEvent, SequenceEndEvent)
+
+
 def _prescan(text: str, file: str) -> None:
     """One pass over the parse events before composing, raising SpecError on what must not
     reach the composer: nesting past MAX_DEPTH (libyaml's composer recurses once per level
@@ -372,20 +377,21 @@ def _prescan(text: str, file: str) -> None:
     try:
         while parser.check_event():
             event = parser.get_event()
-            if isinstance(event, MappingEndEvent | SequenceEndEvent):
-                open_.pop()
-            if not isinstance(event, ScalarEvent | MappingStartEvent | SequenceStartEvent):
+            kind = _NODE_EVENTS.get(type(event))  # one dict lookup per event: there may be 10^5
+            if kind is None:
+                if type(event) in _END_EVENTS:
+                    open_.pop()
                 continue
             if len(open_) > MAX_DEPTH:
                 raise SpecError([Problem(_loc(file, event), f"nesting deeper than {MAX_DEPTH} levels", _FLATTEN)])
-            is_key = bool(open_) and open_[-1] >= 0 and open_[-1] % 2 == 0
-            if open_ and open_[-1] >= 0:
-                open_[-1] += 1
+            count = open_[-1] if open_ else -1
+            if count >= 0:
+                open_[-1] = count + 1
             if event.anchor is not None and len(anchors) < MAX_PROBLEMS:
-                fix = "remove it" if is_key else "write every value out in full"
+                fix = "remove it" if count >= 0 and count % 2 == 0 else "write every value out in full"
                 anchors.append(Problem(_loc(file, event), f"YAML anchor '&{event.anchor}' is not allowed", fix))
-            if not isinstance(event, ScalarEvent):
-                open_.append(0 if isinstance(event, MappingStartEvent) else -1)
+            if kind > -2:
+                open_.append(kind)
     finally:
         parser.dispose()
     if anchors:

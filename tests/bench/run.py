@@ -4,6 +4,8 @@
   how the check cost grows with synthetic specs of 3 to 6 sensors (ratio to 3 sensors);
 - firmware: wf_step cycles, flash and RAM on an ATmega2560 in simavr, against the
   hand-written nested-if version (targets: <= 60 cycles, <= 320 B flash, <= 5 B state);
+- loader: the worst flood spec under the 1 MB cap (unknown keys, invariants, a `when` list,
+  examples) is loaded or refused in < 3 s of CPU, against the paper spec's load;
 - host: wf_decide calls per second for C and Rust against nested-if C (target >= 200 M/s),
   and the generated Python decide against the reference semantics (target >= 2 M/s).
 
@@ -13,6 +15,7 @@ Results also go to build/bench.json.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import random
 import statistics
@@ -32,8 +35,9 @@ from rich.table import Table
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
+from tests.support.floods import FLOODS  # noqa: E402
 from tests.support.specgen import synthetic, write  # noqa: E402
-from wallspec.spec import load  # noqa: E402
+from wallspec.spec import SpecError, load  # noqa: E402
 from wallspec.verify.checks import run_checks  # noqa: E402
 from wallspec.verify.firmware import run_firmware, toolchain_missing  # noqa: E402
 from wallspec.verify.targets import build_rust, load_python  # noqa: E402
@@ -74,6 +78,27 @@ def bench_checker() -> None:
             seconds = median_time(partial(run_checks, spec), runs=3 if n < 6 else 1)
             base = base or seconds
             record("checker", f"all checks, {n} sensors / {2 ** n} states", seconds, "s", base)
+
+
+def _load_cpu_seconds(path: Path) -> float:
+    """CPU seconds to load or refuse a spec (the machine is shared: wall time is not its cost)."""
+    start = time.process_time()
+    with contextlib.suppress(SpecError):
+        load(path)
+    return time.process_time() - start
+
+
+def bench_loader() -> None:
+    paper = min(_load_cpu_seconds(ROOT / "spec" / "wall_following.yaml") for _ in range(5))
+    with tempfile.TemporaryDirectory() as tmp:
+        worst = 0.0
+        for name, make in FLOODS.items():
+            path = Path(tmp) / f"flood_{name}.yaml"
+            path.write_bytes(make())
+            seconds = statistics.median(_load_cpu_seconds(path) for _ in range(3))
+            worst = max(worst, seconds)
+            record("loader", f"flood under the 1 MB cap: {name.replace('_', ' ')}", seconds, "s CPU", paper)
+        record("loader", "worst flood spec, loaded or refused", worst, "s CPU", paper, "< 3 s", worst < 3.0)
 
 
 def bench_firmware() -> None:
@@ -177,7 +202,7 @@ def bench_sim() -> None:
 
 
 def main() -> int:
-    for section in (bench_checker, bench_firmware, bench_host, bench_sim):
+    for section in (bench_checker, bench_loader, bench_firmware, bench_host, bench_sim):
         console.print(f"[bold]{section.__name__.removeprefix('bench_')}[/] ...")
         section()
     table = Table(title="wallspec bench (baseline measured in the same run)")
