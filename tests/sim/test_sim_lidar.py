@@ -177,9 +177,9 @@ def test_sectors_are_by_angle_not_index() -> None:
         assert set(right) == {a for a in ang if 240 <= a <= 330}
 
 
-def test_empty_sector_is_a_configuration_error() -> None:
-    with pytest.raises(ValueError, match="contains no lidar beam"):
-        sector_masks([Sector("sliver", 10.2, 10.4)], ANGLES)
+def test_a_sector_between_two_beams_holds_none_and_never_crashes() -> None:
+    masks = sector_masks([Sector("sliver", 10.2, 10.4)], ANGLES)
+    assert masks.shape == (1, len(ANGLES)) and not masks.any()  # perception then counts it blocked
 
 
 def test_inf_means_clear() -> None:
