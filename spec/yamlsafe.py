@@ -50,6 +50,8 @@ _KIND_NAME: dict[type[Node], str] = {ScalarNode: "single value", MappingNode: "m
 _MERGE = "tag:yaml.org,2002:merge"
 _STR = "tag:yaml.org,2002:str"
 _INT = "tag:yaml.org,2002:int"
+_BOOL = "tag:yaml.org,2002:bool"
+_BOOLS = {"true": True, "false": False}
 _FLATTEN = "flatten the structure"
 _HOW_TO_WRITE = {
     "int": "write a whole number such as 3",
@@ -181,7 +183,7 @@ class _Builder:
                 node, f"YAML anchor '&{node.anchor}' is not allowed", "write every value out in full"
             )
             return None
-        tag = node.tag  # a property that builds the tag text: read it once
+        tag = node.ctag.trval  # what the property node.tag returns, two calls fewer per node
         if tag not in _PLAIN_TAGS:
             self._tag_problem(node)
             return None
@@ -213,6 +215,8 @@ class _Builder:
                 value = node.value
             elif tag == _INT and node.value.isascii() and node.value.isdigit():
                 value = int(node.value)  # YAML 1.2 reads 010 as 10, like int()
+            elif tag == _BOOL and node.value in _BOOLS:
+                value = _BOOLS[node.value]
             else:
                 value = self._constructor.construct_object(node, deep=True)
         except Exception:  # any constructor failure is the spec's fault, e.g. `!!bool maybe`
@@ -237,7 +241,7 @@ class _Builder:
             if getattr(key_node, "anchor", None):
                 self._problem(key_node, f"YAML anchor '&{key_node.anchor}' is not allowed", "remove it")
                 continue
-            key_tag = key_node.tag
+            key_tag = key_node.ctag.trval
             if isinstance(key_node, ScalarNode) and key_tag not in _PLAIN_TAGS:
                 self._tag_problem(key_node)
                 continue
