@@ -15,8 +15,8 @@ from pydantic import BaseModel, ValidationError
 from . import document as doc
 from .errors import Location, Problem, SpecError
 from .model import DIRECTIONS, FX, Action, Cell, Counter, Direction, Example, Invariant, Mirror, Sensor, Spec, State
-from .reserved import clash
-from .yamlsafe import Path_, Positions, read
+from .reserved import C_HEADERS, c_identifiers, clash
+from .yamlsafe import MAX_PROBLEMS, Path_, Positions, read
 
 _TYPE_WORDS = {
     "int_type": "a whole number",
@@ -141,15 +141,24 @@ def _real_path(data: Any, loc: tuple[Any, ...]) -> tuple[Path_, bool]:
     return tuple(path), is_key
 
 
-def _problem(data: Any, positions: Positions, err: Any) -> tuple[Path_, Problem]:
+def _where(data: Any, positions: Positions, err: Any) -> tuple[Path_, Location]:
+    """The document path a pydantic error is about, and the position to report."""
     path, is_key = _real_path(data, tuple(err["loc"]))
+    kind = err["type"]
+    if kind == "missing":
+        return path, positions.of(path[:-1])
+    if is_key or kind in ("extra_forbidden", "invalid_key"):
+        return path, positions.key_of(path)
+    return path, positions.of(path)
+
+
+def _problem(data: Any, path: Path_, where: Location, err: Any) -> Problem:
+    is_key = "[key]" in err["loc"]
     kind = err["type"]
     value = err.get("input")
     ctx = err.get("ctx") or {}
     name = str(path[-1]) if path else "the document"
-    where = positions.key_of(path) if (is_key or kind in ("extra_forbidden", "invalid_key")) else positions.of(path)
     if kind == "missing":
-        where = positions.of(path[:-1])
         what, fix = f"missing key '{name}'", "add it (see spec/wall_following.yaml for an example)"
     elif kind == "extra_forbidden":
         model = _model_at(path[:-1])
@@ -186,7 +195,7 @@ def _problem(data: Any, positions: Positions, err: Any) -> tuple[Path_, Problem]
         what, fix = f"'{name}' is too long", f"keep it under {ctx.get('max_length')} characters"
     else:
         what, fix = f"'{name}': {err['msg']}", "see spec/schema.json for the expected shape"
-    return path, Problem(where, what, fix)
+    return Problem(where, what, fix)
 
 
 def _shape(data: Any, positions: Positions) -> doc.SpecDocument:
@@ -203,17 +212,20 @@ def _shape(data: Any, positions: Positions) -> doc.SpecDocument:
     try:
         return doc.SpecDocument.model_validate(data)
     except ValidationError as e:
-        found = [_problem(data, positions, err) for err in e.errors()]
-        # Union types report one error per branch; keep the most specific per place.
-        found.sort(key=lambda pp: -len(pp[0]))
-        kept: list[Problem] = []
-        paths: list[Path_] = []
-        for path, problem in found:
-            if any(p[: len(path)] == path for p in paths):
+        found = [(*_where(data, positions, err), err) for err in e.errors(include_url=False)]
+        # Union types report one error per branch; keep the most specific per place:
+        # drop an error whose path leads to another kept one (longest paths first).
+        found.sort(key=lambda pwe: (-len(pwe[0]), pwe[2]["type"] in _TYPE_WORDS))  # a wrong type last
+        covered: set[Path_] = set()
+        kept: list[tuple[Path_, Location, Any]] = []
+        for path, where, err in found:
+            if path in covered:
                 continue
-            paths.append(path)
-            kept.append(problem)
-        raise SpecError(kept) from None
+            covered.update(path[:i] for i in range(len(path) + 1))
+            kept.append((path, where, err))
+        kept.sort(key=lambda pwe: (pwe[1].line, pwe[1].col))  # file order, as SpecError reports
+        problems = [_problem(data, path, where, err) for path, where, err in kept[:MAX_PROBLEMS]]
+        raise SpecError(problems, len(kept) - len(problems)) from None
 
 
 class _Resolver:
@@ -223,6 +235,7 @@ class _Resolver:
         self.d = d
         self.pos = pos
         self.problems: list[Problem] = []
+        self.omitted = 0  # problems past MAX_PROBLEMS, counted only
         self.n = len(d.states)
         self.valid = set(range(1, self.n + 1))
         self.sensor_names = {s.name for s in d.sensing.sensors}
@@ -230,6 +243,9 @@ class _Resolver:
 
     # -- reporting helpers ----------------------------------------------------
     def bad(self, path: Path_, what: str, fix: str, key: bool = False) -> None:
+        if len(self.problems) >= MAX_PROBLEMS:
+            self.omitted += 1
+            return
         where = self.pos.key_of(path) if key else self.pos.of(path)
         self.problems.append(Problem(where, what, fix))
 
@@ -299,15 +315,23 @@ class _Resolver:
             seen.add(s.name)
             self.name_free((*path, "name"), s.name, "sensor name")
             self.sensor_name_free((*path, "name"), s.name)
-            if s.from_deg == s.to_deg:
+        sensors = tuple(Sensor(s.name, s.from_deg, s.to_deg, i) for i, s in enumerate(self.d.sensing.sensors))
+        for sensor in sensors:
+            if sensor.span_deg == 0:
                 self.bad(
-                    (*path, "to_deg"),
-                    "the sector is empty (from_deg == to_deg)",
-                    "make to_deg differ from from_deg (from > to wraps through 180)",
+                    ("sensing", "sensors", sensor.index, "to_deg"),
+                    f"the sector from {sensor.from_deg:g} to {sensor.to_deg:g} degrees is empty (one direction)",
+                    "a sector runs counter-clockwise from from_deg to to_deg; -180 to 180 is the whole circle",
                 )
         self.name_free(("meta", "name"), self.d.meta.name, "meta.name")
+        if self.d.meta.name in C_HEADERS:
+            self.bad(
+                ("meta", "name"),
+                f"meta.name '{self.d.meta.name}' names a C or avr-libc header, which the generated header includes",
+                "choose another name",
+            )
         self.name_free(("meta", "c_prefix"), self.d.meta.c_prefix, "meta.c_prefix")
-        return tuple(Sensor(s.name, s.from_deg, s.to_deg, i) for i, s in enumerate(self.d.sensing.sensors))
+        return sensors
 
     def states(self) -> tuple[State, ...]:
         ids = sorted(self.d.states)
@@ -488,6 +512,42 @@ class _Resolver:
                 )
         return Mirror(dict(m.sensors), dict(m.actions), self.pos.of(("properties", "mirror")))
 
+    def identifiers(self) -> None:
+        """No two spec names may become one identifier of the generated C, nor one that the
+        generator declares itself (header guard included)."""
+        d = self.d
+        first: dict[str, tuple[Path_, str] | None] = {}
+        found = c_identifiers(
+            d.meta.c_prefix,
+            d.meta.name,
+            [(name, (("actions", name), f"action name '{name}'")) for name in d.actions],
+            [(st.name, (("states", k, "name"), f"state name '{st.name}'")) for k, st in d.states.items()],
+            [
+                (s.name, (("sensing", "sensors", i, "name"), f"sensor name '{s.name}'"))
+                for i, s in enumerate(d.sensing.sensors)
+            ],
+            (("meta", "name"), f"meta.name '{d.meta.name}' (the header guard)"),
+        )
+        for ident, origin in found:
+            if ident not in first:
+                first[ident] = origin
+                continue
+            earlier = first[ident]
+            if origin is None or earlier == origin:
+                continue
+            path, what = origin
+            key = path[0] == "actions"
+            if earlier is None:
+                self.bad(path, f"{what} becomes {ident}, which the generated C defines too", "rename it", key=key)
+                continue
+            line = (self.pos.key_of(earlier[0]) if earlier[0][0] == "actions" else self.pos.of(earlier[0])).line
+            self.bad(
+                path,
+                f"{what} and {earlier[1]} (line {line}) both become {ident} in the generated C",
+                "rename one of them",
+                key=key,
+            )
+
     def examples(self) -> tuple[Example, ...]:
         examples: list[Example] = []
         for i, ex in enumerate(self.d.examples):
@@ -507,8 +567,9 @@ class _Resolver:
         tiebreak, tiebreak_rows = self.tiebreak()
         counter = self.counter()
         invariants, mirror, examples = self.invariants(), self.mirror(), self.examples()
+        self.identifiers()
         if self.problems:
-            raise SpecError(self.problems)
+            raise SpecError(self.problems, self.omitted)
         return Spec(
             path=file,
             sha256=hashlib.sha256(raw).hexdigest(),

@@ -32,11 +32,8 @@ static const uint8_t wf_state_of[8] WF_FLASH = {
 /* One byte per (k, k1) cell: the clockwise action in the low nibble, the
  * counter-clockwise one in the high nibble, each stored as code - CODE_MIN. */
 #define CODE_MIN (-2)
-#define CELL(cw, ccw) ((uint8_t)(((cw) - CODE_MIN) | (((ccw) - CODE_MIN) << 4)))
-#define STOP WF_ACTION_STOP
-#define FORWARD WF_ACTION_FORWARD
-#define RIGHT WF_ACTION_RIGHT
-#define LEFT WF_ACTION_LEFT
+/* Named by action: pasted onto WF_ACTION_, so no bare action macro is defined. */
+#define CELL(cw, ccw) ((uint8_t)((WF_ACTION_##cw - CODE_MIN) | ((WF_ACTION_##ccw - CODE_MIN) << 4)))
 
 static const uint8_t wf_rules[8][8] WF_FLASH = {
     /* k=1 clear: spec/wall_following.yaml:52 (Table 1 row 1), :66 (cw), :74 (ccw) */
@@ -57,10 +54,6 @@ static const uint8_t wf_rules[8][8] WF_FLASH = {
     { CELL(RIGHT, LEFT), CELL(RIGHT, RIGHT), CELL(RIGHT, LEFT), CELL(LEFT, LEFT), CELL(RIGHT, RIGHT), CELL(LEFT, LEFT), CELL(RIGHT, LEFT), CELL(RIGHT, LEFT) },
 };
 
-#undef STOP
-#undef FORWARD
-#undef RIGHT
-#undef LEFT
 #undef CELL
 
 /* One cell of the rules: row = k - 1 and col = k1 - 1, both already in range. */
@@ -119,8 +112,9 @@ int8_t wf_step(wf_state_t *s, uint8_t k)
 }
 
 #if !defined(__AVR__)
-/* The batch step's counter, per k1 - 1 (spec/wall_following.yaml:84): how fx moves, and the value
- * at which a saturating move stops. */
+/* The batch step's counter, per k1 - 1 (spec/wall_following.yaml:84): how fx moves, the value at
+ * which the move does not apply, and what fx becomes there instead (saturation: itself;
+ * wrapping: the other bound). A k1 that moves nothing has 0 -> 0 + 0, so one formula serves all. */
 static const int8_t wf_move[8] = {
     0,  /* k1=1 clear */
     1,  /* k1=2 left_wall */
@@ -141,28 +135,45 @@ static const int8_t wf_stop[8] = {
     0,  /* k1=7 */
     0,  /* k1=8 */
 };
+static const int8_t wf_at_stop[8] = {
+    0,  /* k1=1 */
+    WF_FX_MAX,  /* k1=2 */
+    0,  /* k1=3 */
+    WF_FX_MIN,  /* k1=4 */
+    0,  /* k1=5 */
+    0,  /* k1=6 */
+    0,  /* k1=7 */
+    0,  /* k1=8 */
+};
 
 /* Batch step, without branches on valid input: the state stays in locals (actions may alias *s), the
- * counter's move comes from a table, so one fx follows the last by a compare and a select. */
+ * counter's move comes from a table, so one fx follows the last by a compare and a select. A state
+ * set from outside (k1 no state, fx out of range) goes through wf_step until one valid step has
+ * made it whole; from then on it stays whole. */
 int8_t wf_run(wf_state_t *s, const uint8_t *ks, int8_t *actions, size_t n)
 {
-    uint8_t k1 = s->k1;
-    int8_t fx = s->fx;
     int8_t action = WF_ACTION_STOP;
-    size_t i;
-    for (i = 0; i < n; i++) {
+    size_t i = 0;
+    uint8_t k1;
+    int8_t fx;
+    while (i < n && ((uint8_t)(s->k1 - 1u) >= WF_NUM_STATES)) {
+        action = wf_step(s, ks[i]);
+        actions[i++] = action;
+    }
+    k1 = s->k1;
+    fx = s->fx;
+    for (; i < n; i++) {
         uint8_t k = ks[i], row = (uint8_t)(k - 1u), col = (uint8_t)(k1 - 1u);
-        action = WF_ACTION_STOP;
         if (row >= WF_NUM_STATES) {
+            action = WF_ACTION_STOP;
             actions[i] = action;  /* spec/wall_following.yaml:97 */
             continue;
         }
-        if (col < WF_NUM_STATES) {
+        {
             uint8_t cell = wf_rules[row][col];
             uint8_t shift = (uint8_t)((fx >= 0) ? 0u : 4u);
-            int8_t move = wf_move[col];
             action = (int8_t)((int8_t)((cell >> shift) & 0x0Fu) + (-2));  /* stored as code - CODE_MIN */
-            fx = (int8_t)(fx != wf_stop[col] ? fx + move : fx);
+            fx = fx == wf_stop[col] ? wf_at_stop[col] : (int8_t)(fx + wf_move[col]);
         }
         k1 = k;
         actions[i] = action;

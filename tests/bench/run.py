@@ -4,6 +4,8 @@
   how the check cost grows with synthetic specs of 3 to 6 sensors (ratio to 3 sensors);
 - firmware: wf_step cycles, flash and RAM on an ATmega2560 in simavr, against the
   hand-written nested-if version (targets: <= 60 cycles, <= 320 B flash, <= 5 B state);
+- loader: the worst flood spec under the 1 MB cap (unknown keys, invariants, a `when` list,
+  examples) is loaded or refused in < 3 s of CPU, against the paper spec's load;
 - host: wf_decide calls per second for C and Rust against nested-if C (target >= 200 M/s),
   and the generated Python decide against the reference semantics (target >= 2 M/s); the batch
   call wf_run in C and Rust against wf_decide (target >= 600 M steps/s), Python Controller.run
@@ -19,6 +21,7 @@ Results also go to build/bench.json.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import random
@@ -40,8 +43,9 @@ from rich.table import Table
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
+from tests.support.floods import FLOODS  # noqa: E402
 from tests.support.specgen import synthetic, write  # noqa: E402
-from wallspec.spec import load  # noqa: E402
+from wallspec.spec import SpecError, load  # noqa: E402
 from wallspec.verify.checks import run_checks  # noqa: E402
 from wallspec.verify.firmware import run_firmware, toolchain_missing  # noqa: E402
 from wallspec.verify.targets import build_rust, load_python  # noqa: E402
@@ -87,6 +91,27 @@ def bench_checker() -> None:
             base = base or seconds
             record("checker", f"all checks CPU, {n} sensors / {2 ** n} states", seconds, "s", base,
                    "< 5" if n == 7 else "", seconds < 5.0 if n == 7 else None)
+
+
+def _load_cpu_seconds(path: Path) -> float:
+    """CPU seconds to load or refuse a spec (the machine is shared: wall time is not its cost)."""
+    start = time.process_time()
+    with contextlib.suppress(SpecError):
+        load(path)
+    return time.process_time() - start
+
+
+def bench_loader() -> None:
+    paper = min(_load_cpu_seconds(ROOT / "spec" / "wall_following.yaml") for _ in range(5))
+    with tempfile.TemporaryDirectory() as tmp:
+        worst = 0.0
+        for name, make in FLOODS.items():
+            path = Path(tmp) / f"flood_{name}.yaml"
+            path.write_bytes(make())
+            seconds = statistics.median(_load_cpu_seconds(path) for _ in range(3))
+            worst = max(worst, seconds)
+            record("loader", f"flood under the 1 MB cap: {name.replace('_', ' ')}", seconds, "s CPU", paper)
+        record("loader", "worst flood spec, loaded or refused", worst, "s CPU", paper, "< 3 s", worst < 3.0)
 
 
 def bench_firmware() -> None:
@@ -277,7 +302,7 @@ def bench_campaign() -> None:
 
 
 def main() -> int:
-    for section in (bench_checker, bench_firmware, bench_host, bench_sim, bench_campaign):
+    for section in (bench_checker, bench_loader, bench_firmware, bench_host, bench_sim, bench_campaign):
         console.print(f"[bold]{section.__name__.removeprefix('bench_')}[/] ...")
         section()
     table = Table(title="wallspec bench (baseline measured in the same run)")

@@ -41,8 +41,9 @@ def error_json(file: str | None, line: int | None, col: int | None, message: str
     return {"file": file, "line": line, "col": col, "message": message, "fix": fix}
 
 
-def refuse_problems(problems: Sequence[Problem | tuple[dict[str, Any], str]]) -> NoReturn:
-    """Bad input: one line per problem on stderr (and the JSON error on stdout with --json); exit 2."""
+def refuse_problems(problems: Sequence[Problem | tuple[dict[str, Any], str]], omitted: int = 0) -> NoReturn:
+    """Bad input: one line per problem on stderr (and the JSON error on stdout with --json); exit 2.
+    ``omitted``: problems past the loader's cap, counted but not collected."""
     shown = list(problems[:MAX_PROBLEMS])
     errors = []
     for p in shown:
@@ -53,9 +54,10 @@ def refuse_problems(problems: Sequence[Problem | tuple[dict[str, Any], str]]) ->
         else:
             errors.append(p[0])
             problem(p[1])
-    if len(problems) > MAX_PROBLEMS:
+    more = len(problems) - len(shown) + omitted
+    if more > 0:
         first = errors[0]["file"] or "input"
-        problem(f"{first}: {len(problems) - MAX_PROBLEMS} more problems not shown — fix the ones above first")
+        problem(f"{first}: {more} more problems not shown — fix the ones above first")
     if json_mode():
         emit({"error": errors[0], "errors": errors})
     raise typer.Exit(2)
@@ -87,7 +89,7 @@ def load_or_exit(path: Path) -> Spec:
     try:
         return load(path)
     except SpecError as e:
-        refuse_problems(e.problems)
+        refuse_problems(e.problems, e.omitted)
 
 
 def run_checks(spec: Spec, only: set[str] | None = None) -> list[CheckResult]:

@@ -107,6 +107,8 @@ class Controller:
         if 0 < k <= 8 and 0 < k1 <= 8:  # NUM_STATES
             self.k1 = k
             fx = self.fx
+            if not FX_MIN <= fx <= FX_MAX:  # set from outside its range: clamped into it first
+                fx = self.fx = min(max(fx, FX_MIN), FX_MAX)
             # spec/wall_following.yaml:84: the counter moves on the previous state.
             if k1 == 2:
                 if fx < 127:
@@ -116,29 +118,36 @@ class Controller:
                     self.fx = fx - 1
             return _RULES[k][k1][fx < 0]  # index 0 clockwise, 1 counter-clockwise
         if 0 < k <= 8:
+            self.fx = min(max(self.fx, FX_MIN), FX_MAX)  # set from outside its range: clamped into it
             self.k1 = k  # a k1 out of range (set from outside) decides stop and moves no counter
         return STOP  # spec/wall_following.yaml:97
 
     def run(self, ks: Iterable[int]) -> list[int]:
         """Batch step: ``[self.step(k) for k in ks]``, with the state in locals."""
-        k1, fx = self.k1, self.fx
-        rules = _RULES
         actions: list[int] = []
         append = actions.append
+        ks = iter(ks)
+        # A state set from outside (k1 no state, fx out of range) goes through step() until one
+        # valid step has made it whole; from then on it stays whole.
+        while not (0 < self.k1 <= 8 and FX_MIN <= self.fx <= FX_MAX):
+            for k in ks:
+                append(self.step(k))
+                break
+            else:
+                return actions
+        k1, fx = self.k1, self.fx
+        rules = _RULES
         for k in ks:
             if not 0 < k <= 8:
                 append(STOP)  # spec/wall_following.yaml:97
                 continue
-            if 0 < k1 <= 8:
-                append(rules[k][k1][fx < 0])
-                if k1 == 2:
-                    if fx < 127:
-                        fx = fx + 1
-                elif k1 == 4:
-                    if fx > -128:
-                        fx = fx - 1
-            else:
-                append(STOP)
+            append(rules[k][k1][fx < 0])  # k1 is a state here: the last valid k
+            if k1 == 2:
+                if fx < 127:
+                    fx = fx + 1
+            elif k1 == 4:
+                if fx > -128:
+                    fx = fx - 1
             k1 = k
         self.k1, self.fx = k1, fx
         return actions

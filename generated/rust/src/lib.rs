@@ -224,29 +224,39 @@ impl Controller {
     }
 }
 
-/// The batch step's counter, per k1 - 1 (spec/wall_following.yaml:84): how fx moves.
+/// The batch step's counter, per k1 - 1 (spec/wall_following.yaml:84): how fx moves, the value at which
+/// the move does not apply, and what fx becomes there instead (saturation: itself; wrapping: the
+/// other bound). A k1 that moves nothing has 0 -> 0 + 0, so one formula serves all.
 const FX_MOVE: [i8; 8] = [0, 1, 0, -1, 0, 0, 0, 0];
-/// The value at which a saturating move stops, per k1 - 1.
 const FX_STOP: [i8; 8] = [0, FX_MAX, 0, FX_MIN, 0, 0, 0, 0];
+const FX_AT_STOP: [i8; 8] = [0, FX_MAX, 0, FX_MIN, 0, 0, 0, 0];
 
 impl Controller {
     /// Batch step: `actions[i] = self.step(ks[i])` for the first `min(ks.len(), actions.len())`
     /// inputs, the state held in locals and the counter moved without a branch. Returns the last
-    /// action, or `STOP` for an empty input.
+    /// action, or `STOP` for an empty input. A state set from outside
+    /// (k1 no state, fx out of range) goes through `step` until one valid step has made it whole.
     pub fn run(&mut self, ks: &[u8], actions: &mut [i8]) -> i8 {
-        let (mut k1, mut fx) = (self.k1, self.fx);
         let mut action = STOP;
-        for (&k, out) in ks.iter().zip(actions.iter_mut()) {
-            action = STOP; // spec/wall_following.yaml:97
-            if valid(k) {
-                if valid(k1) {
-                    let col = usize::from(k1 - 1);
-                    action = lookup(k, k1, fx >= 0);
-                    if fx != FX_STOP[col] {
-                        fx += FX_MOVE[col];
-                    }
-                }
+        let mut pairs = ks.iter().zip(actions.iter_mut());
+        while !(valid(self.k1)) {
+            let Some((&k, out)) = pairs.next() else {
+                return action;
+            };
+            action = self.step(k);
+            *out = action;
+        }
+        let (mut k1, mut fx) = (self.k1, self.fx);
+        for (&k, out) in pairs {
+            // k1 is always a state here (the last valid k); testing it lets the compiler drop the
+            // bounds checks, whose panic path a no_std cdylib cannot link.
+            if valid(k) && valid(k1) {
+                let col = usize::from(k1 - 1);
+                action = lookup(k, k1, fx >= 0);
+                fx = if fx == FX_STOP[col] { FX_AT_STOP[col] } else { fx + FX_MOVE[col] };
                 k1 = k;
+            } else {
+                action = STOP; // spec/wall_following.yaml:97
             }
             *out = action;
         }
