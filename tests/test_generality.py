@@ -64,5 +64,5 @@ def test_every_target_runs_its_vectors(n: int, width: int, tmp_path: Path, monke
 def test_a_one_state_table_runs_in_every_target(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(ROOT)
     spec, tree, vectors = _tree("one_state", one_state())
-    assert "    (_NO_STATE, (RIGHT, LEFT)),\n" in (tree / "python" / spec.name / "__init__.py").read_text()  # no bare pair
+    assert "    (_NO_STATE, (RIGHT, LEFT)),\n" in (tree / "python" / spec.name / "__init__.py").read_text()
     _check_every_target(spec, tree, vectors, tmp_path)
