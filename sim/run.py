@@ -114,6 +114,8 @@ class RunResult:
     k1: IntArray = field(repr=False)  # previous k (1 before the first scan)
     action: IntArray = field(repr=False)
     flags: NDArray[np.bool_] = field(repr=False)  # (scans, n_sectors)
+    fx: IntArray = field(repr=False, default_factory=lambda: np.zeros(0, dtype=np.int64))  # counter read at scan
+    contacts: IntArray = field(repr=False, default_factory=lambda: np.zeros(0, dtype=np.int64))  # collisions so far
     lap_index: int | None = None
     paper_lap_index: int | None = None
 
@@ -192,6 +194,8 @@ def simulate(
     ks: list[int] = []
     k1s: list[int] = []
     acts: list[int] = []
+    fxs: list[int] = []
+    contacts: list[int] = []
     flag_log: list[tuple[bool, ...]] = []
     t_phys = t_lidar = t_ctrl = 0.0
     prev_k = 1
@@ -212,6 +216,8 @@ def simulate(
         flags = late[0]  # with latency, the oldest scan kept; the first scans see the first
         c1 = clock()
         k = controller.classify(flags)
+        fxs.append(getattr(controller, "fx", 0))  # the counter this step decides with
+        contacts.append(phys.collisions)
         action = controller.step(k)
         c2 = clock()
         flag_log.append(flags)
@@ -284,6 +290,8 @@ def simulate(
         k1=np.asarray(k1s, dtype=np.int64),
         action=np.asarray(acts, dtype=np.int64),
         flags=np.asarray(flag_log, dtype=bool).reshape(len(flag_log), len(robot.sectors)),
+        fx=np.asarray(fxs, dtype=np.int64),
+        contacts=np.asarray(contacts, dtype=np.int64),
         lap_index=lap_idx,
         paper_lap_index=paper_idx,
     )

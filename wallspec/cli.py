@@ -248,6 +248,10 @@ from wallspec.sim_command import sim  # noqa: E402  (it needs load_or_exit above
 
 app.command()(sim)
 
+from wallspec.review.command import review  # noqa: E402
+
+app.command()(review)
+
 
 def main() -> None:
     app()

@@ -1,0 +1,134 @@
+"""Gather a review: the semantic diff, the paired runs, the rule grid with firing counts,
+the paired outcome and verdict, failure reasons, and the flipped worlds' figures."""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from wallspec.sim.campaign import Faults
+from wallspec.sim.world import parse_world
+from wallspec.spec import Spec
+from wallspec.verify.diff import diff, render
+
+from . import figures
+from .cells import Cell, from_rows, grid
+from .outcome import not_exercised, paired, verdict
+from .runs import Place, run_pairs
+
+MAX_FLIPS_SHOWN = 12
+
+
+@dataclass
+class Review:
+    data: dict[str, Any]
+    specs: tuple[Spec, Spec]
+    labels: tuple[str, str]
+    counts: tuple[Counter[Cell], Counter[Cell]]
+    figures: dict[str, bytes] = field(default_factory=dict)  # file name -> PNG
+
+
+def replay(world: str, spec_file: str, seed: int, impl: str, faults: Faults, max_time_s: float) -> str:
+    f = faults
+    return (
+        f"wallspec sim --world {world} --impl {impl} --spec {spec_file} --seed {seed} --max-time {max_time_s:g} "
+        f"--noise {f.noise_std_m:g} --dropout {f.dropout:g}"
+        + (f" --blind {f.blind_sector}" if f.blind_sector else "")
+        + (f" --latency {f.latency_scans}" if f.latency_scans else "")
+    )
+
+
+def collect(
+    specs: tuple[Spec, Spec],
+    labels: tuple[str, str],
+    places: list[Place],
+    seeds: list[int],
+    *,
+    impl: str,
+    faults: Faults,
+    max_time_s: float,
+    out_dir: Path,
+    generated: Path,
+    build: Path,
+    progress: Callable[[int, int], None] | None = None,
+) -> Review:
+    old, new = specs
+    d = diff(old, new)
+    changed: set[Cell] = {(c.k, c.k1, c.direction) for c in d.changes}
+    records = run_pairs(
+        specs, places, seeds, impl, faults, max_time_s, generated=generated, build=build, progress=progress
+    )
+    counts: tuple[Counter[Cell], Counter[Cell]] = (Counter(), Counter())
+    for r in records:
+        counts[0].update(from_rows(r["old"]["cells"]))
+        counts[1].update(from_rows(r["new"]["cells"]))
+    outcome = paired(records)
+    word, reasons = verdict(outcome, d)
+    names = {a.code: a.name for a in new.actions} | {a.code: a.name for a in old.actions}
+    review = Review({}, specs, labels, counts)
+    flips: list[dict[str, Any]] = []
+    for r in records:
+        if not r["flipped"]:
+            continue
+        entry: dict[str, Any] = {
+            "world": r["world"],
+            "seed": r["seed"],
+            "old": r["old"]["lap_completed"],
+            "new": r["new"]["lap_completed"],
+        }
+        if len(flips) < MAX_FLIPS_SHOWN:
+            world_file = f"worlds/{r['world']}.yaml"
+            review.figures[world_file] = r["world_yaml"].encode()
+            world = parse_world(r["world_yaml"], world_file)
+            stem = f"flips/{r['world']}"
+            title = (
+                f"{r['world']}: OLD {'lap' if entry['old'] else 'no lap'}, NEW {'lap' if entry['new'] else 'no lap'}"
+            )
+            review.figures[f"{stem}_trajectories.png"] = figures.trajectories(world, r["traces"], specs, changed, title)
+            review.figures[f"{stem}_signals.png"] = figures.signals(r["traces"], names, title)
+            entry["figures"] = [f"{stem}_trajectories.png", f"{stem}_signals.png"]
+            entry["replay"] = {
+                side: replay(
+                    str(out_dir / world_file), str(out_dir / f"specs/{side}.yaml"), r["seed"], impl, faults, max_time_s
+                )
+                for side in ("old", "new")
+            }
+        flips.append(entry)
+    review.data = {
+        "verdict": word,
+        "reasons": reasons,
+        "old": {"spec": labels[0], "sha256": old.sha256},
+        "new": {"spec": labels[1], "sha256": new.sha256},
+        "impl": impl,
+        "faults": {
+            "noise_std_m": faults.noise_std_m,
+            "dropout": faults.dropout,
+            "blind_sector": faults.blind_sector,
+            "latency_scans": faults.latency_scans,
+        },
+        "max_time_s": max_time_s,
+        "diff": d.as_json(),
+        "diff_text": render(d, old, new),
+        "outcome": outcome,
+        "not_exercised": not_exercised(records, changed),
+        "grid": grid(old, new, counts[0], counts[1], changed),
+        "flips": flips,
+        "runs": [
+            {
+                "world": r["world"],
+                "seed": r["seed"],
+                "flipped": r["flipped"],
+                "old": _slim(r["old"]),
+                "new": _slim(r["new"]),
+            }
+            for r in records
+        ],
+    }
+    return review
+
+
+def _slim(side: dict[str, Any]) -> dict[str, Any]:
+    return {k: v for k, v in side.items() if k != "cells"}

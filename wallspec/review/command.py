@@ -1,0 +1,125 @@
+"""`wallspec review OLD NEW`: run both specs on the same worlds and say whether the edit made
+the robot better or worse, where, and how sure that is. Exit 0 no regression, 1 a regression,
+2 bad input."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import tempfile
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+from wallspec.console import err, out
+from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, MAX_LAP_TIME_S
+from wallspec.verify.targets import IMPLEMENTATIONS
+
+
+def review(
+    old: Annotated[str, typer.Argument(help="the spec before the edit: a file or REV:PATH from git")],
+    new: Annotated[str, typer.Argument(help="the spec after the edit: a file or REV:PATH from git")],
+    rooms: Annotated[int, typer.Option("--rooms", help="seeded random rooms")] = 200,
+    seed: Annotated[int, typer.Option("--seed", help="first room seed, and the built-in worlds' seed")] = 0,
+    worlds: Annotated[str, typer.Option("--worlds", help="A,B (built-in names or world files) or all")] = "all",
+    noise: Annotated[float, typer.Option("--noise", help="lidar range noise sigma, metres")] = LIDAR_NOISE_M,
+    dropout: Annotated[float, typer.Option("--dropout", help="share of beams reading 0, NaN or inf")] = LIDAR_DROPOUT,
+    blind: Annotated[str, typer.Option("--blind", help="blind this sector for 1 s per run")] = "",
+    latency: Annotated[int, typer.Option("--latency", help="lidar latency, in scans")] = 0,
+    max_time: Annotated[float, typer.Option("--max-time", help="simulated seconds per run")] = MAX_LAP_TIME_S,
+    impl: Annotated[str, typer.Option("--impl", help="the one implementation to run")] = "c",
+    out_dir: Annotated[Path, typer.Option("--out", help="where the review files go")] = Path("reports/review"),
+    as_json: Annotated[bool, typer.Option("--json", help="print review.json on stdout")] = False,
+) -> None:
+    """Review a rule edit by what it does: semantic diff, rule grid with firing counts, paired
+    lap outcome with McNemar's test, why each failed run failed, the flipped worlds."""
+    from wallspec.cli import WELL_FORMEDNESS, emit_json, load_or_exit, writes_or_exit
+    from wallspec.sim.world import WorldError, builtin_world_names, resolve_world
+    from wallspec.sim_command import faults_or_exit
+    from wallspec.verify.checks import run_checks
+    from wallspec.verify.targets import BuildError
+    from wallspec.verify.verdict import problem_lines
+
+    from .collect import collect
+    from .render import verdict_line, write
+    from .runs import Place
+    from .source import SourceError, spec_file
+
+    for bad, message in (
+        (rooms < 0, f"--rooms {rooms}: use a number of rooms >= 0"),
+        (seed < 0, f"--seed {seed}: use a whole number >= 0"),
+        (not (math.isfinite(max_time) and max_time > 0), f"--max-time {max_time}: use a positive number of seconds"),
+        (
+            impl not in IMPLEMENTATIONS,
+            f"--impl: unknown implementation '{impl}' — use one of {', '.join(IMPLEMENTATIONS)}",
+        ),
+    ):
+        if bad:
+            err.print(f"review: {message}", markup=False)
+            raise typer.Exit(2)
+    with tempfile.TemporaryDirectory(prefix="wallspec-review-") as scratch:
+        try:
+            paths = [spec_file(arg, Path(scratch) / side) for arg, side in ((old, "old"), (new, "new"))]
+        except SourceError as e:
+            err.print(str(e), markup=False)
+            raise typer.Exit(2) from None
+        specs = (load_or_exit(paths[0]), load_or_exit(paths[1]))
+        broken = [line for s in specs for line in problem_lines(run_checks(s, WELL_FORMEDNESS))]
+        if broken:
+            for line in broken:
+                err.print(line, markup=False)
+            raise typer.Exit(2)
+        faults = faults_or_exit(specs[1], noise, dropout, blind, latency)
+        names = (
+            builtin_world_names()
+            if worlds.strip() == "all"
+            else tuple(w.strip() for w in worlds.split(",") if w.strip())
+        )
+        try:
+            for name in names:
+                resolve_world(name)
+        except WorldError as e:
+            err.print(str(e), markup=False)
+            raise typer.Exit(2) from None
+        places = [Place(world=n) for n in names] + [Place(room=seed + i) for i in range(rooms)]
+        seeds = [seed] * len(names) + [seed + i for i in range(rooms)]
+        if not places:
+            err.print("review: no worlds to run — give --worlds or --rooms N", markup=False)
+            raise typer.Exit(2)
+        with Progress(
+            TextColumn("review"),
+            BarColumn(),
+            TextColumn("{task.completed}/{task.total} worlds x 2 specs"),
+            TimeElapsedColumn(),
+            console=err,
+            disable=as_json and not sys.stderr.isatty(),
+        ) as bar:
+            task = bar.add_task("review", total=len(places))
+            try:
+                result = collect(
+                    specs,
+                    (old, new),
+                    places,
+                    seeds,
+                    impl=impl,
+                    faults=faults,
+                    max_time_s=max_time,
+                    out_dir=out_dir,
+                    generated=Path("generated"),
+                    build=Path("build"),
+                    progress=lambda done, _total: bar.update(task, completed=done),
+                )
+            except BuildError as e:
+                err.print(f"{impl}: cannot build the generated target — {e}", markup=False)
+                raise typer.Exit(2) from None
+            with writes_or_exit(out_dir):
+                written = write(result, out_dir)
+    if as_json:
+        emit_json(json.loads(written[2].read_text(encoding="utf-8")))
+    else:
+        out.print(verdict_line(result), markup=False, soft_wrap=True)
+        out.print(f"wrote {', '.join(str(p) for p in written)}", markup=False, soft_wrap=True)
+    raise typer.Exit(1 if result.data["verdict"] == "worse" else 0)
