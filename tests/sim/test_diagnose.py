@@ -1,0 +1,97 @@
+"""Each failure reason on a world built for it, from a real closed-loop run."""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from pathlib import Path
+
+import pytest
+
+from wallspec.sim.campaign import Faults
+from wallspec.sim.controllers import controller, robot_from_spec
+from wallspec.sim.diagnose import REASONS, Diagnosis, diagnose
+from wallspec.sim.run import RunResult, simulate
+from wallspec.sim.world import World, builtin_world, load_world, parse_world
+from wallspec.spec import load
+
+ROOT = Path(__file__).resolve().parents[2]
+PAPER = ROOT / "spec" / "wall_following.yaml"
+BOX = """name: box
+walls:
+  - [[0, 0], [4, 0], [4, 4], [0, 4]]
+start: {x: 2.0, y: 2.0, heading_deg: 0}
+"""
+
+
+def _spec_with_every_cell(tmp_path: Path, action: str) -> Path:
+    """The paper spec with every Table 1 cell set to one action (and no tie-breaks needed)."""
+    text = PAPER.read_text(encoding="utf-8")
+    head, table = text.split("\ntable:\n", 1)
+    table, tail = table.split("\n\n", 1)
+    rows = re.sub(r"^(    [1-8]): \[.*\]$", rf"\1: [{', '.join([action] * 8)}]", table, flags=re.M)
+    assert rows.count(action) == 64
+    path = tmp_path / f"all_{action}.yaml"
+    path.write_text(f"{head}\ntable:\n{rows}\n\n{tail}", encoding="utf-8")
+    return path
+
+
+def _run(spec_path: Path, world: World, seed: int, max_time_s: float) -> tuple[RunResult, Diagnosis | None]:
+    spec = load(spec_path)
+    robot = robot_from_spec(spec)
+    ctl = controller("reference", spec)
+    r = simulate(
+        world, robot, ctl, impl="reference", seed=seed, max_time_s=max_time_s, config=Faults(0, 0).config(seed)
+    )
+    return r, diagnose(r, world, dict(robot.motions))
+
+
+def test_collision_driving_straight_into_a_wall(tmp_path: Path) -> None:
+    r, why = _run(_spec_with_every_cell(tmp_path, "forward"), parse_world(BOX), 0, 30)
+    assert why is not None and why.reason == "collision"
+    assert 0 < why.at_s < 10  # 1.82 m to the wall at 0.2 m/s: contact after about 9 s
+    assert r.contacts[int(why.at_s * 10)] > 0 and r.contacts[int(why.at_s * 10) - 1] == 0
+
+
+def test_spinning_turning_on_the_spot(tmp_path: Path) -> None:
+    _, why = _run(_spec_with_every_cell(tmp_path, "left"), parse_world(BOX), 0, 60)
+    assert why is not None and why.reason == "spinning" and why.at_s == 0.0
+
+
+@pytest.mark.parametrize(
+    ("room", "reason", "window"),
+    [
+        ("room-6", "dithering", (60, 120)),
+        ("room-48", "wrong_heading", (200, 350)),
+        ("room-19", "never_back", (150, 300)),
+    ],
+)
+def test_reasons_in_the_hard_rooms(room: str, reason: str, window: tuple[float, float]) -> None:
+    world = load_world(ROOT / "sim" / "worlds" / "hard" / f"{room}.yaml")
+    _, why = _run(PAPER, world, int(room.split("-")[1]), 600)
+    assert why is not None and why.reason == reason
+    assert window[0] < why.at_s < window[1]
+
+
+def test_timeout_before_one_boundary_length() -> None:
+    r, why = _run(PAPER, builtin_world("simple_room"), 0, 20)
+    assert why is not None and why.reason == "timeout" and why.at_s == pytest.approx(r.t[-1])
+
+
+def test_incomplete_coverage_when_the_verdict_refuses_a_closed_lap() -> None:
+    """A lap verdict with a coverage requirement can say no where the lap closed: the reason
+    is then incomplete_coverage, at the lap's time (the verdict is taken from the run)."""
+    world = builtin_world("corners")
+    r, why = _run(PAPER, world, 0, 900)
+    assert why is None and r.lap_index is not None
+    refused = dataclasses.replace(r, lap_completed=False)
+    why = diagnose(refused, world, dict(robot_from_spec(load(PAPER)).motions))
+    assert why is not None and why.reason == "incomplete_coverage" and why.at_s == pytest.approx(r.t[r.lap_index])
+
+
+def test_every_reason_is_documented() -> None:
+    import wallspec.sim.diagnose as module
+
+    assert module.__doc__ is not None
+    for reason in REASONS:
+        assert f"``{reason}``" in module.__doc__

@@ -1,0 +1,142 @@
+"""`wallspec review OLD NEW` end to end: real runs of the C target, few worlds, short runs."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+
+from tests.conftest import PAPER, ROOT, run_cli
+
+FEW = ("--rooms", "2", "--max-time", "200")
+ROW_2 = "    2: [forward, forward, forward, right, forward, right, fx, fx]"
+ROW_1 = "    1: [forward, left, fx, right, left, right, fx, fx]"
+
+
+def _review(
+    old: str, new: str, out: Path, *extra: str, cwd: Path = ROOT
+) -> tuple[subprocess.CompletedProcess[str], dict]:  # type: ignore[type-arg]
+    proc = run_cli("review", old, new, *FEW, "--out", str(out), *extra, cwd=cwd)
+    data = json.loads((out / "review.json").read_text(encoding="utf-8")) if (out / "review.json").exists() else {}
+    return proc, data
+
+
+def test_self_review_is_no_significant_change(tmp_path: Path) -> None:
+    proc, data = _review(str(PAPER), str(PAPER), tmp_path / "r")
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.splitlines()[0].startswith("no significant change:")
+    assert (tmp_path / "r" / "review.md").read_text(encoding="utf-8").startswith("# no significant change:")
+    assert data["verdict"] == "no significant change" and data["flips"] == [] and data["outcome"]["mcnemar_p"] == 1.0
+    assert data["outcome"]["worlds"] == 7  # five built-in worlds and two rooms
+    assert all(r["old"]["actions_sha256"] == r["new"]["actions_sha256"] for r in data["runs"])
+    old = sum(c["old_count"] for rows in data["grid"]["directions"].values() for row in rows for c in row["cells"])
+    new = sum(c["new_count"] for rows in data["grid"]["directions"].values() for row in rows for c in row["cells"])
+    assert old == new > 0
+
+
+def test_a_lap_breaking_edit_is_worse_and_lists_the_broken_rooms(
+    tmp_path: Path, edited_spec: Callable[..., Path]
+) -> None:
+    broken = edited_spec((ROW_2, "    2: [right, right, right, right, right, right, fx, fx]"))
+    proc, data = _review(str(PAPER), str(broken), tmp_path / "r")
+    assert proc.returncode == 1, proc.stderr
+    assert proc.stdout.startswith("worse:")
+    assert data["verdict"] == "worse" and data["outcome"]["broken"]
+    md = (tmp_path / "r" / "review.md").read_text(encoding="utf-8")
+    assert f"broken by NEW: {', '.join(data['outcome']['broken'])}" in md
+    for flip in data["flips"]:
+        assert (tmp_path / "r" / flip["figures"][0]).stat().st_size > 1000
+        assert "--spec" in flip["replay"]["new"]
+    reasons = {r["new"]["failure"]["reason"] for r in data["runs"] if r["new"]["failure"]}
+    assert reasons and reasons <= {
+        "collision",
+        "timeout",
+        "spinning",
+        "dithering",
+        "never_back",
+        "wrong_heading",
+        "incomplete_coverage",
+    }
+
+
+def test_an_edit_that_never_fires_gets_the_warning(tmp_path: Path, edited_spec: Callable[..., Path]) -> None:
+    # k = 8 (dead end) after k1 = 2 and k1 = 4: the robot never meets a dead end right after a wall
+    edit = edited_spec(
+        ("    8: [fx, right, fx, left, right, left, fx, fx]", "    8: [fx, left, fx, right, right, left, fx, fx]")
+    )
+    proc, data = _review(str(PAPER), str(edit), tmp_path / "r", "--rooms", "0", "--worlds", "corners")
+    assert proc.returncode in (0, 1), proc.stderr
+    silent = {(c["k"], c["k1"], c["direction"]) for c in data["not_exercised"]}
+    changed = {(c["k"], c["k1"], c["direction"]) for c in data["diff"]["changes"]}
+    assert silent and silent <= changed
+    counts = {
+        (c["k"], c["k1"], way): c["old_count"] + c["new_count"]
+        for way, rows in data["grid"]["directions"].items()
+        for row in rows
+        for c in row["cells"]
+    }
+    assert all(counts[cell] == 0 for cell in silent)
+    md = (tmp_path / "r" / "review.md").read_text(encoding="utf-8")
+    assert "this edit is not exercised by any simulated room" in md
+
+
+def test_lcov_counts_the_table_rows_of_the_spec(tmp_path: Path) -> None:
+    proc, _ = _review(str(PAPER), str(PAPER), tmp_path / "r", "--rooms", "0", "--worlds", "corners")
+    assert proc.returncode == 0, proc.stderr
+    text = (tmp_path / "r" / "review.lcov").read_text(encoding="utf-8")
+    assert text.startswith("TN:review\nSF:") and text.rstrip().endswith("end_of_record")
+    lines = PAPER.read_text(encoding="utf-8").splitlines()
+    row2 = next(i for i, line in enumerate(lines, start=1) if line == ROW_2)
+    da = dict(tuple(map(int, line[3:].split(","))) for line in text.splitlines() if line.startswith("DA:"))
+    assert da[row2] > 0  # following the left wall of corners
+    assert sum(line.startswith(f"BRDA:{row2},0,") for line in text.splitlines()) == 16
+
+
+def _git(repo: Path, *args: str) -> None:
+    subprocess.run(["git", "-C", str(repo), *args], check=True, capture_output=True)
+
+
+def test_rev_path_from_a_real_git_repository(tmp_path: Path, edited_spec: Callable[..., Path]) -> None:
+    repo = tmp_path / "repo"
+    (repo / "spec").mkdir(parents=True)
+    shutil.copy(PAPER, repo / "spec" / "rules.yaml")
+    _git(repo, "init", "-q", "-b", "main")
+    _git(repo, "-c", "user.name=t", "-c", "user.email=t@t", "add", ".")
+    _git(repo, "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "paper")
+    edit = edited_spec((ROW_1, "    1: [forward, left, fx, right, forward, forward, fx, fx]"))
+    shutil.copy(edit, repo / "spec" / "rules.yaml")
+    out = tmp_path / "r"
+    proc = run_cli(
+        "review", "main:spec/rules.yaml", "spec/rules.yaml", "--rooms", "0", "--worlds", "corners",
+        "--max-time", "200", "--out", str(out), cwd=repo,
+    )  # fmt: skip
+    assert proc.returncode in (0, 1), proc.stderr
+    data = json.loads((out / "review.json").read_text(encoding="utf-8"))
+    assert data["old"]["spec"] == "main:spec/rules.yaml"
+    assert len(data["diff"]["changes"]) == 4
+    assert (out / "specs" / "old.yaml").read_bytes() == PAPER.read_bytes()
+
+
+@pytest.mark.parametrize(
+    ("old", "needle"),
+    [
+        ("nosuchrev:spec/rules.yaml", "nosuchrev:spec/rules.yaml: "),
+        ("main:spec/nothere.yaml", "main:spec/nothere.yaml: "),
+    ],
+)
+def test_a_bad_revision_or_path_is_one_line_and_exit_2(tmp_path: Path, old: str, needle: str) -> None:
+    repo = tmp_path / "repo"
+    (repo / "spec").mkdir(parents=True)
+    shutil.copy(PAPER, repo / "spec" / "rules.yaml")
+    _git(repo, "init", "-q", "-b", "main")
+    _git(repo, "-c", "user.name=t", "-c", "user.email=t@t", "add", ".")
+    _git(repo, "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "paper")
+    proc = run_cli("review", old, "spec/rules.yaml", "--out", str(tmp_path / "r"), cwd=repo)
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(needle) and " — " in lines[0]
+    assert not (tmp_path / "r").exists()
