@@ -89,6 +89,19 @@ def plot_k(result: RunResult, stem: str | Path) -> list[Path]:
     return _save(fig, Path(stem))
 
 
+def plot_fx(result: RunResult, stem: str | Path) -> list[Path]:
+    """The rotation counter f_x the controller decided with, per scan."""
+    fig = Figure(figsize=(9, 3))
+    ax = fig.add_subplot()
+    ax.step(result.t, result.fx, where="post", lw=0.8, color="tab:purple")
+    ax.axhline(0, color="0.5", lw=0.6)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("f_x")
+    ax.set_title(f"{result.world} / {result.impl}: rotation counter f_x")
+    ax.grid(alpha=0.3)
+    return _save(fig, Path(stem))
+
+
 def plot_decisions(
     result: RunResult,
     stem: str | Path,

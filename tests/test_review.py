@@ -91,7 +91,7 @@ def test_lcov_counts_the_table_rows_of_the_spec(tmp_path: Path) -> None:
     assert text.startswith("TN:review\nSF:") and text.rstrip().endswith("end_of_record")
     lines = PAPER.read_text(encoding="utf-8").splitlines()
     row2 = next(i for i, line in enumerate(lines, start=1) if line == ROW_2)
-    da = dict(tuple(map(int, line[3:].split(","))) for line in text.splitlines() if line.startswith("DA:"))
+    da = {int(a): int(b) for a, b in (line[3:].split(",") for line in text.splitlines() if line.startswith("DA:"))}
     assert da[row2] > 0  # following the left wall of corners
     assert sum(line.startswith(f"BRDA:{row2},0,") for line in text.splitlines()) == 16
 

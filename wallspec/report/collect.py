@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import base64
 import contextlib
+import re
 import tempfile
 import time
+from collections import Counter
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
@@ -21,6 +23,8 @@ from wallspec.codegen import GENERATOR
 from wallspec.codegen.generate import render_all
 from wallspec.codegen.vectors import expand, vectors
 from wallspec.codegen.writer import stale
+from wallspec.review.cells import Cell, from_rows, grid, lcov
+from wallspec.review.stats import mcnemar_exact
 from wallspec.sim.robot import MAX_LAP_TIME_S
 from wallspec.spec import Spec, load
 from wallspec.spec.jsonable import finite
@@ -43,6 +47,8 @@ class Report:
     generator: str = GENERATOR
     sections: dict[str, dict[str, Any]] = field(default_factory=dict)
     plots: dict[str, str] = field(default_factory=dict)  # name -> PNG as base64, for the HTML
+    grid: dict[str, Any] = field(default_factory=dict)  # the rule grid with the laps' firing counts
+    lcov: str = ""  # per-cell coverage of the laps against the spec's lines (report.lcov)
 
     @property
     def passed(self) -> bool:
@@ -115,14 +121,28 @@ def check_stage(spec: Spec) -> dict[str, Any]:
     return {"verdict": "pass" if ok else "fail", "items": [r.as_json() for r in results], "contradicted": notes}
 
 
+def generated_from(generated: Path) -> tuple[str, str] | None:
+    """(spec path, sha256) named in generated/MANIFEST's header, or None without one."""
+    manifest = generated / "MANIFEST"
+    head = manifest.read_text(encoding="utf-8").split("\n", 1)[0] if manifest.is_file() else ""
+    match = re.search(r" from (.+) \(sha256 ([0-9a-f]{64})\)", head)
+    return (match.group(1), match.group(2)) if match else None
+
+
 def drift_stage(spec: Spec, generated: Path) -> dict[str, Any]:
+    """Is generated/ made from this spec? A candidate spec (another file) is reported as
+    such and its targets are built under build/; the spec generated/ names must match it."""
     files = render_all(spec)
-    wrong = stale(generated, files)
+    origin = generated_from(generated)
+    same_file = origin is not None and Path(origin[0]).resolve() == Path(spec.path).resolve()
+    wrong = stale(generated, files) if same_file or origin is None else []
     return {
         "verdict": "pass" if not wrong else "fail",
         "directory": str(generated),
         "stale": wrong,
         "files": len(files),
+        "made_from_this_spec": origin is not None and origin[1] == spec.sha256 and not wrong,
+        "generated_from": f"{origin[0]} (sha256 {origin[1][:12]})" if origin else None,
     }
 
 
@@ -203,10 +223,13 @@ class LapJob:
     plot: bool
 
 
-def _lap_job(job: LapJob) -> tuple[dict[str, Any], str | None]:
-    """One closed-loop run (in a worker process): its summary and, if asked, the trajectory PNG."""
+def _lap_job(job: LapJob) -> tuple[dict[str, Any], dict[str, str]]:
+    """One closed-loop run (in a worker process): its summary with the failure reason and the
+    cells that fired, and, if asked, its trajectory, k(t), decision and f_x plots as PNG."""
+    from wallspec.review.cells import as_rows, fired
     from wallspec.sim.controllers import controller, robot_from_spec
-    from wallspec.sim.plots import plot_trajectory
+    from wallspec.sim.diagnose import diagnose
+    from wallspec.sim.plots import plot_decisions, plot_fx, plot_k, plot_trajectory
     from wallspec.sim.run import simulate
     from wallspec.sim.world import builtin_world
 
@@ -216,15 +239,26 @@ def _lap_job(job: LapJob) -> tuple[dict[str, Any], str | None]:
         ctl = controller(job.impl, spec, Path(job.generated), Path(job.build))
         result = simulate(world, robot_from_spec(spec), ctl, impl=job.impl, seed=0, max_time_s=job.max_time_s)
     except (BuildError, OSError, ValueError) as e:
-        return {"world": job.world, "impl": job.impl, "verdict": "fail", "error": str(e)}, None
+        return {"world": job.world, "impl": job.impl, "verdict": "fail", "error": str(e)}, {}
     summary = {**result.summary(), "spec_sha256": spec.sha256, "spec": spec.path}
     summary["verdict"] = "pass" if result.lap_completed else "fail"
-    png = None
+    why = diagnose(result, world, dict(robot_from_spec(spec).motions))
+    summary["failure"] = why.as_json() if why else None
+    summary["cells"] = as_rows(fired(result, spec))
+    pngs = {}
     if job.plot:
+        names = {a.code: a.name for a in spec.actions}
         with tempfile.TemporaryDirectory() as tmp:
-            paths = plot_trajectory(result, world, Path(tmp) / "trajectory")
-            png = base64.b64encode(next(p for p in paths if p.suffix == ".png").read_bytes()).decode()
-    return summary, png
+            figures = {
+                "trajectory": plot_trajectory(result, world, Path(tmp) / "trajectory"),
+                "k(t)": plot_k(result, Path(tmp) / "k"),
+                "decisions": plot_decisions(result, Path(tmp) / "decisions", action_names=names),
+                "f_x(t)": plot_fx(result, Path(tmp) / "fx"),
+            }
+            for name, paths in figures.items():
+                png = next(p for p in paths if p.suffix == ".png")
+                pngs[f"{name} {job.world}"] = base64.b64encode(png.read_bytes()).decode()
+    return summary, pngs
 
 
 def lap_stage(spec: Spec, options: Options, report: Report, progress: Progress) -> dict[str, Any]:
@@ -237,12 +271,17 @@ def lap_stage(spec: Spec, options: Options, report: Report, progress: Progress) 
         for impl in LAP_IMPLS
     ]
     items = []
+    counts: Counter[Cell] = Counter()
     with ProcessPoolExecutor(max_workers=2) as pool:
-        for summary, png in pool.map(_lap_job, jobs):
+        for summary, pngs in pool.map(_lap_job, jobs):
             progress(f"lap {summary['world']} x {summary['impl']}: {summary['verdict']}")
+            cells = summary.pop("cells", [])
+            if summary["impl"] == LAP_IMPLS[0]:  # the targets act alike: count one target's laps
+                counts.update(from_rows(cells))
             items.append(summary)
-            if png:
-                report.plots[f"trajectory {summary['world']}"] = png
+            report.plots.update(pngs)
+    report.grid = grid(spec, spec, counts, counts, set())
+    report.lcov = lcov(spec, counts, spec.path, "report")
     hashes = {
         w: {i["actions_sha256"] for i in items if i["world"] == w and "actions_sha256" in i} for w in options.worlds
     }
@@ -266,7 +305,38 @@ def baseline_stage(spec: Spec, options: Options, progress: Progress) -> dict[str
             items.append({"world": summary["world"], "rule_base": label, **{k: summary.get(k) for k in keys}})
     items.sort(key=lambda i: i["world"])  # each world's two rule bases side by side
     errors = [i for i in items if i.get("error")]
-    return {"verdict": "fail" if errors else "pass", "items": items, "baseline_spec": str(BASELINE_SPEC)}
+    return {
+        "verdict": "fail" if errors else "pass",
+        "items": items,
+        "baseline_spec": str(BASELINE_SPEC),
+        "statement": history_statement(items),
+    }
+
+
+def history_statement(items: list[dict[str, Any]]) -> str:
+    """Did history beat current-only in these worlds, by how much, and by which test."""
+    by_world: dict[str, dict[str, dict[str, Any]]] = {}
+    for i in items:
+        by_world.setdefault(i["world"], {})["history" if i["rule_base"].startswith("history") else "current"] = i
+    pairs = [w for w in by_world.values() if len(w) == 2]
+    n = len(pairs)
+    h = sum(bool(w["history"]["lap_completed"]) for w in pairs)
+    c = sum(bool(w["current"]["lap_completed"]) for w in pairs)
+    only_h = sum(bool(w["history"]["lap_completed"]) and not w["current"]["lap_completed"] for w in pairs)
+    only_c = sum(bool(w["current"]["lap_completed"]) and not w["history"]["lap_completed"] for w in pairs)
+    p = mcnemar_exact(only_h, only_c)
+    both = [w for w in pairs if w["history"]["lap_completed"] and w["current"]["lap_completed"]]
+    text = (
+        f"History {'beat' if h > c else 'did not beat'} current-only in these {n} worlds: strict laps "
+        f"{h}/{n} against {c}/{n} ({only_h} lapped only with history, {only_c} only without); "
+        f"McNemar's exact test p = {p:.3g}, "
+        + ("significant at 5 %" if p < 0.05 else "not significant at 5 % over this few worlds")
+    )
+    if both:
+        gain = sum(w["current"]["lap_time_s"] - w["history"]["lap_time_s"] for w in both) / len(both)
+        sense = "shorter" if gain >= 0 else "longer"
+        text += f"; where both lapped, history's lap was {abs(gain):.1f} s {sense} on average"
+    return f"{text}."
 
 
 @dataclass(frozen=True)

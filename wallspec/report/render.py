@@ -102,6 +102,7 @@ def write(report: Report, out: Path) -> list[Path]:
         "report.html": _HTML.get_template("report.html.j2").render(context).encode(),
         "junit.xml": junit(report),
         "report.json": (json.dumps(report.as_json(), indent=2, allow_nan=False, default=str) + "\n").encode(),
+        **({"report.lcov": report.lcov.encode()} if report.lcov else {}),
     }
     write_tree(out, files)
     return [out / name for name in files]
