@@ -45,11 +45,28 @@ console = Console(width=120)
 rows: list[dict[str, Any]] = []
 
 
-def record(area: str, figure: str, value: float, unit: str, baseline: float | None = None,
-           target: str = "", met: bool | None = None) -> None:
+def record(
+    area: str,
+    figure: str,
+    value: float,
+    unit: str,
+    baseline: float | None = None,
+    target: str = "",
+    met: bool | None = None,
+) -> None:
     ratio = value / baseline if baseline else None
-    rows.append({"area": area, "figure": figure, "value": value, "unit": unit, "baseline": baseline,
-                 "ratio": ratio, "target": target, "met": met})
+    rows.append(
+        {
+            "area": area,
+            "figure": figure,
+            "value": value,
+            "unit": unit,
+            "baseline": baseline,
+            "ratio": ratio,
+            "target": target,
+            "met": met,
+        }
+    )
 
 
 def median_time(fn: Callable[[], object], runs: int = 5) -> float:
@@ -65,15 +82,14 @@ def bench_checker() -> None:
     wallspec = str(Path(sys.executable).with_name("wallspec"))
     python_start = median_time(lambda: subprocess.run([sys.executable, "-c", "import z3"], check=True))
     check = median_time(lambda: subprocess.run([wallspec, "check"], cwd=ROOT, check=True, capture_output=True))
-    record("checker", "wallspec check, paper spec, with start-up", check, "s", python_start,
-           "< 2 s", check < 2.0)
+    record("checker", "wallspec check, paper spec, with start-up", check, "s", python_start, "< 2 s", check < 2.0)
     with tempfile.TemporaryDirectory() as tmp:
         base = None
         for n in range(3, 7):
             spec = load(write(synthetic(n), Path(tmp) / f"s{n}.yaml"))
             seconds = median_time(partial(run_checks, spec), runs=3 if n < 6 else 1)
             base = base or seconds
-            record("checker", f"all checks, {n} sensors / {2 ** n} states", seconds, "s", base)
+            record("checker", f"all checks, {n} sensors / {2**n} states", seconds, "s", base)
 
 
 def bench_firmware() -> None:
@@ -88,19 +104,52 @@ def bench_firmware() -> None:
         for label, seqs in (("uniform random k", uniform), ("wall-following mix", wall)):
             gen = run_firmware(GENERATED / "c" / "wallfollow.c", GENERATED / "c", seqs, Path(tmp) / "g")
             base = run_firmware(NESTED_IF, GENERATED / "c", seqs, Path(tmp) / "b")
-            record("firmware", f"wf_step cycles mean ({label})", gen.cycles_mean, "cycles", base.cycles_mean,
-                   "<= 60", gen.cycles_mean <= 60)
+            record(
+                "firmware",
+                f"wf_step cycles mean ({label})",
+                gen.cycles_mean,
+                "cycles",
+                base.cycles_mean,
+                "<= 60",
+                gen.cycles_mean <= 60,
+            )
             record("firmware", f"wf_step cycles max ({label})", gen.cycles_max, "cycles", base.cycles_max)
-        record("firmware", "controller flash (code + tables)", gen.flash_bytes, "B", base.flash_bytes,
-               "<= 320", gen.flash_bytes <= 320)
-        record("firmware", "controller RAM (state + static)", gen.ram_bytes, "B", base.ram_bytes,
-               "<= 5", gen.ram_bytes <= 5)
+        record(
+            "firmware",
+            "controller flash (code + tables)",
+            gen.flash_bytes,
+            "B",
+            base.flash_bytes,
+            "<= 320",
+            gen.flash_bytes <= 320,
+        )
+        record(
+            "firmware",
+            "controller RAM (state + static)",
+            gen.ram_bytes,
+            "B",
+            base.ram_bytes,
+            "<= 5",
+            gen.ram_bytes <= 5,
+        )
 
 
 def _native_rate(objects: list[str], tmp: Path, name: str, extra: list[str] | None = None) -> float:
     exe = tmp / name
-    subprocess.run(["gcc", "-O2", "-std=c99", f"-I{GENERATED / 'c'}", str(ROOT / "tests" / "bench" / "decide_bench.c"),
-                    *objects, "-o", str(exe), *(extra or [])], check=True)
+    subprocess.run(
+        [
+            "gcc",
+            "-O2",
+            "-std=c99",
+            f"-I{GENERATED / 'c'}",
+            str(ROOT / "tests" / "bench" / "decide_bench.c"),
+            *objects,
+            "-o",
+            str(exe),
+            *(extra or []),
+        ],
+        check=True,
+    )
     rates = []
     for _ in range(5):
         out = subprocess.run([str(exe), "200000000"], check=True, capture_output=True, text=True).stdout.split()
@@ -117,8 +166,15 @@ def bench_host() -> None:
         record("host", "C wf_decide", c_rate / 1e6, "M calls/s", baseline / 1e6, ">= 200", c_rate >= 200e6)
         lib = build_rust(spec, GENERATED, BUILD)
         rust_rate = _native_rate([str(lib.absolute())], tmp, "rust")  # no soname: linked by its full path
-        record("host", "Rust wf_decide (cdylib)", rust_rate / 1e6, "M calls/s", baseline / 1e6, ">= 200",
-               rust_rate >= 200e6)
+        record(
+            "host",
+            "Rust wf_decide (cdylib)",
+            rust_rate / 1e6,
+            "M calls/s",
+            baseline / 1e6,
+            ">= 200",
+            rust_rate >= 200e6,
+        )
     module = load_python(spec, GENERATED)
     from wallspec.spec.semantics import decide as reference_decide
 
@@ -132,8 +188,7 @@ def bench_host() -> None:
 
     python_rate = rate(module.decide)
     reference_rate = rate(lambda k, k1, fx: reference_decide(spec, k, k1, fx))
-    record("host", "Python decide", python_rate / 1e6, "M calls/s", reference_rate / 1e6, ">= 2",
-           python_rate >= 2e6)
+    record("host", "Python decide", python_rate / 1e6, "M calls/s", reference_rate / 1e6, ">= 2", python_rate >= 2e6)
 
 
 def bench_sim() -> None:
@@ -184,10 +239,15 @@ def main() -> int:
     for column in ("area", "figure", "value", "baseline", "ratio", "target", "met"):
         table.add_column(column)
     for r in rows:
-        table.add_row(r["area"], r["figure"], f"{r['value']:.4g} {r['unit']}",
-                      "" if r["baseline"] is None else f"{r['baseline']:.4g}",
-                      "" if r["ratio"] is None else f"{r['ratio']:.2f}x", r["target"],
-                      {True: "[green]yes[/]", False: "[red]NO[/]", None: ""}[r["met"]])
+        table.add_row(
+            r["area"],
+            r["figure"],
+            f"{r['value']:.4g} {r['unit']}",
+            "" if r["baseline"] is None else f"{r['baseline']:.4g}",
+            "" if r["ratio"] is None else f"{r['ratio']:.2f}x",
+            r["target"],
+            {True: "[green]yes[/]", False: "[red]NO[/]", None: ""}[r["met"]],
+        )
     console.print(table)
     BUILD.mkdir(exist_ok=True)
     (BUILD / "bench.json").write_text(json.dumps(rows, indent=2) + "\n")

@@ -148,8 +148,7 @@ def test_caster_matches_pymunk_in_builtin_worlds(name: str) -> None:
 
 def test_out_of_range_is_inf() -> None:
     world = parse_world(
-        "name: big\nwalls:\n  - [[0, 0], [30, 0], [30, 30], [0, 30]]\n"
-        "start: {x: 1, y: 15, heading_deg: 0}\n"
+        "name: big\nwalls:\n  - [[0, 0], [30, 0], [30, 30], [0, 30]]\nstart: {x: 1, y: 15, heading_deg: 0}\n"
     )
     r = RayCaster.from_world(world, WALL_RADIUS_M, BEAMS, RANGE).cast(1.0, 15.0, 0.0)
     assert np.isinf(r[0])  # 29 m ahead, beyond range

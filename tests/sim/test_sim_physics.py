@@ -15,10 +15,7 @@ from wallspec.sim.robot import Controller
 from wallspec.sim.run import simulate
 from wallspec.sim.world import WALL_RADIUS_M, builtin_world, parse_world
 
-ROOM = parse_world(
-    "name: box\nwalls:\n  - [[0, 0], [6, 0], [6, 4], [0, 4]]\n"
-    "start: {x: 3, y: 2, heading_deg: 0}\n"
-)
+ROOM = parse_world("name: box\nwalls:\n  - [[0, 0], [6, 0], [6, 4], [0, 4]]\nstart: {x: 3, y: 2, heading_deg: 0}\n")
 
 
 def physics() -> PhysicsWorld:
@@ -59,20 +56,16 @@ def test_walls_stop_the_robot_and_count_begin_events() -> None:
 
 def test_forward_controller_collides(constant_controller: Callable[[int], Controller]) -> None:
     world = builtin_world("simple_room")
-    r = simulate(world, paper_robot(), constant_controller(FORWARD), impl="const",
-                 seed=0, max_time_s=40.0)
+    r = simulate(world, paper_robot(), constant_controller(FORWARD), impl="const", seed=0, max_time_s=40.0)
     assert r.collisions > 0
     assert not r.lap_completed
     assert r.min_clearance_m < 0.01
 
 
 @pytest.mark.parametrize("action", [LEFT, RIGHT])
-def test_turning_in_place_never_collides(
-    constant_controller: Callable[[int], Controller], action: int
-) -> None:
+def test_turning_in_place_never_collides(constant_controller: Callable[[int], Controller], action: int) -> None:
     world = builtin_world("simple_room")
-    r = simulate(world, paper_robot(), constant_controller(action), impl="const", seed=0,
-                 max_time_s=40.0)
+    r = simulate(world, paper_robot(), constant_controller(action), impl="const", seed=0, max_time_s=40.0)
     assert r.collisions == 0
     assert r.path_length_m == pytest.approx(0.0, abs=1e-6)
     turned = r.pose[-1, 2] - r.pose[0, 2]

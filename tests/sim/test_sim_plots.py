@@ -17,9 +17,7 @@ def test_plots(tmp_path: Path, rule_controller: Callable[[], Controller]) -> Non
     r = simulate(world, paper_robot(), rule_controller(), impl="py", seed=0, max_time_s=60.0)
     paths = plot_run(r, world, tmp_path)
     assert sorted(p.name for p in paths) == sorted(
-        f"complex_room_py_{kind}.{ext}"
-        for kind in ("trajectory", "k", "decisions")
-        for ext in ("png", "svg")
+        f"complex_room_py_{kind}.{ext}" for kind in ("trajectory", "k", "decisions") for ext in ("png", "svg")
     )
     for p in paths:
         head = p.read_bytes()[:200]

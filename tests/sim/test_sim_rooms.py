@@ -39,9 +39,7 @@ def test_generator_draws_every_kind_of_feature() -> None:
         sides.add(info.start_side)
         e = closed_edges(w.boundary)
         d = np.stack([e[:, 2] - e[:, 0], e[:, 3] - e[:, 1]], axis=1)
-        cos = np.abs((d * np.roll(d, -1, axis=0)).sum(1)) / (
-            np.hypot(*d.T) * np.hypot(*np.roll(d, -1, axis=0).T)
-        )
+        cos = np.abs((d * np.roll(d, -1, axis=0)).sum(1)) / (np.hypot(*d.T) * np.hypot(*np.roll(d, -1, axis=0).T))
         non_right_angle |= bool(np.any((cos > 0.05) & (cos < 0.999)))
     assert outlines == {"rectangle", "l-shape", "irregular"}
     assert features == {"notch", "alcove", "corridor"}

@@ -33,8 +33,7 @@ class Recorder:
 
 def test_pipeline_once_per_scan(rule_controller: Callable[[], Controller]) -> None:
     rec = Recorder(rule_controller())
-    r = simulate(builtin_world("simple_room"), paper_robot(), rec, impl="rec", seed=1,
-                 max_time_s=10.0)
+    r = simulate(builtin_world("simple_room"), paper_robot(), rec, impl="rec", seed=1, max_time_s=10.0)
     assert rec.calls == ["classify", "step"] * 100  # 10 Hz for 10 s
     assert all(len(f) == 3 for f in rec.flags)
     assert r.scans == 100 and len(r.k) == len(r.action) == len(r.t) == 100
@@ -46,8 +45,9 @@ def test_pipeline_once_per_scan(rule_controller: Callable[[], Controller]) -> No
 
 def test_physics_rate_is_configurable(rule_controller: Callable[[], Controller]) -> None:
     cfg = SimConfig(physics_hz=100.0)
-    r = simulate(builtin_world("simple_room"), paper_robot(), rule_controller(), impl="x",
-                 seed=1, max_time_s=5.0, config=cfg)
+    r = simulate(
+        builtin_world("simple_room"), paper_robot(), rule_controller(), impl="x", seed=1, max_time_s=5.0, config=cfg
+    )
     assert r.steps == 500
     with pytest.raises(ValueError, match="at least 50"):
         SimConfig(physics_hz=20.0)
@@ -59,8 +59,7 @@ def test_same_seed_same_actions(rule_controller: Callable[[], Controller]) -> No
     world = builtin_world("complex_room")
 
     def run(seed: int) -> RunResult:
-        return simulate(world, paper_robot(), rule_controller(), impl="py", seed=seed,
-                        max_time_s=60.0)
+        return simulate(world, paper_robot(), rule_controller(), impl="py", seed=seed, max_time_s=60.0)
 
     a, b, c = run(5), run(5), run(6)
     assert a.actions_sha256 == b.actions_sha256
@@ -73,20 +72,16 @@ def test_same_seed_same_actions(rule_controller: Callable[[], Controller]) -> No
 def test_noise_free_runs_are_seed_independent(rule_controller: Callable[[], Controller]) -> None:
     cfg = SimConfig(lidar=LidarConfig(noise_std_m=0.0, dropout=0.0))
     world = builtin_world("simple_room")
-    a = simulate(world, paper_robot(), rule_controller(), impl="py", seed=1, max_time_s=30.0,
-                 config=cfg)
-    b = simulate(world, paper_robot(), rule_controller(), impl="py", seed=2, max_time_s=30.0,
-                 config=cfg)
+    a = simulate(world, paper_robot(), rule_controller(), impl="py", seed=1, max_time_s=30.0, config=cfg)
+    b = simulate(world, paper_robot(), rule_controller(), impl="py", seed=2, max_time_s=30.0, config=cfg)
     assert a.actions_sha256 == b.actions_sha256
 
 
 def test_run_on_past_the_lap(rule_controller: Callable[[], Controller]) -> None:
     world = builtin_world("simple_room")
     cfg = SimConfig(stop_at_lap=False)
-    r = simulate(world, paper_robot(), rule_controller(), impl="py", seed=1, max_time_s=200.0,
-                 config=cfg)
-    stopped = simulate(world, paper_robot(), rule_controller(), impl="py", seed=1,
-                       max_time_s=200.0)
+    r = simulate(world, paper_robot(), rule_controller(), impl="py", seed=1, max_time_s=200.0, config=cfg)
+    stopped = simulate(world, paper_robot(), rule_controller(), impl="py", seed=1, max_time_s=200.0)
     assert r.sim_time_s == pytest.approx(200.0)
     assert r.lap_index == stopped.lap_index and r.lap_time_s == stopped.lap_time_s
     assert r.lap_completed
@@ -99,14 +94,20 @@ def test_actions_digest() -> None:
 
 def test_unknown_action_code_is_an_error(constant_controller: Callable[[int], Controller]) -> None:
     with pytest.raises(ValueError, match="action code 7"):
-        simulate(builtin_world("simple_room"), paper_robot(), constant_controller(7), impl="x",
-                 seed=0, max_time_s=1.0)
+        simulate(builtin_world("simple_room"), paper_robot(), constant_controller(7), impl="x", seed=0, max_time_s=1.0)
 
 
 def test_progress_is_reported(rule_controller: Callable[[], Controller]) -> None:
     seen: list[tuple[float, float]] = []
-    simulate(builtin_world("simple_room"), paper_robot(), rule_controller(), impl="x", seed=0,
-             max_time_s=30.0, progress=lambda t, m: seen.append((t, m)))
+    simulate(
+        builtin_world("simple_room"),
+        paper_robot(),
+        rule_controller(),
+        impl="x",
+        seed=0,
+        max_time_s=30.0,
+        progress=lambda t, m: seen.append((t, m)),
+    )
     assert seen[0] == pytest.approx((10.0, 30.0))
     assert seen[-1] == pytest.approx((30.0, 30.0))
 
@@ -114,19 +115,36 @@ def test_progress_is_reported(rule_controller: Callable[[], Controller]) -> None
 def test_summary_is_scalar() -> None:
     keys = set(RunResult.__dataclass_fields__)
     required = {
-        "world", "impl", "lap_completed", "paper_lap_completed", "lap_time_s", "collisions",
-        "path_length_m", "min_clearance_m", "wall_coverage", "repeated_path", "sim_time_s",
-        "wall_time_s", "real_time_factor", "steps", "actions_sha256", "time_physics_s",
-        "time_lidar_s", "time_controller_s", "t", "pose", "k", "k1", "action",
+        "world",
+        "impl",
+        "lap_completed",
+        "paper_lap_completed",
+        "lap_time_s",
+        "collisions",
+        "path_length_m",
+        "min_clearance_m",
+        "wall_coverage",
+        "repeated_path",
+        "sim_time_s",
+        "wall_time_s",
+        "real_time_factor",
+        "steps",
+        "actions_sha256",
+        "time_physics_s",
+        "time_lidar_s",
+        "time_controller_s",
+        "t",
+        "pose",
+        "k",
+        "k1",
+        "action",
     }
     assert required <= keys
 
 
 @pytest.mark.sim_lap
 @pytest.mark.parametrize("name", builtin_world_names())
-def test_stand_in_laps_each_builtin_world(
-    rule_controller: Callable[[], Controller], name: str
-) -> None:
+def test_stand_in_laps_each_builtin_world(rule_controller: Callable[[], Controller], name: str) -> None:
     world = builtin_world(name)
     robot: RobotConfig = paper_robot()
     r = simulate(world, robot, rule_controller(), impl="stand-in", seed=1, max_time_s=600.0)

@@ -40,8 +40,7 @@ def test_pinned_example_loads() -> None:
 
 def test_segments_are_optional_and_closing_vertex_may_repeat() -> None:
     w = parse_world(
-        "name: r\nwalls:\n  - [[0, 0], [4, 0], [4, 3], [0, 3], [0, 0]]\n"
-        "start: {x: 1, y: 1, heading_deg: 0}\n"
+        "name: r\nwalls:\n  - [[0, 0], [4, 0], [4, 3], [0, 3], [0, 0]]\nstart: {x: 1, y: 1, heading_deg: 0}\n"
     )
     assert len(w.boundary) == 4
 
@@ -83,8 +82,13 @@ def test_unknown_key() -> None:
 
 
 def test_unknown_key_in_start() -> None:
-    check(f"name: x\nwalls:\n  - {BOX}\nstart: {{x: 1, y: 3, heading: 90}}\n", 4, 21,
-          "unknown key 'heading'", "heading_deg")
+    check(
+        f"name: x\nwalls:\n  - {BOX}\nstart: {{x: 1, y: 3, heading: 90}}\n",
+        4,
+        21,
+        "unknown key 'heading'",
+        "heading_deg",
+    )
 
 
 def test_missing_key() -> None:
@@ -92,13 +96,17 @@ def test_missing_key() -> None:
 
 
 def test_coordinate_is_a_string() -> None:
-    check(f"name: x\nwalls:\n  - [[0, 0], [8, '0'], [8, 6], [0, 6]]\n{START}\n", 3, 18,
-          "walls[0] (polygon) point 1 y", "finite number")
+    check(
+        f"name: x\nwalls:\n  - [[0, 0], [8, '0'], [8, 6], [0, 6]]\n{START}\n",
+        3,
+        18,
+        "walls[0] (polygon) point 1 y",
+        "finite number",
+    )
 
 
 def test_coordinate_is_a_bool() -> None:
-    check(f"name: x\nwalls:\n  - {BOX}\nstart: {{x: true, y: 3, heading_deg: 90}}\n", 4, 12,
-          "start.x")
+    check(f"name: x\nwalls:\n  - {BOX}\nstart: {{x: true, y: 3, heading_deg: 90}}\n", 4, 12, "start.x")
 
 
 def test_coordinate_is_not_finite() -> None:
@@ -118,71 +126,86 @@ def test_walls_empty() -> None:
 
 
 def test_polygon_with_fewer_than_three_points() -> None:
-    check(f"name: x\nwalls:\n  - {BOX}\n  - [[1, 1], [2, 2]]\n{START}\n", 4, 5,
-          "walls[1] (polygon) has 2 distinct points", "at least 3")
+    check(
+        f"name: x\nwalls:\n  - {BOX}\n  - [[1, 1], [2, 2]]\n{START}\n",
+        4,
+        5,
+        "walls[1] (polygon) has 2 distinct points",
+        "at least 3",
+    )
 
 
 def test_polygon_degenerate_after_closing_vertex() -> None:
-    check(f"name: x\nwalls:\n  - {BOX}\n  - [[1, 1], [2, 2], [1, 1]]\n{START}\n", 4, 5,
-          "2 distinct points")
+    check(f"name: x\nwalls:\n  - {BOX}\n  - [[1, 1], [2, 2], [1, 1]]\n{START}\n", 4, 5, "2 distinct points")
 
 
 def test_point_with_three_coordinates() -> None:
-    check(f"name: x\nwalls:\n  - [[0, 0], [8, 0, 1], [8, 6]]\n{START}\n", 3, 14,
-          "point 1 has 3 coordinates")
+    check(f"name: x\nwalls:\n  - [[0, 0], [8, 0, 1], [8, 6]]\n{START}\n", 3, 14, "point 1 has 3 coordinates")
 
 
 def test_zero_length_edge() -> None:
-    check(f"name: x\nwalls:\n  - [[0, 0], [8, 0], [8, 0], [8, 6], [0, 6]]\n{START}\n", 3, 22,
-          "repeats point")
+    check(f"name: x\nwalls:\n  - [[0, 0], [8, 0], [8, 0], [8, 6], [0, 6]]\n{START}\n", 3, 22, "repeats point")
 
 
 def test_self_intersecting_polygon() -> None:
     # A bow tie: edge 1 ([8, 0] -> [0, 6]) crosses edge 3 ([8, 6] -> [0, 0]).
-    check(f"name: x\nwalls:\n  - [[0, 0], [8, 0], [0, 6], [8, 6]]\n{START}\n", 3, 30,
-          "self-intersects", "edge 1->2 meets edge 3->0")
+    check(
+        f"name: x\nwalls:\n  - [[0, 0], [8, 0], [0, 6], [8, 6]]\n{START}\n",
+        3,
+        30,
+        "self-intersects",
+        "edge 1->2 meets edge 3->0",
+    )
 
 
 def test_self_intersecting_obstacle() -> None:
-    check(f"name: x\nwalls:\n  - {BOX}\n  - [[3, 3], [4, 3], [3, 4], [4, 4]]\n{START}\n", 4, 30,
-          "walls[1] (polygon) self-intersects")
+    check(
+        f"name: x\nwalls:\n  - {BOX}\n  - [[3, 3], [4, 3], [3, 4], [4, 4]]\n{START}\n",
+        4,
+        30,
+        "walls[1] (polygon) self-intersects",
+    )
 
 
 def test_obstacle_outside_boundary() -> None:
-    check(f"name: x\nwalls:\n  - {BOX}\n  - [[9, 1], [10, 1], [10, 2]]\n{START}\n", 4, 6,
-          "outside the outer boundary")
+    check(f"name: x\nwalls:\n  - {BOX}\n  - [[9, 1], [10, 1], [10, 2]]\n{START}\n", 4, 6, "outside the outer boundary")
 
 
 def test_obstacle_crossing_boundary() -> None:
-    check(f"name: x\nwalls:\n  - {BOX}\n  - [[7, 1], [9, 1], [7, 2]]\n{START}\n", 4, 14,
-          "point 1 [9.0, 1.0] is outside")
+    check(
+        f"name: x\nwalls:\n  - {BOX}\n  - [[7, 1], [9, 1], [7, 2]]\n{START}\n", 4, 14, "point 1 [9.0, 1.0] is outside"
+    )
 
 
 def test_obstacle_edge_crossing_boundary_notch() -> None:
     # All obstacle vertices are inside the U-shaped boundary, but an edge crosses its notch.
     u = "[[0, 0], [8, 0], [8, 6], [5, 6], [5, 2], [3, 2], [3, 6], [0, 6]]"
-    check(f"name: x\nwalls:\n  - {u}\n  - [[2, 4], [6, 4], [6, 5], [2, 5]]\n{START}\n", 4, 6,
-          "crosses the outer boundary")
+    check(
+        f"name: x\nwalls:\n  - {u}\n  - [[2, 4], [6, 4], [6, 5], [2, 5]]\n{START}\n", 4, 6, "crosses the outer boundary"
+    )
 
 
 def test_thin_wall_outside_boundary() -> None:
-    check(f"name: x\nwalls:\n  - {BOX}\nsegments:\n  - [[1, 1], [9, 1]]\n{START}\n", 5, 14,
-          "thin wall", "outside")
+    check(f"name: x\nwalls:\n  - {BOX}\nsegments:\n  - [[1, 1], [9, 1]]\n{START}\n", 5, 14, "thin wall", "outside")
 
 
 def test_start_outside_boundary() -> None:
-    check(f"name: x\nwalls:\n  - {BOX}\nstart: {{x: 9, y: 3, heading_deg: 0}}\n", 4, 8,
-          "outside the outer boundary")
+    check(f"name: x\nwalls:\n  - {BOX}\nstart: {{x: 9, y: 3, heading_deg: 0}}\n", 4, 8, "outside the outer boundary")
 
 
 def test_start_inside_obstacle() -> None:
-    check(f"name: x\nwalls:\n  - {BOX}\n  - [[3, 2], [5, 2], [5, 4], [3, 4]]\n"
-          "start: {x: 4, y: 3, heading_deg: 0}\n", 5, 8, "inside obstacle walls[1]")
+    check(
+        f"name: x\nwalls:\n  - {BOX}\n  - [[3, 2], [5, 2], [5, 4], [3, 4]]\nstart: {{x: 4, y: 3, heading_deg: 0}}\n",
+        5,
+        8,
+        "inside obstacle walls[1]",
+    )
 
 
 def test_start_closer_to_a_wall_than_the_robot_radius() -> None:
-    err = check(f"name: x\nwalls:\n  - {BOX}\nstart: {{x: 0.15, y: 3, heading_deg: 90}}\n", 4, 8,
-                "less than the robot radius")
+    err = check(
+        f"name: x\nwalls:\n  - {BOX}\nstart: {{x: 0.15, y: 3, heading_deg: 90}}\n", 4, 8, "less than the robot radius"
+    )
     assert f"{DEFAULT_ROBOT_RADIUS_M}" in err.fix
 
 
