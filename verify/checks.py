@@ -79,8 +79,9 @@ def _int(model: z3.ModelRef, term: z3.ExprRef) -> int:
 
 
 class Checker:
-    def __init__(self, spec: Spec) -> None:
+    def __init__(self, spec: Spec, edited: frozenset[tuple[int, int, Direction]] = frozenset()) -> None:
         self.spec = spec
+        self.edited = edited  # cells the user changed: a failure that involves one names it first
         self.enc = Encoding(spec)
         self.k, self.k1 = z3.Int("k"), z3.Int("k1")
         self.cw = z3.Bool("cw")
@@ -229,7 +230,11 @@ class Checker:
         expect = z3.IntVal(HOLE)
         for a, b in mir.actions.items():
             expect = z3.If(act == self.spec.code(a), z3.IntVal(self.spec.code(b)), expect)
-        m = _solve(*pairing, mirrored != expect)
+        ways = {"cw": cw, "ccw": z3.Not(cw)}
+        edited = [z3.And(k == a, k1 == b, ways[w]) for a, b, w in sorted(self.edited)]
+        m = (_solve(*pairing, mirrored != expect, z3.Or(edited)) if edited else None) or _solve(
+            *pairing, mirrored != expect
+        )
         if m is not None:
             ki, k1i, mki, mk1i, way = _int(m, k), _int(m, k1), _int(m, mk), _int(m, mk1), self._way(m, cw)
             other: Direction = "ccw" if way == "cw" else "cw"
@@ -358,9 +363,11 @@ CHECKS: tuple[CheckDef, ...] = (
 )
 
 
-def run_checks(spec: Spec, only: set[str] | None = None) -> list[CheckResult]:
-    """Run every check (or those named) on a loaded spec."""
-    checker = Checker(spec)
+def run_checks(
+    spec: Spec, only: set[str] | None = None, edited: frozenset[tuple[int, int, Direction]] = frozenset()
+) -> list[CheckResult]:
+    """Run every check (or those named) on a loaded spec; ``edited`` cells come first in messages."""
+    checker = Checker(spec, edited)
     results: list[CheckResult] = []
     for c in CHECKS:
         if (only is not None and c.name not in only) or not c.applies(spec):

@@ -87,15 +87,20 @@ def parameters(spec: Spec) -> dict[str, Any]:
     return values
 
 
-def diff(old: Spec, new: Spec) -> SpecDiff:
+def changed_cells(old: Spec, new: Spec) -> list[CellChange]:
+    """Every (k, k1, direction) whose resolved action differs."""
     ids = sorted(set(old.state_ids) | set(new.state_ids))
-    cells = [
+    return [
         CellChange(k, k1, way, a, b)
         for k in ids
         for k1 in ids
         for way in DIRECTIONS
         if (a := _action(old, k, k1, way)) != (b := _action(new, k, k1, way))
     ]
+
+
+def diff(old: Spec, new: Spec) -> SpecDiff:
+    cells = changed_cells(old, new)
     before = {r.name: r.status for r in run_checks(old)}
     after = {r.name: r.status for r in run_checks(new)}
     props = [

@@ -17,7 +17,7 @@ from rich.table import Table
 from wallspec.console import err, out
 from wallspec.sim.robot import MAX_LAP_TIME_S
 from wallspec.spec import DEFAULT_SPEC, Spec, SpecError, load
-from wallspec.spec.model import DIRECTIONS
+from wallspec.spec.model import DIRECTIONS, Direction
 from wallspec.spec.semantics import resolve
 
 app = typer.Typer(
@@ -68,6 +68,21 @@ def emit_json(data: Any) -> None:
     sys.stdout.write(json.dumps(data, indent=2, ensure_ascii=False) + "\n")
 
 
+def edited_cells(model: Spec) -> frozenset[tuple[int, int, Direction]]:
+    """The cells in which a spec other than the default one differs from it (a copy being
+    edited), so that a failed check names the edited cell first; empty without a default spec."""
+    from wallspec.verify.diff import changed_cells
+
+    default = Path(DEFAULT_SPEC)
+    if not default.is_file() or default.resolve() == Path(model.path).resolve():
+        return frozenset()
+    try:
+        base = load(default)
+    except SpecError:
+        return frozenset()
+    return frozenset((c.k, c.k1, c.direction) for c in changed_cells(base, model))
+
+
 @app.command()
 def check(spec: SpecArg = Path(DEFAULT_SPEC), as_json: JsonOpt = False) -> None:
     """Prove the spec's well-formedness and properties with z3."""
@@ -75,7 +90,7 @@ def check(spec: SpecArg = Path(DEFAULT_SPEC), as_json: JsonOpt = False) -> None:
     from wallspec.verify.verdict import exit_code, problem_lines
 
     model = load_or_exit(spec)
-    results = run_checks(model)
+    results = run_checks(model, edited=edited_cells(model))
     if as_json:
         emit_json({"spec": model.path, "sha256": model.sha256, "checks": [r.as_json() for r in results]})
     else:

@@ -42,7 +42,8 @@ def trajectories(
         xy = tr["pose"][:, :2]
         ax.plot(xy[:, 0], xy[:, 1], color=colour, lw=1.0, alpha=0.8, label=f"{side.upper()}")
         ax.plot(xy[-1:, 0], xy[-1:, 1], "s", color=colour, ms=8, label=f"{side.upper()} end")
-        hits = _changed_mask(tr, spec, changed)
+        fired = _changed_mask(tr, spec, changed)
+        hits = fired & ~np.concatenate([[False], fired[:-1]])  # where a stretch of changed-cell decisions starts
         if hits.any():
             ax.plot(
                 xy[hits, 0], xy[hits, 1], "D", color=colour, mfc="none", ms=7, label=f"changed cell ({side.upper()})"
