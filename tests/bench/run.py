@@ -4,6 +4,8 @@
   how the check cost grows with synthetic specs of 3 to 6 sensors (ratio to 3 sensors);
 - firmware: wf_step cycles, flash and RAM on an ATmega2560 in simavr, against the
   hand-written nested-if version (targets: <= 60 cycles, <= 320 B flash, <= 5 B state);
+- review: `wallspec review` of two specs over 200 rooms plus the built-in worlds (one
+  implementation) against a single-spec campaign of the same rooms (target <= 2.2x);
 - host: wf_decide calls per second for C and Rust against nested-if C (target >= 200 M/s),
   and the generated Python decide against the reference semantics (target >= 2 M/s).
 
@@ -231,8 +233,41 @@ def bench_sim() -> None:
     record("sim", "lidar scan, numpy caster (360 beams)", numpy_s * 1e3, "ms", pymunk_s * 1e3)
 
 
+def bench_review() -> None:
+    """A review of two specs (the paper and the README's edit) against a one-spec campaign of
+    the same rooms, both through the CLI on both cores. BENCH_REVIEW_ROOMS sets the rooms."""
+    import os
+
+    rooms = os.environ.get("BENCH_REVIEW_ROOMS", "200")
+    paper = ROOT / "spec" / "wall_following.yaml"
+    exe = str(Path(sys.executable).with_name("wallspec"))
+    with tempfile.TemporaryDirectory() as tmp:
+        edit = Path(tmp) / "edit.yaml"
+        row = "    1: [forward, left, fx, right, left, right, fx, fx]"
+        edit.write_text(paper.read_text().replace(row, "    1: [forward, left, fx, right, forward, forward, fx, fx]"))
+
+        def run(*args: str) -> float:
+            start = time.perf_counter()
+            subprocess.run([exe, *args], cwd=ROOT, capture_output=True, check=False)
+            return time.perf_counter() - start
+
+        common = ("--seed", "0", "--max-time", "900")
+        campaign = run("sim", "--campaign", rooms, "--impl", "c", *common, "--out", f"{tmp}/campaign")
+        review = run("review", str(paper), str(edit), "--rooms", rooms, *common, "--out", f"{tmp}/review")
+    ratio = review / campaign
+    record(
+        "review",
+        f"review, {rooms} rooms + built-in worlds, 2 specs, C (vs one-spec campaign)",
+        review,
+        "s",
+        campaign,
+        target="<= 2.2x",
+        met=ratio <= 2.2,
+    )
+
+
 def main() -> int:
-    for section in (bench_checker, bench_firmware, bench_host, bench_sim):
+    for section in (bench_checker, bench_firmware, bench_host, bench_sim, bench_review):
         console.print(f"[bold]{section.__name__.removeprefix('bench_')}[/] ...")
         section()
     table = Table(title="wallspec bench (baseline measured in the same run)")
