@@ -140,3 +140,10 @@ def test_a_bad_revision_or_path_is_one_line_and_exit_2(tmp_path: Path, old: str,
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(needle) and " — " in lines[0]
     assert not (tmp_path / "r").exists()
+
+
+def test_an_unknown_world_is_one_line_and_exit_2(tmp_path: Path) -> None:
+    proc = run_cli("review", str(PAPER), str(PAPER), "--worlds", "nowhere", "--out", str(tmp_path / "r"))
+    assert proc.returncode == 2
+    assert len(proc.stderr.strip().splitlines()) == 1 and "nowhere" in proc.stderr
+    assert not (tmp_path / "r").exists()
