@@ -326,8 +326,9 @@ def history_statement(items: list[dict[str, Any]]) -> str:
     only_c = sum(bool(w["current"]["lap_completed"]) and not w["history"]["lap_completed"] for w in pairs)
     p = mcnemar_exact(only_h, only_c)
     both = [w for w in pairs if w["history"]["lap_completed"] and w["current"]["lap_completed"]]
+    where = "this world" if n == 1 else f"these {n} worlds"
     text = (
-        f"History {'beat' if h > c else 'did not beat'} current-only in {'this world' if n == 1 else f'these {n} worlds'}: strict laps "
+        f"History {'beat' if h > c else 'did not beat'} current-only in {where}: strict laps "
         f"{h}/{n} against {c}/{n} ({only_h} lapped only with history, {only_c} only without); "
         f"McNemar's exact test p = {p:.3g}, "
         + ("significant at 5 %" if p < 0.05 else "not significant at 5 % over this few worlds")
