@@ -3,6 +3,7 @@ the paired outcome and verdict, failure reasons, and the flipped worlds' figures
 
 from __future__ import annotations
 
+import re
 from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -80,10 +81,13 @@ def collect(
             "new": r["new"]["lap_completed"],
         }
         if len(flips) < MAX_FLIPS_SHOWN:
-            world_file = f"worlds/{r['world']}.yaml"
+            safe = re.sub(r"[^A-Za-z0-9_-]", "_", Path(r["world"]).stem)  # a world file's label is its path
+            if f"worlds/{safe}.yaml" in review.figures:  # two world files of one name
+                safe = f"{safe}-{len(flips)}"
+            world_file = f"worlds/{safe}.yaml"
             review.figures[world_file] = r["world_yaml"].encode()
             world = parse_world(r["world_yaml"], world_file)
-            stem = f"flips/{r['world']}"
+            stem = f"flips/{safe}"
             title = (
                 f"{r['world']}: OLD {'lap' if entry['old'] else 'no lap'}, NEW {'lap' if entry['new'] else 'no lap'}"
             )
