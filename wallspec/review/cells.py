@@ -25,12 +25,12 @@ OTHER_COLOURS = ("#9c27b0", "#795548", "#e91e63", "#00bcd4")
 def fired(result: RunResult, spec: Spec) -> Counter[Cell]:
     """How often each cell decided in one run."""
     cw = result.fx >= spec.counter.clockwise_when_at_least
-    k1 = result.k1.copy()
-    k1[:1] = spec.initial_k1  # the simulator logs 1 before the first scan; the controller starts here
+    previous = result.k1.copy()
+    previous[:1] = spec.initial_k1  # the simulator logs 1 before the first scan; the controller starts here
     counts: Counter[Cell] = Counter()
     for way in DIRECTIONS:
         mask = cw if way == "cw" else ~cw
-        pairs = np.stack([result.k[mask], k1[mask]], axis=1)
+        pairs = np.stack([result.k[mask], previous[mask]], axis=1)
         if len(pairs):
             keys, n = np.unique(pairs, axis=0, return_counts=True)
             for (k, k1), c in zip(keys.tolist(), n.tolist(), strict=True):
