@@ -12,7 +12,7 @@ import typer
 from typer._click.exceptions import ClickException, UsageError  # typer's own click
 
 from wallspec import __version__
-from wallspec.commands import check, diff, generate, replay, report, sim, table
+from wallspec.commands import check, diff, generate, replay, report, review, sim, table
 from wallspec.commands.common import emit, error_json
 from wallspec.console import problem
 
@@ -25,6 +25,7 @@ COMMANDS: dict[str, Callable[..., Any]] = {
     "sim": sim.sim,
     "report": report.report,
     "replay": replay.replay,
+    "review": review.review,
 }
 
 app = typer.Typer(

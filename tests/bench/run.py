@@ -6,6 +6,8 @@
   hand-written nested-if version (targets: <= 60 cycles, <= 320 B flash, <= 5 B state);
 - loader: the worst flood spec under the 1 MB cap (unknown keys, invariants, a `when` list,
   examples) is loaded or refused in < 3 s of CPU, against the paper spec's load;
+- review: `wallspec review` of two specs over 200 rooms plus the built-in worlds (one
+  implementation) against a single-spec campaign of the same rooms (target <= 2.2x);
 - host: wf_decide calls per second for C and Rust against nested-if C (target >= 200 M/s),
   and the generated Python decide against the reference semantics (target >= 2 M/s); the batch
   call wf_run in C and Rust against wf_decide (target >= 600 M steps/s), Python Controller.run
@@ -57,11 +59,28 @@ console = Console(width=120)
 rows: list[dict[str, Any]] = []
 
 
-def record(area: str, figure: str, value: float, unit: str, baseline: float | None = None,
-           target: str = "", met: bool | None = None) -> None:
+def record(
+    area: str,
+    figure: str,
+    value: float,
+    unit: str,
+    baseline: float | None = None,
+    target: str = "",
+    met: bool | None = None,
+) -> None:
     ratio = value / baseline if baseline else None
-    rows.append({"area": area, "figure": figure, "value": value, "unit": unit, "baseline": baseline,
-                 "ratio": ratio, "target": target, "met": met})
+    rows.append(
+        {
+            "area": area,
+            "figure": figure,
+            "value": value,
+            "unit": unit,
+            "baseline": baseline,
+            "ratio": ratio,
+            "target": target,
+            "met": met,
+        }
+    )
 
 
 def median_time(fn: Callable[[], object], runs: int = 5, clock: Callable[[], float] = time.perf_counter) -> float:
@@ -126,13 +145,34 @@ def bench_firmware() -> None:
         for label, seqs in (("uniform random k", uniform), ("wall-following mix", wall)):
             gen = run_firmware(GENERATED / "c" / "wallfollow.c", GENERATED / "c", seqs, Path(tmp) / "g")
             base = run_firmware(NESTED_IF, GENERATED / "c", seqs, Path(tmp) / "b")
-            record("firmware", f"wf_step cycles mean ({label})", gen.cycles_mean, "cycles", base.cycles_mean,
-                   "<= 60", gen.cycles_mean <= 60)
+            record(
+                "firmware",
+                f"wf_step cycles mean ({label})",
+                gen.cycles_mean,
+                "cycles",
+                base.cycles_mean,
+                "<= 60",
+                gen.cycles_mean <= 60,
+            )
             record("firmware", f"wf_step cycles max ({label})", gen.cycles_max, "cycles", base.cycles_max)
-        record("firmware", "controller flash (code + tables)", gen.flash_bytes, "B", base.flash_bytes,
-               "<= 320", gen.flash_bytes <= 320)
-        record("firmware", "controller RAM (state + static)", gen.ram_bytes, "B", base.ram_bytes,
-               "<= 5", gen.ram_bytes <= 5)
+        record(
+            "firmware",
+            "controller flash (code + tables)",
+            gen.flash_bytes,
+            "B",
+            base.flash_bytes,
+            "<= 320",
+            gen.flash_bytes <= 320,
+        )
+        record(
+            "firmware",
+            "controller RAM (state + static)",
+            gen.ram_bytes,
+            "B",
+            base.ram_bytes,
+            "<= 5",
+            gen.ram_bytes <= 5,
+        )
 
 
 def _native_rate(objects: list[str], tmp: Path, name: str, driver: str = "decide_bench.c") -> float:
@@ -301,18 +341,56 @@ def bench_campaign() -> None:
            rates["today"], ">= 4x", rates["now"] >= 4 * rates["today"])
 
 
+def bench_review() -> None:
+    """A review of two specs (the paper and the README's edit) against a one-spec campaign of
+    the same rooms, both through the CLI on both cores. BENCH_REVIEW_ROOMS sets the rooms."""
+    import os
+
+    rooms = os.environ.get("BENCH_REVIEW_ROOMS", "200")
+    paper = ROOT / "spec" / "wall_following.yaml"
+    exe = str(Path(sys.executable).with_name("wallspec"))
+    with tempfile.TemporaryDirectory() as tmp:
+        edit = Path(tmp) / "edit.yaml"
+        row = "    1: [forward, left, fx, right, left, right, fx, fx]"
+        edit.write_text(paper.read_text().replace(row, "    1: [forward, left, fx, right, forward, forward, fx, fx]"))
+
+        def run(*args: str) -> float:
+            start = time.perf_counter()
+            subprocess.run([exe, *args], cwd=ROOT, capture_output=True, check=False)
+            return time.perf_counter() - start
+
+        common = ("--seed", "0", "--max-time", "900")
+        campaign = run("sim", "--campaign", rooms, "--impl", "c", *common, "--out", f"{tmp}/campaign")
+        review = run("review", str(paper), str(edit), "--rooms", rooms, *common, "--out", f"{tmp}/review")
+    ratio = review / campaign
+    record(
+        "review",
+        f"review, {rooms} rooms + built-in worlds, 2 specs, C (vs one-spec campaign)",
+        review,
+        "s",
+        campaign,
+        target="<= 2.2x",
+        met=ratio <= 2.2,
+    )
+
+
 def main() -> int:
-    for section in (bench_checker, bench_loader, bench_firmware, bench_host, bench_sim, bench_campaign):
+    for section in (bench_checker, bench_loader, bench_firmware, bench_host, bench_sim, bench_campaign, bench_review):
         console.print(f"[bold]{section.__name__.removeprefix('bench_')}[/] ...")
         section()
     table = Table(title="wallspec bench (baseline measured in the same run)")
     for column in ("area", "figure", "value", "baseline", "ratio", "target", "met"):
         table.add_column(column)
     for r in rows:
-        table.add_row(r["area"], r["figure"], f"{r['value']:.4g} {r['unit']}",
-                      "" if r["baseline"] is None else f"{r['baseline']:.4g}",
-                      "" if r["ratio"] is None else f"{r['ratio']:.2f}x", r["target"],
-                      {True: "[green]yes[/]", False: "[red]NO[/]", None: ""}[r["met"]])
+        table.add_row(
+            r["area"],
+            r["figure"],
+            f"{r['value']:.4g} {r['unit']}",
+            "" if r["baseline"] is None else f"{r['baseline']:.4g}",
+            "" if r["ratio"] is None else f"{r['ratio']:.2f}x",
+            r["target"],
+            {True: "[green]yes[/]", False: "[red]NO[/]", None: ""}[r["met"]],
+        )
     console.print(table)
     BUILD.mkdir(exist_ok=True)
     (BUILD / "bench.json").write_text(json.dumps(rows, indent=2) + "\n")

@@ -171,8 +171,7 @@ def test_caster_matches_pymunk_in_builtin_worlds(name: str, kind: str) -> None:
 @pytest.mark.parametrize("kind", ["numpy", "compiled"])
 def test_out_of_range_is_inf(kind: str) -> None:
     world = parse_world(
-        "name: big\nwalls:\n  - [[0, 0], [30, 0], [30, 30], [0, 30]]\n"
-        "start: {x: 1, y: 15, heading_deg: 0}\n"
+        "name: big\nwalls:\n  - [[0, 0], [30, 0], [30, 30], [0, 30]]\nstart: {x: 1, y: 15, heading_deg: 0}\n"
     )
     numpy_caster = RayCaster.from_world(world, WALL_RADIUS_M, BEAMS, RANGE)
     caster: Caster = numpy_caster if kind == "numpy" else compiled(numpy_caster)

@@ -3,13 +3,30 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import typer
 from rich.table import Table
 
 from wallspec.console import out, problem
+from wallspec.spec import Spec, SpecError, load
+from wallspec.spec.model import Direction
 
 from .common import DEFAULT_SPEC_PATH, JsonOpt, SpecArg, check_problems, emit, envelope, load_or_exit, run_checks
+
+
+def edited_cells(model: Spec) -> frozenset[tuple[int, int, Direction]]:
+    """The cells in which a spec other than the default one differs from it (a copy being
+    edited), so that a failed check names the edited cell first; empty without a default spec."""
+    from wallspec.verify.diff import changed_cells
+
+    if not DEFAULT_SPEC_PATH.is_file() or DEFAULT_SPEC_PATH.resolve() == Path(model.path).resolve():
+        return frozenset()
+    try:
+        base = load(DEFAULT_SPEC_PATH)
+    except SpecError:
+        return frozenset()
+    return frozenset((c.k, c.k1, c.direction) for c in changed_cells(base, model))
 
 
 def check(spec: SpecArg = DEFAULT_SPEC_PATH, as_json: JsonOpt = False) -> None:
@@ -18,7 +35,7 @@ def check(spec: SpecArg = DEFAULT_SPEC_PATH, as_json: JsonOpt = False) -> None:
     from wallspec.verify.verdict import exit_code
 
     model = load_or_exit(spec)
-    results = run_checks(model)
+    results = run_checks(model, edited=edited_cells(model))
     if as_json:
         emit(envelope(model, checks=[r.as_json() for r in results]))
     else:

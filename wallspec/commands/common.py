@@ -20,6 +20,7 @@ from wallspec import __version__
 from wallspec.console import problem
 from wallspec.spec import DEFAULT_SPEC, Spec, SpecError, load
 from wallspec.spec.errors import Problem
+from wallspec.spec.model import Direction
 
 if TYPE_CHECKING:
     from wallspec.verify.checks import CheckResult
@@ -92,14 +93,17 @@ def load_or_exit(path: Path) -> Spec:
         refuse_problems(e.problems, e.omitted)
 
 
-def run_checks(spec: Spec, only: set[str] | None = None) -> list[CheckResult]:
-    """The z3 checks, with z3's own Ctrl-C handling off: an interrupt is the user's, not a verdict."""
+def run_checks(
+    spec: Spec, only: set[str] | None = None, edited: frozenset[tuple[int, int, Direction]] = frozenset()
+) -> list[CheckResult]:
+    """The z3 checks, with z3's own Ctrl-C handling off: an interrupt is the user's, not a verdict.
+    ``edited`` cells come first in the checks' messages."""
     import z3
 
     from wallspec.verify.checks import run_checks as run
 
     z3.set_param("ctrl_c", False)
-    return run(spec) if only is None else run(spec, only)
+    return run(spec, only, edited)
 
 
 def check_problems(spec: Spec, results: Sequence[CheckResult]) -> list[tuple[dict[str, Any], str]]:
