@@ -9,12 +9,12 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
 from wallspec.sim.controllers import controller, robot_from_spec
+from wallspec.sim.executor import open_executor
 from wallspec.sim.lidar import LidarConfig
 from wallspec.sim.plots import plot_run
 from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M
@@ -99,12 +99,17 @@ def run_campaign(
     *,
     max_time_s: float = 1200.0,
     out_dir: Path | None = None,
-    workers: int = 2,
+    workers: int | None = None,
+    executor: str | None = None,
     generated: Path = Path("generated"),
     build: Path = Path("build"),
     progress: Callable[[int, int], None] | None = None,
 ) -> dict[str, Any]:
-    """Every room x target; returns the per-target summary and every run's row."""
+    """Every room x target; returns the per-target summary and every run's row.
+
+    ``executor``: None for a local pool of ``workers`` processes (all cores by default), or a
+    Dask scheduler address (see :mod:`sim.executor`).
+    """
     spec = load(spec_path)
     for impl in impls:  # build the native targets once, before the workers start
         controller(impl, spec, generated, build)
@@ -115,7 +120,7 @@ def run_campaign(
         for impl in impls
     ]
     records: list[dict[str, Any]] = []
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    with open_executor(executor, workers) as pool:
         for done, record in enumerate(pool.map(run_job, jobs), start=1):
             records.append(record)
             if progress is not None:

@@ -137,6 +137,17 @@ class Example(_Strict):
     contradicts: str | None = Field(default=None, max_length=1000, description="why the tables disagree; tables win")
 
 
+# -- tunable parameters (read by `wallspec tune`) ------------------------------------------
+class Tunable(_Strict):
+    param: str = Field(
+        pattern=r"^(threshold_m|[a-z][a-z0-9_]*\.(from_deg|to_deg))$",
+        description="'threshold_m' or 'SENSOR.from_deg' / 'SENSOR.to_deg'",
+    )
+    min: Finite = Field(description="smallest value the search may try")
+    max: Finite = Field(description="largest value the search may try")
+    step: Positive = Field(description="the search moves the value in steps of this size")
+
+
 class SpecDocument(_Strict):
     """A wall-following rule base (Jiang et al. 2020 and variants)."""
 
@@ -153,3 +164,6 @@ class SpecDocument(_Strict):
     invalid_input: InvalidInput
     properties: Properties = Field(default_factory=Properties)
     examples: list[Example] = Field(default_factory=list)
+    tunable: list[Tunable] = Field(
+        default_factory=list, description="continuous parameters `wallspec tune` may change, with their ranges"
+    )

@@ -14,7 +14,21 @@ from pydantic import BaseModel, ValidationError
 
 from . import document as doc
 from .errors import Location, Problem, SpecError
-from .model import DIRECTIONS, FX, Action, Cell, Counter, Direction, Example, Invariant, Mirror, Sensor, Spec, State
+from .model import (
+    DIRECTIONS,
+    FX,
+    Action,
+    Cell,
+    Counter,
+    Direction,
+    Example,
+    Invariant,
+    Mirror,
+    Sensor,
+    Spec,
+    State,
+    Tunable,
+)
 from .reserved import clash
 from .yamlsafe import Path_, Positions, read
 
@@ -499,6 +513,23 @@ class _Resolver:
                 )
         return tuple(examples)
 
+    def tunable(self) -> tuple[Tunable, ...]:
+        found: list[Tunable] = []
+        for i, t in enumerate(self.d.tunable):
+            path: Path_ = ("tunable", i)
+            sensor, _, _ = t.param.partition(".")
+            if t.param != "threshold_m" and sensor not in self.sensor_names:
+                self.bad(
+                    (*path, "param"), f"unknown sensor '{sensor}'", f"use one of {', '.join(sorted(self.sensor_names))}"
+                )
+            elif not t.min < t.max:
+                self.bad((*path, "max"), f"range {t.min}..{t.max} is empty", "give a 'max' above 'min'")
+            elif any(u.param == t.param for u in found):
+                self.bad((*path, "param"), f"'{t.param}' is listed twice", "list each parameter once")
+            else:
+                found.append(Tunable(t.param, t.min, t.max, t.step, self.pos.of(path)))
+        return tuple(found)
+
     def resolve(self, file: str, raw: bytes) -> Spec:
         d = self.d
         sensors, states, actions = self.sensors(), self.states(), self.actions()
@@ -506,6 +537,7 @@ class _Resolver:
         tiebreak, tiebreak_rows = self.tiebreak()
         counter = self.counter()
         invariants, mirror, examples = self.invariants(), self.mirror(), self.examples()
+        tunable = self.tunable()
         if self.problems:
             raise SpecError(self.problems)
         return Spec(
@@ -532,6 +564,7 @@ class _Resolver:
             mirror=mirror,
             examples=examples,
             locations={section: self.pos.key_of((section,)) for section in d.model_fields_set},
+            tunable=tunable,
         )
 
 

@@ -99,6 +99,17 @@ class Example:
 
 
 @dataclass(frozen=True)
+class Tunable:
+    """A continuous parameter `wallspec tune` may change: ``threshold_m`` or ``SENSOR.from_deg|to_deg``."""
+
+    param: str
+    min: float
+    max: float
+    step: float
+    location: Location
+
+
+@dataclass(frozen=True)
 class Spec:
     """A loaded, cross-referenced spec. Tables may still have holes: checks find them."""
 
@@ -125,6 +136,7 @@ class Spec:
     mirror: Mirror | None
     examples: tuple[Example, ...]
     locations: dict[str, Location] = field(default_factory=dict)  # section -> position
+    tunable: tuple[Tunable, ...] = ()
 
     @property
     def state_ids(self) -> range:

@@ -1,0 +1,118 @@
+"""One executor interface for every batch of simulations (campaigns, review, tune).
+
+``open_executor(None)`` is a local process pool on all cores, with nothing to start;
+``open_executor("tcp://HOST:8786")`` sends the same jobs to a running Dask distributed
+scheduler. ``map`` always yields results in the order of its inputs, so a batch gives the
+same answer on either executor: the jobs are seeded and the simulator is deterministic.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import ProcessPoolExecutor
+from types import TracebackType
+from typing import Any, Protocol, Self, TypeVar
+
+T = TypeVar("T")
+R = TypeVar("R")
+
+DASK_SCHEMES = ("tcp://", "tls://")
+
+
+class Executor(Protocol):
+    """Runs a picklable function over many inputs; results in input order."""
+
+    @property
+    def description(self) -> str: ...
+    def map(self, fn: Callable[[T], R], items: Iterable[T]) -> Iterator[R]: ...
+    def close(self) -> None: ...
+    def __enter__(self) -> Self: ...
+    def __exit__(self, *exc: object) -> None: ...
+
+
+class _Closing:
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(
+        self, exc_type: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None
+    ) -> None:
+        self.close()
+
+    def close(self) -> None:
+        raise NotImplementedError
+
+
+class LocalExecutor(_Closing):
+    """A process pool on this machine (all cores unless ``workers`` is given)."""
+
+    def __init__(self, workers: int | None = None) -> None:
+        self.workers = workers or os.cpu_count() or 1
+        self._pool: ProcessPoolExecutor | None = None
+
+    @property
+    def description(self) -> str:
+        return f"local, {self.workers} processes"
+
+    def map(self, fn: Callable[[T], R], items: Iterable[T]) -> Iterator[R]:
+        if self._pool is None:  # started on first use: a fully reused batch starts nothing
+            self._pool = ProcessPoolExecutor(max_workers=self.workers)
+        return self._pool.map(fn, items)
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(cancel_futures=True)
+            self._pool = None
+
+
+class DaskExecutor(_Closing):
+    """A client of a running Dask distributed scheduler; its workers run the jobs."""
+
+    def __init__(self, address: str) -> None:
+        from distributed import Client
+
+        self.address = address
+        self._client: Any = Client(address, timeout="20s", set_as_default=False)  # type: ignore[no-untyped-call]
+
+    @property
+    def description(self) -> str:
+        workers = self._client.scheduler_info(n_workers=-1).get("workers", {})
+        threads = sum(w.get("nthreads", 1) for w in workers.values())
+        return f"dask {self.address}, {len(workers)} workers, {threads} threads"
+
+    def map(self, fn: Callable[[T], R], items: Iterable[T]) -> Iterator[R]:
+        futures = self._client.map(fn, list(items), pure=False)
+        try:
+            for future in futures:
+                yield future.result()
+        finally:
+            self._client.cancel(futures)
+
+    def close(self) -> None:
+        self._client.close()
+
+
+def parse_address(address: str | None) -> str | None:
+    """None for the local pool, else a scheduler address; raises ValueError with the fix."""
+    if address is None or address in ("", "local"):
+        return None
+    if address.startswith(DASK_SCHEMES) and ":" in address.split("://", 1)[1]:
+        return address
+    raise ValueError(
+        f"--executor {address}: not an executor — use 'local' or a Dask scheduler address such as tcp://HOST:8786"
+    )
+
+
+def open_executor(address: str | None = None, workers: int | None = None) -> LocalExecutor | DaskExecutor:
+    """The executor for ``--executor``: local (default) or a Dask scheduler address.
+
+    Raises ValueError for a malformed address and OSError when no scheduler answers.
+    """
+    where = parse_address(address)
+    if where is None:
+        return LocalExecutor(workers)
+    try:
+        return DaskExecutor(where)
+    except (OSError, TimeoutError) as e:
+        raise OSError(f"--executor {where}: no Dask scheduler answers ({e}) — start one with `dask scheduler`") from e

@@ -1,0 +1,1 @@
+"""`wallspec tune`: search for a better rule base among proved candidates only."""

@@ -1,0 +1,247 @@
+"""The search: iterated local search guided by the incumbent's traces, or random search.
+
+Local search changes one to three orbits of the incumbent at a time, drawn in proportion to
+how many failed rooms fired them (an entry no run fired cannot change any score), or moves
+one tunable parameter by one step. A candidate replaces the incumbent when it scores
+strictly better on every training room. After ``patience`` candidates without improvement
+it restarts from the best with a larger random perturbation.
+
+Every candidate is proved (every check the spec declares, except the narrated examples,
+which best.yaml marks) before it is simulated; one that fails is recorded and never run.
+The search is deterministic for a seed: the random generator is the only choice and the
+evaluation does not depend on the executor or on timing. A resumed search replays itself,
+taking every candidate already in the history instead of evaluating it again.
+"""
+
+from __future__ import annotations
+
+import random
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+from wallspec.spec.model import Spec
+from wallspec.verify.checks import run_checks
+
+from .evaluate import Evaluation, Evaluator, RoomOutcome
+from .history import History
+from .space import Candidate, Space, entry_codes
+
+Method = Literal["local", "random"]
+PROVED_CHECKS = {"encoding", "completeness", "disjointness", "update_order", "invariants", "mirror", "counter_safety"}
+
+
+def prove(spec: Spec) -> list[str]:
+    """The checks ``spec`` fails (empty: proved). The narrated examples are not a gate."""
+    return [r.name for r in run_checks(spec, only=PROVED_CHECKS) if r.status != "proved"]
+
+
+@dataclass
+class Scored:
+    candidate: Candidate
+    evaluation: Evaluation
+    index: int
+
+
+@dataclass
+class Stats:
+    evaluated: int = 0
+    rejected: int = 0
+    simulated: int = 0
+    reused: int = 0
+    stopped_early: int = 0
+    best_curve: list[tuple[int, int]] = field(default_factory=list)  # (evaluation, best laps)
+
+
+class Search:
+    def __init__(
+        self,
+        space: Space,
+        evaluator: Evaluator,
+        history: History,
+        *,
+        seed: int,
+        budget: int | None,
+        deadline: float | None,
+        method: Method = "local",
+        patience: int = 12,
+        log: Callable[[str], None] = lambda _line: None,
+    ) -> None:
+        self.space = space
+        self.evaluator = evaluator
+        self.history = history
+        self.rng = random.Random(seed)
+        self.budget = budget
+        self.deadline = deadline
+        self.method = method
+        self.patience = patience
+        self.log = log
+        self.stats = Stats()
+        self.origin = space.origin()
+        self.base_assignment = space.assignment(self.origin)
+        self.seen: set[str] = set()
+        self.parents: dict[str, str | None] = {}
+
+    # -- one candidate ----------------------------------------------------------------
+    def _record(self, c: Candidate, parent: Scored | None, failed: list[str], ev: Evaluation | None) -> dict[str, Any]:
+        edits = [
+            {"k": k, "k1": k1, "direction": way, "old": self.base_assignment[(k, k1, way)], "new": new}
+            for (k, k1, way), new in self.space.assignment(c).items()
+            if new != self.base_assignment[(k, k1, way)]
+        ]
+        origin_params = self.space.parameters(self.origin)
+        params = [
+            {"param": p, "old": origin_params[p], "new": v}
+            for p, v in self.space.parameters(c).items()
+            if v != origin_params[p]
+        ]
+        record: dict[str, Any] = {
+            "n": self.stats.evaluated + self.stats.rejected,
+            "key": c.key(),
+            "parent": parent.candidate.key() if parent else None,
+            "edits": edits,
+            "parameters": params,
+            "proof": "failed" if failed else "proved",
+            "failed_checks": failed,
+        }
+        if ev is not None:
+            laps, neg_time, neg_rep = ev.score
+            record |= {
+                "rooms": len(ev.outcomes),
+                "complete": ev.complete,
+                "simulated": ev.simulated,
+                "reused": ev.reused,
+                "laps": laps,
+                "score": laps / len(self.evaluator.seeds),
+                "mean_lap_time_s": -neg_time,
+                "mean_repeated_path": -neg_rep,
+                "outcomes": [o.as_json() for o in ev.outcomes],
+            }
+        return record
+
+    def evaluate(self, c: Candidate, parent: Scored | None, best_laps: int) -> Scored | None:
+        """Prove, then score ``c``; None when it fails a proof (it is never simulated)."""
+        key = c.key()
+        self.seen.add(key)
+        self.parents[key] = parent.candidate.key() if parent else None
+        old = self.history.records.get(key)
+        if old is not None:  # resumed: taken from the history, not evaluated again
+            if old["proof"] != "proved":
+                self.stats.rejected += 1
+                return None
+            ev = Evaluation(
+                [RoomOutcome.from_json(o) for o in old["outcomes"]], old["complete"], old["simulated"], old["reused"]
+            )
+        else:
+            spec = self.space.materialize(c)
+            failed = prove(spec)
+            if failed:
+                self.history.append(self._record(c, parent, failed, None))
+                self.stats.rejected += 1
+                return None
+            changed = self.space.changed_codes(parent.candidate, c) if parent else None
+            ev = self.evaluator.evaluate(spec, parent.evaluation.outcomes if parent else None, changed, best_laps)
+            self.history.append(self._record(c, parent, [], ev))
+        self.stats.evaluated += 1
+        self.stats.simulated += ev.simulated
+        self.stats.reused += ev.reused
+        self.stats.stopped_early += not ev.complete
+        return Scored(c, ev, self.stats.evaluated)
+
+    # -- moves ------------------------------------------------------------------------
+    def _weights(self, incumbent: Scored) -> list[float]:
+        failed = [o for o in incumbent.evaluation.outcomes if not o.lap]
+        fired_fail = [set(o.fired) for o in failed]
+        fired_any = set().union(*(o.fired for o in incumbent.evaluation.outcomes))
+        weights: list[float] = []
+        for orbit in self.space.orbits:
+            codes = {code for e in orbit.entries for code in entry_codes(e)}
+            if len(orbit.allowed) < 2 or codes.isdisjoint(fired_any):
+                weights.append(0.0)
+            else:
+                weights.append(0.1 + sum(not codes.isdisjoint(f) for f in fired_fail))
+        return weights
+
+    def _change_orbit(self, actions: list[str], i: int) -> None:
+        options = [a for a in self.space.orbits[i].allowed if a != actions[i]]
+        if options:
+            actions[i] = self.rng.choice(options)
+
+    def neighbour(self, incumbent: Scored, size: int | None = None) -> Candidate:
+        c = incumbent.candidate
+        actions, values = list(c.actions), list(c.values)
+        weights = self._weights(incumbent)
+        active = sum(w > 0 for w in weights)
+        axes = self.space.axes
+        if axes and (not active or self.rng.random() < len(axes) / (len(axes) + active + 4)):
+            a = self.rng.randrange(len(axes))
+            step = self.rng.choice((-1, 1))
+            values[a] = min(len(axes[a].values) - 1, max(0, values[a] + step))
+            return Candidate(tuple(actions), tuple(values))
+        count = size or self.rng.choices((1, 2, 3), weights=(6, 3, 1))[0]
+        if active:
+            for i in self.rng.choices(range(len(weights)), weights=weights, k=count):
+                self._change_orbit(actions, i)
+        return Candidate(tuple(actions), tuple(values))
+
+    def random_candidate(self) -> Candidate:
+        actions = tuple(self.rng.choice(o.allowed) if o.allowed else a for o, a in zip(
+            self.space.orbits, self.origin.actions, strict=True))
+        values = tuple(self.rng.randrange(len(a.values)) for a in self.space.axes)
+        return Candidate(actions, values)
+
+    # -- the loop ---------------------------------------------------------------------
+    def _more(self) -> bool:
+        if self.budget is not None and self.stats.evaluated >= self.budget:
+            return False
+        return self.deadline is None or time.monotonic() < self.deadline
+
+    def run(self) -> tuple[Scored, Scored]:
+        """Search until the budget or deadline; returns (the spec itself, the best found)."""
+        paper = self.evaluate(self.origin, None, 0)
+        if paper is None:
+            raise ValueError("the spec itself fails its proofs — fix it before tuning (see `wallspec check`)")
+        best = incumbent = paper
+        self.stats.best_curve.append((1, paper.evaluation.score[0]))
+        stale = misses = 0
+        while self._more() and misses < 500:
+            restart = self.method == "local" and stale >= self.patience
+            if self.method == "random":
+                cand, parent = self.random_candidate(), paper
+            elif restart:
+                cand, parent = self.neighbour(best, size=4), best
+            else:
+                cand, parent = self.neighbour(incumbent), incumbent
+            if cand.key() in self.seen:
+                misses += 1
+                continue
+            misses = 0
+            bar = 0 if restart else (best if self.method == "random" else incumbent).evaluation.score[0]
+            scored = self.evaluate(cand, parent, bar)
+            if scored is None:
+                continue
+            ev = scored.evaluation
+            better = ev.complete and ev.score > incumbent.evaluation.score
+            if restart or (self.method == "local" and better):
+                incumbent, stale = scored, 0
+            else:
+                stale += 1
+            if ev.complete and ev.score > best.evaluation.score:
+                best = scored
+            self.stats.best_curve.append((self.stats.evaluated, best.evaluation.score[0]))
+            n = len(self.evaluator.seeds)
+            self.log(
+                f"[{self.stats.evaluated}{'/' + str(self.budget) if self.budget else ''}] "
+                f"laps {ev.score[0]}/{n}{'' if ev.complete else ' (stopped early)'}, "
+                f"reused {ev.reused}/{ev.reused + ev.simulated}; best {best.evaluation.score[0]}/{n}, "
+                f"rejected {self.stats.rejected}"
+            )
+        return paper, best
+
+    def lineage(self, key: str) -> list[str]:
+        """The keys from the spec itself to ``key``, through each candidate's parent."""
+        chain = [key]
+        while (parent := self.parents.get(chain[-1])) is not None:
+            chain.append(parent)
+        return chain[::-1]
