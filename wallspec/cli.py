@@ -248,6 +248,10 @@ from wallspec.sim_command import sim  # noqa: E402  (it needs load_or_exit above
 
 app.command()(sim)
 
+from wallspec.tune.command import tune  # noqa: E402
+
+app.command()(tune)
+
 
 def main() -> None:
     app()

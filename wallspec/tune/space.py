@@ -66,6 +66,11 @@ class Candidate:
     def key(self) -> str:
         return ",".join(self.actions) + "|" + ",".join(map(str, self.values))
 
+    @classmethod
+    def from_key(cls, key: str) -> Candidate:
+        actions, _, values = key.partition("|")
+        return cls(tuple(actions.split(",")) if actions else (), tuple(int(v) for v in values.split(",") if v))
+
 
 def base_entries(spec: Spec) -> dict[Entry, str]:
     """Every editable entry of the spec with its current action."""

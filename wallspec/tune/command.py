@@ -1,0 +1,95 @@
+"""`wallspec tune`: search for a better rule base; only proved candidates are simulated."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from wallspec.console import err, out
+from wallspec.spec import SpecError, load
+
+
+def tune(
+    spec: Annotated[Path, typer.Argument(help="the spec to improve")],
+    out_dir: Annotated[Path, typer.Option("--out", help="history.jsonl, best.yaml, result.json, review, plot")],
+    rooms: Annotated[int, typer.Option("--rooms", help="training rooms")] = 50,
+    holdout_rooms: Annotated[int, typer.Option("--holdout-rooms", help="held-out rooms (another seed)")] = 200,
+    seed: Annotated[int, typer.Option("--seed", help="seed of the training rooms and of the search")] = 0,
+    holdout_seed: Annotated[int | None, typer.Option("--holdout-seed", help="default: seed + 1000000")] = None,
+    budget: Annotated[int | None, typer.Option("--budget", help="candidates to evaluate")] = None,
+    time_s: Annotated[float | None, typer.Option("--time", help="seconds to search")] = None,
+    executor: Annotated[
+        str, typer.Option("--executor", help="'local' (all cores) or a Dask scheduler, tcp://HOST:8786")
+    ] = "local",
+    resume: Annotated[bool, typer.Option("--resume", help="go on with the tune in --out")] = False,
+    max_time: Annotated[float, typer.Option("--max-time", help="simulated seconds per room")] = 600.0,
+    method: Annotated[str, typer.Option("--method", help="local (default) or random search")] = "local",
+    noise: Annotated[float, typer.Option("--noise", help="lidar noise sigma, m")] = 0.01,
+    dropout: Annotated[float, typer.Option("--dropout", help="share of garbage beams")] = 0.01,
+) -> None:
+    """Search Table 1, the tie-breaks and the spec's `tunable:` parameters for a better lap
+    rate on seeded rooms; every simulated candidate passed every proof. Exit 0 when done."""
+    from wallspec.sim.executor import open_executor
+
+    from .run import Settings, TuneError
+    from .run import tune as run_tune
+
+    problems = [
+        (budget is None and time_s is None, "give --budget N (candidates) or --time SECONDS"),
+        (budget is not None and time_s is not None, "--budget and --time exclude each other: give one"),
+        (budget is not None and budget < 1, f"--budget {budget}: use at least 1"),
+        (time_s is not None and time_s <= 0, f"--time {time_s}: use a positive number of seconds"),
+        (max_time <= 0, f"--max-time {max_time}: use a positive number of seconds"),
+        (method not in ("local", "random"), f"--method {method}: use local or random"),
+        (not 0 <= noise <= 0.05 or not 0 <= dropout <= 0.5, "--noise 0..0.05 m and --dropout 0..0.5"),
+    ]
+    for bad, message in problems:
+        if bad:
+            err.print(f"{message} — see `wallspec tune --help`", markup=False)
+            raise typer.Exit(2)
+    try:
+        model = load(spec)
+    except SpecError as e:
+        for problem in e.problems[:20]:
+            err.print(str(problem), markup=False)
+        raise typer.Exit(2) from None
+    settings = Settings(
+        spec=model.path,
+        rooms=rooms,
+        holdout_rooms=holdout_rooms,
+        seed=seed,
+        holdout_seed=seed + 1_000_000 if holdout_seed is None else holdout_seed,
+        max_time_s=max_time,
+        method="random" if method == "random" else "local",
+        noise_std_m=noise,
+        dropout=dropout,
+    )
+    try:
+        with open_executor(executor) as pool:
+            err.print(f"tune: {pool.description}", markup=False)
+            result = run_tune(
+                spec,
+                out_dir,
+                settings,
+                pool,
+                budget=budget,
+                time_s=time_s,
+                resume=resume,
+                log=lambda line: err.print(line, markup=False),
+            )
+    except (TuneError, ValueError, OSError) as e:
+        err.print(f"{e}", markup=False)
+        raise typer.Exit(2) from None
+    c = result["candidates"]
+    out.print(
+        f"tune: {c['evaluated']} candidates evaluated, {c['rejected']} rejected by a proof, "
+        f"{c['stopped_early']} stopped early, {c['reused_share']:.0%} of room runs reused",
+        markup=False,
+    )
+    for part in ("train", "holdout"):
+        if part in result:
+            p, b = result[part]["paper"], result[part]["best"]
+            out.print(f"{part}: spec {p['laps']}/{p['rooms']} laps, best {b['laps']}/{b['rooms']}", markup=False)
+    out.print(f"best: {result['best']}", markup=False)
