@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-$(shell sha256sum pyproject.toml | cut -c1-12)
 
-.PHONY: demo test lint bench fuzz report generate clean
+.PHONY: demo test lint bench fuzz report generate clean tune
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -38,6 +38,10 @@ report: $(STAMP)
 
 generate: $(STAMP)
 	$(BIN)/wallspec generate
+
+TUNE_TIME ?= 7200
+tune: $(STAMP)
+	$(BIN)/wallspec tune spec/wall_following.yaml --rooms 100 --holdout-rooms 200 --seed 0 --time $(TUNE_TIME) --out reports/tune $(if $(EXECUTOR),--executor $(EXECUTOR)) $(if $(RESUME),--resume)
 
 clean:
 	rm -rf $(VENV) build reports

@@ -176,8 +176,38 @@ def bench_sim() -> None:
     record("sim", "lidar scan, numpy caster (360 beams)", numpy_s * 1e3, "ms", pymunk_s * 1e3)
 
 
+def _tune(method: str, budget: int, **evaluator: bool) -> tuple[float, int, float]:
+    """One small tune in a fresh directory: (candidates per minute, best training laps, reused share)."""
+    from wallspec.sim.executor import LocalExecutor
+    from wallspec.tune.run import Settings, tune
+    from wallspec.tune.search import Method
+
+    spec = ROOT / "spec" / "wall_following.yaml"
+    way: Method = "random" if method == "random" else "local"
+    settings = Settings(str(spec), 10, 0, 5, 1_000_005, 200.0, way, 0.01, 0.01)
+    with tempfile.TemporaryDirectory() as tmp, LocalExecutor() as pool:
+        start = time.perf_counter()
+        result = tune(spec, Path(tmp) / "t", settings, pool, budget=budget, time_s=None, evaluator_options=evaluator)
+        minutes = (time.perf_counter() - start) / 60
+    c = result["candidates"]
+    return c["evaluated"] / minutes, result["train"]["best"]["laps"], c["reused_share"]
+
+
+def bench_tune() -> None:
+    """`wallspec tune`: candidates per minute with reuse and racing against naive full
+    re-simulation of every candidate (same search, same rooms); local search against random
+    search at the same budget."""
+    fast, laps, reused = _tune("local", 16)
+    naive, naive_laps, _ = _tune("local", 16, reuse=False, racing=False)
+    record("tune", "candidates per minute, reuse + racing (10 rooms)", fast, "/min", naive)
+    record("tune", "share of room runs reused", 100 * reused, "%")
+    _, random_laps, _ = _tune("random", 16)
+    record("tune", "best training laps of 10, local search (16 candidates)", laps, "laps", random_laps)
+    record("tune", "best training laps of 10, naive evaluation (same search)", naive_laps, "laps", laps)
+
+
 def main() -> int:
-    for section in (bench_checker, bench_firmware, bench_host, bench_sim):
+    for section in (bench_checker, bench_firmware, bench_host, bench_sim, bench_tune):
         console.print(f"[bold]{section.__name__.removeprefix('bench_')}[/] ...")
         section()
     table = Table(title="wallspec bench (baseline measured in the same run)")

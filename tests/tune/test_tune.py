@@ -1,0 +1,236 @@
+"""`wallspec tune` end to end: proofs gate every simulation, determinism, reuse, a real Dask
+cluster, resume after SIGKILL, and a small tune whose best.yaml checks and generates."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import time
+from collections.abc import Callable, Iterable, Iterator
+from pathlib import Path
+from typing import Any, TypeVar
+
+import pytest
+from ruamel.yaml import YAML
+
+from tests.conftest import PAPER, ROOT, WALLSPEC, run_cli
+from wallspec.sim.campaign import Faults, run_campaign
+from wallspec.sim.executor import DaskExecutor, LocalExecutor
+from wallspec.spec import Spec, load
+from wallspec.tune.evaluate import Evaluator, RoomTask, run_room
+from wallspec.tune.history import History
+from wallspec.tune.run import Settings, tune
+from wallspec.tune.search import Search, prove
+from wallspec.tune.space import Candidate, Space, entry_codes
+from wallspec.verify.checks import run_checks
+
+T = TypeVar("T")
+R = TypeVar("R")
+SMALL = Settings(str(PAPER), 6, 0, 3, 1_000_003, 200.0, "local", 0.01, 0.01)
+BUDGET = 8
+
+
+class Recording(LocalExecutor):
+    """The local pool, keeping every spec it was asked to simulate."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.specs: list[Spec] = []
+
+    def map(self, fn: Callable[[T], R], items: Iterable[T]) -> Iterator[R]:
+        batch = list(items)
+        self.specs += [t.spec for t in batch if isinstance(t, RoomTask)]
+        return super().map(fn, batch)
+
+
+def _restrictive_spec(tmp_path: Path) -> Path:
+    """The paper spec with invariants that leave almost every entry one action."""
+    y = YAML(typ="rt")
+    data = y.load(PAPER.read_text(encoding="utf-8"))
+    extra = [
+        ("only_left_when_right_and_front", {"front": True, "right": True, "left": False}, ["forward", "right"]),
+        ("never_turn_in_corridor", {"front": False, "left": True, "right": True}, ["left", "right"]),
+    ]
+    for name, when, forbid in extra:
+        data["properties"]["invariants"].append({"name": name, "doc": "test", "when": when, "forbid": forbid})
+    path = tmp_path / "restrictive.yaml"
+    with path.open("w", encoding="utf-8") as f:
+        y.dump(data, f)
+    return path
+
+
+def _search(spec: Spec, pool: LocalExecutor, out: Path, *, encode: bool, budget: int) -> Search:
+    evaluator = Evaluator(pool, (3, 4, 5), 120.0, Faults())
+    search = Search(Space(spec, encode=encode), evaluator, History(out), seed=1, budget=budget, deadline=None)
+    search.run()
+    return search
+
+
+def test_no_unproved_candidate_is_simulated(tmp_path: Path) -> None:
+    spec = load(_restrictive_spec(tmp_path))
+    assert prove(spec) == []
+    with Recording() as pool:
+        naive = _search(spec, pool, tmp_path / "naive.jsonl", encode=False, budget=4)
+        assert naive.stats.rejected >= 4  # without the encoding most edits break an invariant
+        assert all(prove(s) == [] for s in pool.specs)
+        rejected = [r for r in naive.history.records.values() if r["proof"] == "failed"]
+        assert len(rejected) == naive.stats.rejected
+        assert all("outcomes" not in r and "invariants" in r["failed_checks"] for r in rejected)
+        simulated = {s.sha256 for s in pool.specs}
+        space = Space(spec, encode=False)
+        assert all(space.materialize(Candidate.from_key(r["key"])).sha256 not in simulated for r in rejected)
+        pool.specs.clear()
+        encoded = _search(spec, pool, tmp_path / "encoded.jsonl", encode=True, budget=4)
+        assert encoded.stats.rejected == 0  # the constraints are never generated
+        assert pool.specs and all(prove(s) == [] for s in pool.specs)
+
+
+def test_reused_runs_equal_fresh_ones(paper: Spec) -> None:
+    space = Space(paper)
+    origin = space.origin()
+    seeds = tuple(range(10, 16))
+    with LocalExecutor() as pool:
+        parent = Evaluator(pool, seeds, 200.0, Faults()).evaluate(space.materialize(origin)).outcomes
+        # the editable orbit fired in fewest rooms: most rooms can be reused
+        fired = [
+            sum(not {c for e in o.entries for c in entry_codes(e)}.isdisjoint(p.fired) for p in parent)
+            for o in space.orbits
+        ]
+        i = min((n, i) for i, n in enumerate(fired) if n > 0 and len(space.orbits[i].allowed) > 1)[1]
+        actions = list(origin.actions)
+        actions[i] = next(a for a in space.orbits[i].allowed if a != actions[i])
+        cand = Candidate(tuple(actions), origin.values)
+        changed = space.changed_codes(origin, cand)
+        assert changed
+        fast = Evaluator(pool, seeds, 200.0, Faults(), racing=False).evaluate(space.materialize(cand), parent, changed)
+        fresh = Evaluator(pool, seeds, 200.0, Faults(), reuse=False).evaluate(space.materialize(cand))
+    assert fast.reused >= 1 and fast.simulated >= 1
+    assert fast.outcomes == fresh.outcomes
+
+
+def _history(out: Path) -> list[dict[str, Any]]:
+    return [json.loads(line) for line in (out / "history.jsonl").read_text(encoding="utf-8").splitlines()]
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("tune") / "ref"
+    with LocalExecutor() as pool:
+        tune(PAPER, out, SMALL, pool, budget=BUDGET, time_s=None)
+    return out
+
+
+def test_deterministic_for_a_seed(reference: Path, tmp_path: Path) -> None:
+    with LocalExecutor(workers=1) as pool:
+        tune(PAPER, tmp_path / "again", SMALL, pool, budget=BUDGET, time_s=None)
+    assert (tmp_path / "again" / "history.jsonl").read_bytes() == (reference / "history.jsonl").read_bytes()
+    assert (tmp_path / "again" / "best.yaml").read_bytes() == (reference / "best.yaml").read_bytes()
+    assert len(_history(reference)) == BUDGET
+
+
+def test_real_dask_cluster_equals_local(reference: Path, tmp_path: Path) -> None:
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None) as c:  # type: ignore[no-untyped-call]
+        with DaskExecutor(c.scheduler_address) as pool:
+            assert "2 workers" in pool.description
+            tune(PAPER, tmp_path / "dask", SMALL, pool, budget=BUDGET, time_s=None)
+        remote = run_campaign(
+            str(PAPER), ["reference"], 3, 40, Faults(), max_time_s=150.0, executor=c.scheduler_address
+        )
+    local = run_campaign(str(PAPER), ["reference"], 3, 40, Faults(), max_time_s=150.0)
+    assert (tmp_path / "dask" / "history.jsonl").read_bytes() == (reference / "history.jsonl").read_bytes()
+
+    def stable(runs: list[dict[str, Any]]) -> list[dict[str, Any]]:
+        return [{k: v for k, v in r.items() if k != "real_time_factor"} for r in runs]
+
+    assert stable(remote["runs"]) == stable(local["runs"])
+
+
+def test_resume_after_sigkill(reference: Path, tmp_path: Path) -> None:
+    out = tmp_path / "killed"
+    s = SMALL
+    args = [
+        *WALLSPEC,
+        "tune",
+        str(PAPER),
+        "--out",
+        str(out),
+        "--rooms",
+        str(s.rooms),
+        "--holdout-rooms",
+        "0",
+        "--seed",
+        str(s.seed),
+        "--holdout-seed",
+        str(s.holdout_seed),
+        "--max-time",
+        f"{s.max_time_s:g}",
+        "--budget",
+        str(BUDGET),
+    ]
+    proc = subprocess.Popen(
+        args, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+    )
+    history = out / "history.jsonl"
+    start = time.monotonic()
+    while time.monotonic() - start < 120:
+        if history.exists() and history.read_bytes().count(b"\n") >= 3:
+            break
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    before = history.read_bytes()
+    kept = before[: before.rfind(b"\n") + 1]
+    assert kept.count(b"\n") >= 3
+    assert run_cli(*args[1:]).returncode == 2  # without --resume the tune is not overwritten
+    done = run_cli(*args[1:], "--resume")
+    assert done.returncode == 0, done.stderr
+    after = history.read_bytes()
+    assert after.startswith(kept)  # no evaluated candidate lost
+    assert after == (reference / "history.jsonl").read_bytes()  # and nothing evaluated twice
+
+
+def test_small_tune_best_checks_and_generates(tmp_path: Path) -> None:
+    out = tmp_path / "small"
+    r = run_cli(
+        "tune",
+        str(PAPER),
+        "--out",
+        str(out),
+        "--rooms",
+        "20",
+        "--holdout-rooms",
+        "6",
+        "--seed",
+        "7",
+        "--budget",
+        "30",
+        "--max-time",
+        "150",
+    )
+    assert r.returncode == 0, r.stderr
+    result = json.loads((out / "result.json").read_text(encoding="utf-8"))
+    records = _history(out)
+    assert result["candidates"]["evaluated"] == 30 == sum(rec["proof"] == "proved" for rec in records)
+    assert result["train"]["best"]["laps"] >= result["train"]["paper"]["laps"]
+    assert set(result["holdout"]) == {"paper", "best"} and "best_train_minus_holdout" in result["gap"]
+    assert (out / "progress.png").stat().st_size > 0 and (out / "review.md").exists()
+    assert all(r.status == "proved" for r in run_checks(load(out / "best.yaml")))
+    assert run_cli("check", str(out / "best.yaml")).returncode == 0
+    assert run_cli("generate", str(out / "best.yaml"), "--out", str(tmp_path / "gen")).returncode == 0
+    assert (tmp_path / "gen" / "c" / "wallfollow.c").exists()
+
+
+def test_bad_options_exit_2(tmp_path: Path) -> None:
+    r = run_cli("tune", str(PAPER), "--out", str(tmp_path), "--budget", "3", "--executor", "ray://x")
+    assert r.returncode == 2 and "tcp://HOST:8786" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    r = run_cli("tune", str(PAPER), "--out", str(tmp_path))
+    assert r.returncode == 2 and "--budget" in r.stderr
+
+
+def test_run_room_is_deterministic(paper: Spec) -> None:
+    task = RoomTask(paper, 11, 60.0, Faults())
+    assert run_room(task) == run_room(task)
