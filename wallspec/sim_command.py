@@ -52,6 +52,7 @@ def sim(
     out_dir: Annotated[Path, typer.Option("--out", help="campaign: campaign.json and failing rooms")] = Path(
         "reports/campaign"
     ),
+    executor: Annotated[str, typer.Option("--executor", help="campaign: 'local' or tcp://SCHEDULER:8786")] = "local",
 ) -> None:
     """Closed loop in pymunk: lidar -> classify -> step -> motion, until a strict lap.
     Exit 0 on a strict lap (all of them with --all), 1 otherwise, 2 on bad input.
@@ -76,7 +77,7 @@ def sim(
             raise typer.Exit(2)
     faults = faults_or_exit(model, noise, dropout, blind, latency)
     if campaign:
-        run_campaign_command(model, campaign, seed, "" if run_all else impl, faults, max_time, out_dir)
+        run_campaign_command(model, campaign, seed, "" if run_all else impl, faults, max_time, out_dir, executor)
     impls = SIM_IMPLS if run_all else (impl,)
     if not run_all and not impl:
         err.print(f"--impl is required — use one of {', '.join(SIM_IMPLS)} (or --all)")
@@ -175,10 +176,17 @@ def faults_or_exit(model: Spec, noise: float, dropout: float, blind: str, latenc
 
 
 def run_campaign_command(
-    model: Spec, count: int, seed: int, impl: str, faults: Faults, max_time: float, out_dir: Path
+    model: Spec, count: int, seed: int, impl: str, faults: Faults, max_time: float, out_dir: Path, executor: str = ""
 ) -> None:
     from wallspec.sim.campaign import run_campaign
+    from wallspec.sim.executor import parse_address
     from wallspec.verify.targets import BuildError
+
+    try:
+        address = parse_address(executor)
+    except ValueError as e:
+        err.print(str(e), markup=False)
+        raise typer.Exit(2) from None
 
     if impl and impl not in SIM_IMPLS:
         err.print(f"--impl: unknown implementation '{impl}' — use one of {', '.join(SIM_IMPLS)}")
@@ -201,10 +209,14 @@ def run_campaign_command(
                 faults,
                 max_time_s=max_time,
                 out_dir=out_dir,
+                executor=address,
                 progress=lambda done, _total: bar.update(task, completed=done),
             )
         except BuildError as e:
             err.print(f"cannot build a generated target — {e}", markup=False)
+            raise typer.Exit(2) from None
+        except OSError as e:
+            err.print(str(e), markup=False)
             raise typer.Exit(2) from None
     grid = Table(title=f"campaign: {count} rooms from seed {seed}, faults {result['faults']}")
     for column in ("target", "strict lap rate", "paper lap rate", "collisions", "mean lap time s", "failure modes"):

@@ -170,7 +170,7 @@ def tune(
     if failed:
         raise RuntimeError(f"{best_path}: best.yaml fails {', '.join(failed)} — this is a bug in wallspec tune")
 
-    holdout = Evaluator(executor, settings.holdout_seeds, settings.max_time_s, faults, reuse=False, racing=False)
+    holdout = Evaluator(executor, settings.holdout_seeds, settings.max_time_s, faults, racing=False)
     n_train, n_hold = settings.rooms, settings.holdout_rooms
     result: dict[str, Any] = {
         "spec": str(spec_path),
@@ -192,7 +192,9 @@ def tune(
     }
     if n_hold:
         log(f"held-out rooms: {n_hold} from seed {settings.holdout_seed}")
-        held = {"paper": holdout.evaluate(spec), "best": holdout.evaluate(best_spec)}
+        held_paper = holdout.evaluate(spec)  # best reuses the rooms where no changed entry fired
+        changed = space.changed_codes(space.origin(), best.candidate)
+        held = {"paper": held_paper, "best": holdout.evaluate(best_spec, held_paper.outcomes, changed)}
         result["holdout"] = {name: summary(ev, n_hold) for name, ev in held.items()}
         result["gap"] = {
             "best_train_minus_holdout": result["train"]["best"]["lap_rate"] - result["holdout"]["best"]["lap_rate"],
