@@ -53,6 +53,7 @@ def _restrictive_spec(tmp_path: Path) -> Path:
         ("only_left_when_right_and_front", {"front": True, "right": True, "left": False}, ["forward", "right"]),
         ("never_turn_in_corridor", {"front": False, "left": True, "right": True}, ["left", "right"]),
     ]
+    del data["properties"]["mirror"]  # the invariants alone reject an unencoded edit often enough
     for name, when, forbid in extra:
         data["properties"]["invariants"].append({"name": name, "doc": "test", "when": when, "forbid": forbid})
     path = tmp_path / "restrictive.yaml"

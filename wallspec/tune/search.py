@@ -29,6 +29,7 @@ from .history import History
 from .space import Candidate, Space, entry_codes
 
 Method = Literal["local", "random"]
+MAX_MISSES = 500  # candidates in a row already seen or failing a proof: the space is exhausted
 PROVED_CHECKS = {"encoding", "completeness", "disjointness", "update_order", "invariants", "mirror", "counter_safety"}
 
 
@@ -205,7 +206,7 @@ class Search:
         best = incumbent = paper
         self.stats.best_curve.append((1, paper.evaluation.score[0]))
         stale = misses = 0
-        while self._more() and misses < 500:
+        while self._more() and misses < MAX_MISSES:
             restart = self.method == "local" and stale >= self.patience
             if self.method == "random":
                 cand, parent = self.random_candidate(), paper
@@ -216,10 +217,10 @@ class Search:
             if cand.key() in self.seen:
                 misses += 1
                 continue
-            misses = 0
             bar = 0 if restart else (best if self.method == "random" else incumbent).evaluation.score[0]
             scored = self.evaluate(cand, parent, bar)
             if scored is None:
+                misses += 1
                 continue
             ev = scored.evaluation
             better = ev.complete and ev.score > incumbent.evaluation.score
@@ -227,6 +228,7 @@ class Search:
                 incumbent, stale = scored, 0
             else:
                 stale += 1
+            misses = 0
             if ev.complete and ev.score > best.evaluation.score:
                 best = scored
             self.stats.best_curve.append((self.stats.evaluated, best.evaluation.score[0]))
