@@ -88,3 +88,47 @@ def test_written_spec_keeps_comments_and_marks_changes(tmp_path: Path, paper: Sp
     from wallspec.verify.checks import run_checks
 
     assert all(r.status == "proved" for r in run_checks(loaded))
+
+
+def _with_tunable(tmp_path: Path, block: str) -> Path:
+    path = tmp_path / "tunable.yaml"
+    path.write_text(PAPER.read_text(encoding="utf-8") + "\ntunable:\n" + block, encoding="utf-8")
+    return path
+
+
+def test_tunable_parameters_move_with_their_mirror(tmp_path: Path) -> None:
+    spec = load(_with_tunable(tmp_path, (
+        "  - {param: threshold_m, min: 0.5, max: 0.9, step: 0.1}\n"
+        "  - {param: left.from_deg, min: 20, max: 40, step: 10}\n"
+        "  - {param: right.to_deg, min: -40, max: -20, step: 10}\n"
+    )))
+    space = Space(spec)
+    assert [(a.param, a.partner, a.values) for a in space.axes] == [
+        ("threshold_m", None, (0.5, 0.6, 0.7, 0.8, 0.9)),
+        ("left.from_deg", "right.to_deg", (20.0, 30.0, 40.0)),
+    ]
+    moved = Candidate(space.origin().actions, (0, 2))
+    tuned = space.materialize(moved)
+    assert tuned.threshold_m == 0.5
+    assert [(s.name, s.from_deg, s.to_deg) for s in tuned.sensors] == [
+        ("front", -30, 30), ("left", 40.0, 120), ("right", -120, -40.0)
+    ]
+    assert space.changed_codes(space.origin(), moved) is None  # a parameter: no run can be reused
+    assert prove(tuned) == []
+
+
+def test_bad_tunable_is_one_line_with_position(tmp_path: Path) -> None:
+    from wallspec.spec import SpecError
+
+    for block, what in (
+        ("  - {param: middle.from_deg, min: 0, max: 1, step: 1}\n", "unknown sensor 'middle'"),
+        ("  - {param: threshold_m, min: 0.9, max: 0.5, step: 0.1}\n", "range 0.9..0.5 is empty"),
+    ):
+        try:
+            load(_with_tunable(tmp_path, block))
+        except SpecError as e:
+            assert len(e.problems) == 1
+            text = str(e.problems[0])
+            assert what in text and "tunable.yaml:" in text and " — " in text
+        else:
+            raise AssertionError(f"{block!r} loaded")

@@ -15,7 +15,7 @@ left cannot reach the best's laps, the candidate stops there.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
@@ -126,7 +126,6 @@ class Evaluator:
     reuse: bool = True
     racing: bool = True
     chunk: int = 0  # rooms per racing round; 0: a fifth of the rooms, at least 4
-    progress: Callable[[int, int], None] | None = None
 
     def evaluate(
         self,
@@ -160,7 +159,5 @@ class Evaluator:
             for o in self.executor.map(run_room, tasks):
                 results[o.seed] = o
                 simulated += 1
-                if self.progress is not None:
-                    self.progress(len(results), n)
         outcomes = [results[s] for s in self.seeds if s in results]
         return Evaluation(outcomes, complete, simulated, reused)
