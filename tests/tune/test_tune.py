@@ -192,6 +192,7 @@ def test_resume_after_sigkill(reference: Path, tmp_path: Path) -> None:
     after = history.read_bytes()
     assert after.startswith(kept)  # no evaluated candidate lost
     assert after == (reference / "history.jsonl").read_bytes()  # and nothing evaluated twice
+    assert (out / "best.yaml").read_bytes() == (reference / "best.yaml").read_bytes()
 
 
 def test_small_tune_best_checks_and_generates(tmp_path: Path) -> None:

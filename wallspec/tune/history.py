@@ -40,8 +40,9 @@ class History:
         return len(self.records)
 
     def append(self, record: dict[str, Any]) -> None:
+        record = finite(record)  # kept as written, so a resumed tune reads the same values
         self.records[record["key"]] = record
-        line = json.dumps(finite(record), allow_nan=False, separators=(",", ":")) + "\n"
+        line = json.dumps(record, allow_nan=False, separators=(",", ":")) + "\n"
         with self.path.open("a", encoding="utf-8") as f:
             f.write(line)
             f.flush()

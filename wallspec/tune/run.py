@@ -103,6 +103,10 @@ def summary(ev: Evaluation, rooms: int) -> dict[str, Any]:
     }
 
 
+def _seconds(value: float | None) -> str:
+    return "none" if value is None else f"{value:.1f} s"
+
+
 def _evidence(search: Search, best: Scored, n_rooms: int) -> dict[Entry | str, str]:
     """For each change in best: the accepted step that made it, and what it did to the score."""
     records = search.history.records
@@ -113,7 +117,7 @@ def _evidence(search: Search, best: Scored, n_rooms: int) -> dict[Entry | str, s
         ra, rb = records[a], records[b]
         text = (
             f"candidate {rb['n']}: training laps {ra['laps']} -> {rb['laps']} of {n_rooms}, "
-            f"mean lap time {ra['mean_lap_time_s'] or 0:.1f} -> {rb['mean_lap_time_s'] or 0:.1f} s"
+            f"mean lap time {_seconds(ra['mean_lap_time_s'])} -> {_seconds(rb['mean_lap_time_s'])}"
         )
         ca, cb = Candidate.from_key(a), Candidate.from_key(b)
         ea, eb = space.assignment(ca), space.assignment(cb)
