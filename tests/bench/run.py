@@ -176,34 +176,45 @@ def bench_sim() -> None:
     record("sim", "lidar scan, numpy caster (360 beams)", numpy_s * 1e3, "ms", pymunk_s * 1e3)
 
 
-def _tune(method: str, budget: int, **evaluator: bool) -> tuple[float, int, float]:
-    """One small tune in a fresh directory: (candidates per minute, best training laps, reused share)."""
+TUNE_ROOMS, TUNE_BUDGET = 16, 20
+
+
+def _tune(method: str, **evaluator: bool) -> dict[str, Any]:
+    """One small tune of the paper spec in a fresh directory; adds its candidates per minute."""
     from wallspec.sim.executor import LocalExecutor
     from wallspec.tune.run import Settings, tune
     from wallspec.tune.search import Method
 
     spec = ROOT / "spec" / "wall_following.yaml"
     way: Method = "random" if method == "random" else "local"
-    settings = Settings(str(spec), 10, 0, 5, 1_000_005, 200.0, way, 0.01, 0.01)
+    settings = Settings(str(spec), TUNE_ROOMS, 0, 5, 1_000_005, 200.0, way, 0.01, 0.01)
     with tempfile.TemporaryDirectory() as tmp, LocalExecutor() as pool:
         start = time.perf_counter()
-        result = tune(spec, Path(tmp) / "t", settings, pool, budget=budget, time_s=None, evaluator_options=evaluator)
+        result = tune(spec, Path(tmp) / "t", settings, pool, budget=TUNE_BUDGET, time_s=None,
+                      evaluator_options=evaluator)
         minutes = (time.perf_counter() - start) / 60
     c = result["candidates"]
-    return c["evaluated"] / minutes, result["train"]["best"]["laps"], c["reused_share"]
+    return {**c, "per_minute": c["evaluated"] / minutes, "laps": result["train"]["best"]["laps"],
+            "paper_laps": result["train"]["paper"]["laps"],
+            "rooms_per_candidate": c["rooms_simulated"] / c["evaluated"]}
 
 
 def bench_tune() -> None:
     """`wallspec tune`: candidates per minute with reuse and racing against naive full
-    re-simulation of every candidate (same search, same rooms); local search against random
-    search at the same budget."""
-    fast, laps, reused = _tune("local", 16)
-    naive, naive_laps, _ = _tune("local", 16, reuse=False, racing=False)
-    record("tune", "candidates per minute, reuse + racing (10 rooms)", fast, "/min", naive)
-    record("tune", "share of room runs reused", 100 * reused, "%")
-    _, random_laps, _ = _tune("random", 16)
-    record("tune", "best training laps of 10, local search (16 candidates)", laps, "laps", random_laps)
-    record("tune", "best training laps of 10, naive evaluation (same search)", naive_laps, "laps", laps)
+    re-simulation of every candidate (the same search, the same rooms, in the same run);
+    local search against random search at the same budget."""
+    fast = _tune("local")
+    naive = _tune("local", reuse=False, racing=False)
+    rand = _tune("random")
+    n = f"{TUNE_ROOMS} rooms, {TUNE_BUDGET} candidates"
+    record("tune", f"candidates per minute, reuse + racing ({n})", fast["per_minute"], "/min", naive["per_minute"])
+    record("tune", "rooms simulated per candidate, reuse + racing", fast["rooms_per_candidate"], "rooms",
+           naive["rooms_per_candidate"])
+    record("tune", "share of room runs reused", 100 * fast["reused_share"], "%")
+    record("tune", f"best training laps, local search (spec: {fast['paper_laps']})", fast["laps"], "laps",
+           rand["laps"])
+    record("tune", "best training laps, naive evaluation (must equal local search)", naive["laps"], "laps",
+           fast["laps"], target="= local search", met=naive["laps"] == fast["laps"])
 
 
 def main() -> int:
