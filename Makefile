@@ -6,7 +6,7 @@ BIN := $(VENV)/bin
 export PATH := $(HOME)/.cargo/bin:$(PATH)
 STAMP := $(VENV)/.installed-$(shell sha256sum pyproject.toml | cut -c1-12)
 
-.PHONY: demo test test-slow lint bench fuzz report generate clean
+.PHONY: demo test test-slow lint bench fuzz report generate clean tune
 
 $(STAMP): pyproject.toml
 	@scripts/setup-system || echo "make: carrying on without them (see the line above)"
@@ -47,6 +47,10 @@ report: $(STAMP)
 
 generate: $(STAMP)
 	$(BIN)/wallspec generate
+
+TUNE_TIME ?= 7200
+tune: $(STAMP)
+	$(BIN)/wallspec tune spec/wall_following.yaml --rooms 100 --holdout-rooms 200 --seed 0 --time $(TUNE_TIME) --out reports/tune $(if $(EXECUTOR),--executor $(EXECUTOR)) $(if $(RESUME),--resume)
 
 clean:
 	rm -rf $(VENV) build reports

@@ -13,10 +13,8 @@ from __future__ import annotations
 
 import json
 import math
-import signal
 import tempfile
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, replace
 from functools import cache
 from pathlib import Path
@@ -24,6 +22,7 @@ from typing import Any, Literal
 
 from wallspec.codegen.writer import write_tree
 from wallspec.sim.controllers import TargetController, controller, robot_from_spec
+from wallspec.sim.executor import open_executor
 from wallspec.sim.lidar import LidarConfig
 from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M
 from wallspec.sim.rooms import random_room_info
@@ -75,11 +74,6 @@ class Job:
     plots: Plots = "none"
     laps_dir: str | None = None  # where plots of completed laps go with plots="all"
     caster: Literal["compiled", "numpy"] = "compiled"  # "numpy": the reference lidar (bench baseline)
-
-
-def _ignore_interrupts() -> None:
-    """Workers leave Ctrl-C to the parent, which stops the campaign and reports it once."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 @cache
@@ -151,7 +145,8 @@ def run_campaign(
     *,
     max_time_s: float = 1200.0,
     out_dir: Path | None = None,
-    workers: int = 2,
+    workers: int | None = None,
+    executor: str | None = None,
     generated: Path = Path("generated"),
     build: Path = Path("build"),
     progress: Callable[[int, int], None] | None = None,
@@ -159,7 +154,9 @@ def run_campaign(
     caster: Literal["compiled", "numpy"] = "compiled",
 ) -> dict[str, Any]:
     """Every room x target; returns the per-target summary and every run's row.  ``plots``:
-    which runs get their plots drawn (into ``out_dir/failures`` and, for laps, ``out_dir/laps``)."""
+    which runs get their plots drawn (into ``out_dir/failures`` and, for laps, ``out_dir/laps``).
+    ``executor``: None for a local pool of ``workers`` processes (all cores by default), or a
+    Dask scheduler address (see :mod:`sim.executor`)."""
     if plots not in PLOTS:
         raise ValueError(f"plots {plots!r}: use one of {', '.join(PLOTS)}")
     spec = load(spec_path)
@@ -187,7 +184,7 @@ def run_campaign(
             for i in range(count)
             for impl in impls
         ]
-        records = _run_jobs(jobs, workers, progress)
+        records = _run_jobs(jobs, executor, workers, progress)
         result = _summary(spec.path, spec.sha256, impls, count, seed, faults, records)
         if out_dir is not None:
             files = {
@@ -199,18 +196,15 @@ def run_campaign(
     return result
 
 
-def _run_jobs(jobs: list[Job], workers: int, progress: Callable[[int, int], None] | None) -> list[dict[str, Any]]:
+def _run_jobs(
+    jobs: list[Job], executor: str | None, workers: int | None, progress: Callable[[int, int], None] | None
+) -> list[dict[str, Any]]:
     records: list[dict[str, Any]] = []
-    pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_interrupts)
-    try:
+    with open_executor(executor, workers) as pool:
         for done, record in enumerate(pool.map(run_job, jobs), start=1):
             records.append(record)
             if progress is not None:
                 progress(done, len(jobs))
-    except BaseException:  # an interrupt: drop the queued rooms rather than wait for them
-        pool.shutdown(wait=False, cancel_futures=True)
-        raise
-    pool.shutdown()
     return records
 
 

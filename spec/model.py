@@ -124,6 +124,17 @@ class Example:
 
 
 @dataclass(frozen=True)
+class Tunable:
+    """A continuous parameter `wallspec tune` may change: ``threshold_m`` or ``SENSOR.from_deg|to_deg``."""
+
+    param: str
+    min: float
+    max: float
+    step: float
+    location: Location
+
+
+@dataclass(frozen=True)
 class Spec:
     """A loaded, cross-referenced spec. Tables may still have holes: checks find them."""
 
@@ -151,6 +162,7 @@ class Spec:
     examples: tuple[Example, ...]
     locations: dict[str, Location] = field(default_factory=dict)  # section -> position
     no_opposite_turn_cycles: Location | None = None  # where the property is declared, if it is
+    tunable: tuple[Tunable, ...] = ()
 
     @property
     def state_ids(self) -> range:

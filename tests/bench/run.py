@@ -374,8 +374,51 @@ def bench_review() -> None:
     )
 
 
+TUNE_ROOMS, TUNE_BUDGET = 16, 20
+
+
+def _tune(method: str, **evaluator: bool) -> dict[str, Any]:
+    """One small tune of the paper spec in a fresh directory; adds its candidates per minute."""
+    from wallspec.sim.executor import LocalExecutor
+    from wallspec.tune.run import Settings, tune
+    from wallspec.tune.search import Method
+
+    spec = ROOT / "spec" / "wall_following.yaml"
+    way: Method = "random" if method == "random" else "local"
+    settings = Settings(str(spec), TUNE_ROOMS, 0, 5, 1_000_005, 200.0, way, 0.01, 0.01)
+    with tempfile.TemporaryDirectory() as tmp, LocalExecutor() as pool:
+        start = time.perf_counter()
+        result = tune(spec, Path(tmp) / "t", settings, pool, budget=TUNE_BUDGET, time_s=None,
+                      evaluator_options=evaluator)
+        minutes = (time.perf_counter() - start) / 60
+    c = result["candidates"]
+    return {**c, "per_minute": c["evaluated"] / minutes, "laps": result["train"]["best"]["laps"],
+            "paper_laps": result["train"]["paper"]["laps"],
+            "rooms_per_candidate": c["rooms_simulated"] / c["evaluated"]}
+
+
+def bench_tune() -> None:
+    """`wallspec tune`: candidates per minute with reuse and racing against naive full
+    re-simulation of every candidate (the same search, the same rooms, in the same run);
+    local search against random search at the same budget."""
+    fast = _tune("local")
+    naive = _tune("local", reuse=False, racing=False)
+    rand = _tune("random")
+    n = f"{TUNE_ROOMS} rooms, {TUNE_BUDGET} candidates"
+    record("tune", f"candidates per minute, reuse + racing ({n})", fast["per_minute"], "/min", naive["per_minute"])
+    record("tune", "rooms simulated per candidate, reuse + racing", fast["rooms_per_candidate"], "rooms",
+           naive["rooms_per_candidate"])
+    record("tune", "share of room runs reused", 100 * fast["reused_share"], "%")
+    record("tune", f"best training laps, local search (spec: {fast['paper_laps']})", fast["laps"], "laps",
+           rand["laps"])
+    record("tune", "best training laps, naive evaluation (must equal local search)", naive["laps"], "laps",
+           fast["laps"], target="= local search", met=naive["laps"] == fast["laps"])
+
+
 def main() -> int:
-    for section in (bench_checker, bench_loader, bench_firmware, bench_host, bench_sim, bench_campaign, bench_review):
+    for section in (
+        bench_checker, bench_loader, bench_firmware, bench_host, bench_sim, bench_campaign, bench_review, bench_tune
+    ):
         console.print(f"[bold]{section.__name__.removeprefix('bench_')}[/] ...")
         section()
     table = Table(title="wallspec bench (baseline measured in the same run)")

@@ -33,6 +33,17 @@ def faults_or_exit(model: Spec, noise: float, dropout: float, blind: str, latenc
     return faults
 
 
+def executor_or_exit(address: str) -> str | None:
+    """The --executor value: None for the local pool, or a Dask scheduler address."""
+    from wallspec.sim.executor import parse_address
+
+    try:
+        return parse_address(address)
+    except ValueError as e:
+        what, _, fix = str(e).partition(" — ")
+        refuse(what, fix)
+
+
 def campaign_out_or_exit(out_dir: Path) -> None:
     """Refuse an output the campaign could not write, before any room runs."""
     where = f"--out {out_dir}"
@@ -49,7 +60,15 @@ def campaign_out_or_exit(out_dir: Path) -> None:
 
 
 def run_campaign_command(
-    model: Spec, count: int, seed: int, impl: str | None, faults: Faults, max_time: float, out_dir: Path, plots: str
+    model: Spec,
+    count: int,
+    seed: int,
+    impl: str | None,
+    faults: Faults,
+    max_time: float,
+    out_dir: Path,
+    plots: str,
+    executor: str | None,
 ) -> None:
     from wallspec.sim.campaign import run_campaign
     from wallspec.verify.targets import BuildError
@@ -77,9 +96,13 @@ def run_campaign_command(
                     out_dir=out_dir,
                     progress=lambda done, _total: bar.update(task, completed=done),
                     plots=cast("Plots", plots),
+                    executor=executor,
                 )
         except BuildError as e:
             refuse(f"cannot build a generated target: {e}", "see the build output above")
+        except OSError as e:  # no scheduler answers at --executor
+            what, _, fix = str(e).partition(" — ")
+            refuse(what, fix or "check the address")
     grid = Table(title=f"campaign: {count} rooms from seed {seed}, faults {result['faults']}")
     for column in ("target", "strict lap rate", "paper lap rate", "collisions", "mean lap time s", "failure modes"):
         grid.add_column(column)

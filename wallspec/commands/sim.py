@@ -19,7 +19,7 @@ from wallspec.sim.world import builtin_world_names
 from wallspec.spec import Spec
 from wallspec.verify.targets import IMPLEMENTATIONS
 
-from .campaign import campaign_out_or_exit, faults_or_exit, run_campaign_command
+from .campaign import campaign_out_or_exit, executor_or_exit, faults_or_exit, run_campaign_command
 from .common import DEFAULT_SPEC_PATH, emit, envelope, load_or_exit, readable_file_or_exit, refuse
 from .record import record_path_or_exit, recording_or_exit
 
@@ -76,6 +76,9 @@ def sim(
         Literal["none", "failed", "all"], typer.Option("--plots", help="campaign: plot none | failed | all rooms")
     ] = "none",
     record: Annotated[Path | None, typer.Option("--record", help="write the run as MCAP (opens in Foxglove)")] = None,
+    executor: Annotated[
+        str, typer.Option("--executor", help="campaign: 'local' (a process pool) or tcp://SCHEDULER:8786 (Dask)")
+    ] = "local",
 ) -> None:
     """Closed loop in pymunk: lidar -> classify -> step -> motion, until a strict lap.
     Exit 0 on a strict lap (all of them with --all), 1 otherwise, 2 on bad input.
@@ -109,7 +112,10 @@ def sim(
     criteria = criteria_or_exit(lap_coverage)
     if campaign:
         campaign_out_or_exit(out_dir)
-        run_campaign_command(model, campaign, seed, None if run_all else impl, faults, max_time, out_dir, plots)
+        address = executor_or_exit(executor)
+        run_campaign_command(
+            model, campaign, seed, None if run_all else impl, faults, max_time, out_dir, plots, address
+        )
     if not run_all and not impl:
         refuse("--impl is required", f"use one of {', '.join(IMPLEMENTATIONS)} (or --all)")
     if not run_all and not world:
