@@ -2,14 +2,17 @@
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
+# rustup's cargo, also before its env file is sourced
+export PATH := $(HOME)/.cargo/bin:$(PATH)
 STAMP := $(VENV)/.installed-$(shell sha256sum pyproject.toml | cut -c1-12)
 
-.PHONY: demo test lint bench fuzz report generate clean
+.PHONY: demo test test-slow lint bench fuzz report generate clean tune
 
 $(STAMP): pyproject.toml
+	@scripts/setup-system || echo "make: carrying on without them (see the line above)"
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[dev]'
+	$(BIN)/pip install -qq --upgrade pip
+	$(BIN)/pip install -qq -e '.[dev]'
 	rm -f $(VENV)/.installed-*
 	touch $(STAMP)
 
@@ -17,10 +20,16 @@ demo: $(STAMP)
 	$(BIN)/wallspec check
 	$(BIN)/wallspec generate --check
 	$(BIN)/wallspec report --out reports
+	@echo "demo done: the report is in reports/report.md (a skipped stage is named above, with its fix)"
+	@echo "run wallspec as $(BIN)/wallspec, or first: . $(BIN)/activate"
 
 test: $(STAMP) lint
 	$(BIN)/wallspec generate --check
-	$(BIN)/pytest -n 2 -q
+	$(BIN)/pytest -n 2 -q -m "not slow"
+
+# The few long tests (kill-at-any-moment, loader fuzzing, a full failing report); CI runs them too.
+test-slow: $(STAMP)
+	$(BIN)/pytest -n 2 -q -m slow
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
@@ -34,10 +43,14 @@ fuzz: $(STAMP)
 	$(BIN)/python tests/fuzz/run.py --seconds $(FUZZ_SECONDS)
 
 report: $(STAMP)
-	$(BIN)/wallspec report --out reports
+	$(BIN)/wallspec report --strict --out reports
 
 generate: $(STAMP)
 	$(BIN)/wallspec generate
+
+TUNE_TIME ?= 7200
+tune: $(STAMP)
+	$(BIN)/wallspec tune spec/wall_following.yaml --rooms 100 --holdout-rooms 200 --seed 0 --time $(TUNE_TIME) --out reports/tune $(if $(EXECUTOR),--executor $(EXECUTOR)) $(if $(RESUME),--resume)
 
 clean:
 	rm -rf $(VENV) build reports

@@ -1,29 +1,40 @@
 """Campaigns: many seeded random rooms, each run by every target under sensor faults.
 
-Both cores are used (one process per core). Failing runs are saved as world files with
-their plots, so each one can be replayed with ``wallspec sim --world FILE``.
+Both cores are used (one process per core); each worker loads the spec and the targets once
+and reuses them for all its jobs. Failing runs are saved as world files with a replay command,
+so each one can be replayed with ``wallspec sim --world FILE``; their plots are drawn only when
+asked (``plots``: ``none``, the default, ``failed``, or ``all``, which also plots every lap),
+because drawing them costs about half as much as simulating. The output directory is written
+all at once when the campaign ends (staged, then swapped in), so an interrupted campaign leaves
+the previous one intact and rooms of two campaigns never mix.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import tempfile
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
+from functools import cache
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
-from wallspec.sim.controllers import controller, robot_from_spec
+from wallspec.codegen.writer import write_tree
+from wallspec.sim.controllers import TargetController, controller, robot_from_spec
+from wallspec.sim.executor import open_executor
 from wallspec.sim.lidar import LidarConfig
-from wallspec.sim.plots import plot_run
 from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M
 from wallspec.sim.rooms import random_room_info
-from wallspec.sim.run import Blind, SimConfig, simulate
+from wallspec.sim.run import Blind, RunResult, SimConfig, simulate
 from wallspec.sim.survey import RoomRun, room_run, summarize
-from wallspec.sim.world import dump_world
-from wallspec.spec import load
+from wallspec.sim.world import World, dump_world
+from wallspec.spec import Spec, load
 from wallspec.spec.jsonable import finite
+from wallspec.verify.targets import Target, load_target
+
+Plots = Literal["none", "failed", "all"]
+PLOTS: tuple[Plots, ...] = ("none", "failed", "all")
 
 
 @dataclass(frozen=True)
@@ -56,32 +67,67 @@ class Job:
     seed: int
     faults: Faults
     max_time_s: float
-    failures_dir: str | None
+    failures_dir: str | None  # where the worker writes a failing room
     generated: str
     build: str
+    failures_shown: str = ""  # where that room will be once the campaign is swapped in
+    plots: Plots = "none"
+    laps_dir: str | None = None  # where plots of completed laps go with plots="all"
+    caster: Literal["compiled", "numpy"] = "compiled"  # "numpy": the reference lidar (bench baseline)
+
+
+@cache
+def _worker_spec(path: str) -> Spec:
+    """The spec, loaded once per worker process."""
+    return load(path)
+
+
+@cache
+def _worker_target(impl: str, spec_path: str, generated: str, build: str) -> Target:
+    """A target, loaded once per worker process; each job steps a fresh controller of it."""
+    return load_target(impl, _worker_spec(spec_path), Path(generated), Path(build))
+
+
+def _plot(result: RunResult, world: World, out: Path, spec: Spec) -> None:
+    from wallspec.sim.plots import plot_run  # matplotlib is imported only when plotting
+
+    out.mkdir(parents=True, exist_ok=True)
+    plot_run(result, world, out, {a.code: a.name for a in spec.actions})
 
 
 def run_job(job: Job) -> dict[str, Any]:
     """One room with one target (runs in a worker process)."""
-    spec = load(job.spec_path)
+    spec = _worker_spec(job.spec_path)
     robot = robot_from_spec(spec)
     world, info = random_room_info(job.seed, robot_radius_m=robot.radius_m)
-    ctl = controller(job.impl, spec, Path(job.generated), Path(job.build))
+    target = _worker_target(job.impl, job.spec_path, job.generated, job.build)
+    config = job.faults.config(job.seed)
+    config = replace(config, lidar=replace(config.lidar, caster=job.caster))
     result = simulate(
-        world, robot, ctl, impl=job.impl, seed=job.seed, max_time_s=job.max_time_s, config=job.faults.config(job.seed)
+        world,
+        robot,
+        TargetController(target, target.controller()),
+        impl=job.impl,
+        seed=job.seed,
+        max_time_s=job.max_time_s,
+        config=config,
     )
     row = room_run(info, result)
     record: dict[str, Any] = {"impl": job.impl, **asdict(row)}
+    if result.lap_completed and job.plots == "all" and job.laps_dir is not None:
+        _plot(result, world, Path(job.laps_dir), spec)
     if not result.lap_completed and job.failures_dir is not None:
         out = Path(job.failures_dir)
         out.mkdir(parents=True, exist_ok=True)
         world_file = out / f"{world.name}.yaml"
         world_file.write_text(dump_world(world), encoding="utf-8")
-        plot_run(result, world, out, {a.code: a.name for a in spec.actions})
+        if job.plots != "none":
+            _plot(result, world, out, spec)
         f = job.faults
-        record["world_file"] = str(world_file)
+        shown = Path(job.failures_shown or job.failures_dir) / world_file.name
+        record["world_file"] = str(shown)
         record["replay"] = (
-            f"wallspec sim --world {world_file} --impl {job.impl} --spec {job.spec_path} "
+            f"wallspec sim {job.spec_path} --world {shown} --impl {job.impl} "
             f"--seed {job.seed} --max-time {job.max_time_s:g} --noise {f.noise_std_m:g} "
             f"--dropout {f.dropout:g}"
             + (f" --blind {f.blind_sector}" if f.blind_sector else "")
@@ -99,27 +145,78 @@ def run_campaign(
     *,
     max_time_s: float = 1200.0,
     out_dir: Path | None = None,
-    workers: int = 2,
+    workers: int | None = None,
+    executor: str | None = None,
     generated: Path = Path("generated"),
     build: Path = Path("build"),
     progress: Callable[[int, int], None] | None = None,
+    plots: Plots = "none",
+    caster: Literal["compiled", "numpy"] = "compiled",
 ) -> dict[str, Any]:
-    """Every room x target; returns the per-target summary and every run's row."""
+    """Every room x target; returns the per-target summary and every run's row.  ``plots``:
+    which runs get their plots drawn (into ``out_dir/failures`` and, for laps, ``out_dir/laps``).
+    ``executor``: None for a local pool of ``workers`` processes (all cores by default), or a
+    Dask scheduler address (see :mod:`sim.executor`)."""
+    if plots not in PLOTS:
+        raise ValueError(f"plots {plots!r}: use one of {', '.join(PLOTS)}")
     spec = load(spec_path)
     for impl in impls:  # build the native targets once, before the workers start
         controller(impl, spec, generated, build)
-    failures = str(out_dir / "failures") if out_dir is not None else None
-    jobs = [
-        Job(spec_path, impl, seed + i, faults, max_time_s, failures, str(generated), str(build))
-        for i in range(count)
-        for impl in impls
-    ]
+    with tempfile.TemporaryDirectory(prefix=".campaign-") as staging:
+        failures = str(Path(staging) / "failures") if out_dir is not None else None
+        shown = str(out_dir / "failures") if out_dir is not None else ""
+        laps = str(Path(staging) / "laps") if out_dir is not None else None
+        jobs = [
+            Job(
+                spec_path,
+                impl,
+                seed + i,
+                faults,
+                max_time_s,
+                failures,
+                str(generated),
+                str(build),
+                failures_shown=shown,
+                plots=plots,
+                laps_dir=laps,
+                caster=caster,
+            )
+            for i in range(count)
+            for impl in impls
+        ]
+        records = _run_jobs(jobs, executor, workers, progress)
+        result = _summary(spec.path, spec.sha256, impls, count, seed, faults, records)
+        if out_dir is not None:
+            files = {
+                p.relative_to(staging).as_posix(): p.read_bytes() for p in Path(staging).rglob("*") if p.is_file()
+            }
+            text = json.dumps(finite(result), indent=2, default=str, allow_nan=False)
+            files["campaign.json"] = (text + "\n").encode()
+            write_tree(out_dir, files, keep_foreign=False)
+    return result
+
+
+def _run_jobs(
+    jobs: list[Job], executor: str | None, workers: int | None, progress: Callable[[int, int], None] | None
+) -> list[dict[str, Any]]:
     records: list[dict[str, Any]] = []
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    with open_executor(executor, workers) as pool:
         for done, record in enumerate(pool.map(run_job, jobs), start=1):
             records.append(record)
             if progress is not None:
                 progress(done, len(jobs))
+    return records
+
+
+def _summary(
+    spec_path: str,
+    spec_sha256: str,
+    impls: Sequence[str],
+    count: int,
+    seed: int,
+    faults: Faults,
+    records: list[dict[str, Any]],
+) -> dict[str, Any]:
     per_impl = {}
     for impl in impls:
         rows = [
@@ -138,9 +235,9 @@ def run_campaign(
     hashes: dict[int, set[str]] = {r["seed"]: set() for r in records}
     for r in records:
         hashes[r["seed"]].add(r["actions_sha256"])
-    result = {
-        "spec": spec.path,
-        "spec_sha256": spec.sha256,
+    return {
+        "spec": spec_path,
+        "spec_sha256": spec_sha256,
         "count": count,
         "seed": seed,
         "faults": asdict(faults),
@@ -148,8 +245,3 @@ def run_campaign(
         "identical_actions": all(len(h) == 1 for h in hashes.values()),
         "runs": records,
     }
-    if out_dir is not None:
-        out_dir.mkdir(parents=True, exist_ok=True)
-        text = json.dumps(finite(result), indent=2, default=str, allow_nan=False)
-        (out_dir / "campaign.json").write_text(text + "\n", encoding="utf-8")
-    return result

@@ -25,6 +25,12 @@ def robot_from_spec(spec: Spec, radius_m: float = DEFAULT_ROBOT_RADIUS_M) -> Rob
     return RobotConfig(radius_m=radius_m, sectors=sectors, threshold_m=spec.threshold_m)
 
 
+def declared_motions(spec: Spec) -> dict[int, tuple[float, float]]:
+    """Each action code's declared (v m/s, omega rad/s); the follow action's omega is what it
+    gets with no wall near enough to steer by."""
+    return {a.code: (a.v_mps, a.omega_radps) for a in spec.actions}
+
+
 @dataclass
 class TargetController:
     """One implementation of the spec, seen through the simulator's Controller protocol."""

@@ -29,7 +29,7 @@ from wallspec.sim.geometry import FloatArray, point_segment_distances
 from wallspec.sim.laps import (
     DEFAULT_CRITERIA,
     LapCriteria,
-    StrictLapDetector,
+    LapDetector,
     paper_lap_index,
     path_length,
     repeated_path,
@@ -47,6 +47,24 @@ COVERAGE_MARGIN_M = 0.3
 
 ProgressFn = Callable[[float, float], None]
 """``progress(sim_time_s, max_time_s)``, called every ``SimConfig.progress_every_s``."""
+
+
+@dataclass(frozen=True)
+class ScanSample:
+    """What the loop saw and did at one scan, for recorders: ``simulate(on_scan=...)``."""
+
+    index: int
+    t_s: float
+    pose: tuple[float, float, float]  # x, y, unwrapped heading (rad)
+    ranges: FloatArray  # the scan as the lidar returned it (noise, dropouts, blinding)
+    k: int
+    k1: int
+    action: int
+    v_mps: float
+    omega_radps: float
+
+
+ScanHook = Callable[[ScanSample], None]
 
 
 @dataclass(frozen=True)
@@ -116,8 +134,13 @@ class RunResult:
     k: IntArray = field(repr=False)
     k1: IntArray = field(repr=False)  # previous k (1 before the first scan)
     action: IntArray = field(repr=False)
+    fx: IntArray = field(repr=False, default_factory=lambda: np.zeros(0, dtype=np.int64))  # counter read at scan
+    contacts: IntArray = field(repr=False, default_factory=lambda: np.zeros(0, dtype=np.int64))  # collisions so far
     lap_index: int | None = None
     paper_lap_index: int | None = None
+    lap_coverage: float = 0.0  # share of the outer wall passed when the lap closed (or in the run)
+    coverage_threshold: float = DEFAULT_CRITERIA.coverage_threshold
+    return_index: int | None = None  # first scan back at the start pose with one winding, lap or not
 
     def summary(self) -> dict[str, Any]:
         """The scalar fields, JSON-ready."""
@@ -144,6 +167,8 @@ class RunResult:
             "time_lidar_s",
             "time_controller_s",
             "time_metrics_s",
+            "lap_coverage",
+            "coverage_threshold",
         )
         return {k: getattr(self, k) for k in keys}
 
@@ -163,8 +188,10 @@ def simulate(
     max_time_s: float,
     progress: ProgressFn | None = None,
     config: SimConfig | None = None,
+    on_scan: ScanHook | None = None,
 ) -> RunResult:
-    """Run ``controller`` in ``world`` until the strict lap or ``max_time_s``."""
+    """Run ``controller`` in ``world`` until the strict lap or ``max_time_s``; ``on_scan`` is
+    called once per scan, after the controller stepped."""
     cfg = config or SimConfig()
     segments = world.wall_segments()
     start = (world.start.x, world.start.y, world.start.heading_rad)
@@ -184,7 +211,8 @@ def simulate(
             raise ValueError(f"cannot blind sector {cfg.blind.sector!r}: the robot has {', '.join(names)}")
         blind_mask = sector_beams(robot.sectors[names.index(cfg.blind.sector)], cfg.lidar.beams)
     late: deque[FloatArray] = deque(maxlen=cfg.latency_scans + 1)
-    detector = StrictLapDetector(start, criteria)
+    reach = robot.threshold_m + COVERAGE_MARGIN_M + WALL_RADIUS_M
+    detector = LapDetector(start, world.boundary, reach, criteria)
 
     ts: list[float] = []
     xs: list[float] = []
@@ -193,6 +221,8 @@ def simulate(
     ks: list[int] = []
     k1s: list[int] = []
     acts: list[int] = []
+    fxs: list[int] = []
+    contacts: list[int] = []
     t_phys = t_lidar = t_ctrl = 0.0
     prev_k = 1
     lap_idx: int | None = None
@@ -213,12 +243,16 @@ def simulate(
         c1 = clock()
         percept = controller.perceive(scan, angle_min, angle_increment)
         k = percept[0]
+        fxs.append(getattr(controller, "fx", 0))  # the counter this step decides with
+        contacts.append(phys.collisions)
         action = controller.step(k)
         v, omega = controller.command(action, percept)
         c2 = clock()
         ks.append(k)
         k1s.append(prev_k)
         acts.append(action)
+        if on_scan is not None:
+            on_scan(ScanSample(i, i * scan_dt, (x, y, h), ranges, k, prev_k, action, v, omega))
         prev_k = k
         t_lidar += c1 - c0
         t_ctrl += c2 - c1
@@ -244,7 +278,7 @@ def simulate(
         if len(segments) and len(xy)
         else math.inf
     )
-    coverage = wall_coverage(xy, world.boundary, robot.threshold_m + COVERAGE_MARGIN_M + WALL_RADIUS_M)
+    coverage = wall_coverage(xy, world.boundary, reach)
     repeated = repeated_path(t, xy)
     metrics_time = clock() - m0
     if progress is not None:
@@ -277,6 +311,11 @@ def simulate(
         k=np.asarray(ks, dtype=np.int64),
         k1=np.asarray(k1s, dtype=np.int64),
         action=np.asarray(acts, dtype=np.int64),
+        fx=np.asarray(fxs, dtype=np.int64),
+        contacts=np.asarray(contacts, dtype=np.int64),
         lap_index=lap_idx,
         paper_lap_index=paper_idx,
+        lap_coverage=detector.lap_coverage,
+        coverage_threshold=criteria.coverage_threshold,
+        return_index=detector.return_index,
     )

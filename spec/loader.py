@@ -30,9 +30,10 @@ from .model import (
     Side,
     Spec,
     State,
+    Tunable,
 )
-from .reserved import clash
-from .yamlsafe import Path_, Positions, read
+from .reserved import C_HEADERS, c_identifiers, clash
+from .yamlsafe import MAX_PROBLEMS, Path_, Positions, read
 
 _TYPE_WORDS = {
     "int_type": "a whole number",
@@ -52,7 +53,8 @@ _TYPE_WORDS = {
 # is written) and module constants in Python and Rust, beside the generated ones below; an
 # action that lands on one of these breaks the build or, in Python, silently rebinds it.
 _GENERATED_CONSTANTS = frozenset(
-    "SPEC_SHA256 MOTION THRESHOLD_M SENSORS NUM_STATES STATE_NAMES FX_MIN FX_MAX STATE_OF RULES CODE_MIN CELL".split()
+    "SPEC_SHA256 MOTION THRESHOLD_M SENSORS NUM_STATES STATE_NAMES FX_MIN FX_MAX STATE_OF RULES CODE_MIN CELL"
+    " FX_MOVE FX_STOP".split()
 )
 _C_LIBRARY_MACROS = re.compile(
     r"^(U?INT(8|16|32|64|MAX|PTR|_LEAST(8|16|32|64)|_FAST(8|16|32|64))_(MIN|MAX|C)"
@@ -156,15 +158,24 @@ def _real_path(data: Any, loc: tuple[Any, ...]) -> tuple[Path_, bool]:
     return tuple(path), is_key
 
 
-def _problem(data: Any, positions: Positions, err: Any) -> tuple[Path_, Problem]:
+def _where(data: Any, positions: Positions, err: Any) -> tuple[Path_, Location]:
+    """The document path a pydantic error is about, and the position to report."""
     path, is_key = _real_path(data, tuple(err["loc"]))
+    kind = err["type"]
+    if kind == "missing":
+        return path, positions.of(path[:-1])
+    if is_key or kind in ("extra_forbidden", "invalid_key"):
+        return path, positions.key_of(path)
+    return path, positions.of(path)
+
+
+def _problem(data: Any, path: Path_, where: Location, err: Any) -> Problem:
+    is_key = "[key]" in err["loc"]
     kind = err["type"]
     value = err.get("input")
     ctx = err.get("ctx") or {}
     name = str(path[-1]) if path else "the document"
-    where = positions.key_of(path) if (is_key or kind in ("extra_forbidden", "invalid_key")) else positions.of(path)
     if kind == "missing":
-        where = positions.of(path[:-1])
         what, fix = f"missing key '{name}'", "add it (see spec/wall_following.yaml for an example)"
     elif kind == "extra_forbidden":
         model = _model_at(path[:-1])
@@ -201,7 +212,7 @@ def _problem(data: Any, positions: Positions, err: Any) -> tuple[Path_, Problem]
         what, fix = f"'{name}' is too long", f"keep it under {ctx.get('max_length')} characters"
     else:
         what, fix = f"'{name}': {err['msg']}", "see spec/schema.json for the expected shape"
-    return path, Problem(where, what, fix)
+    return Problem(where, what, fix)
 
 
 def _shape(data: Any, positions: Positions) -> doc.SpecDocument:
@@ -218,17 +229,20 @@ def _shape(data: Any, positions: Positions) -> doc.SpecDocument:
     try:
         return doc.SpecDocument.model_validate(data)
     except ValidationError as e:
-        found = [_problem(data, positions, err) for err in e.errors()]
-        # Union types report one error per branch; keep the most specific per place.
-        found.sort(key=lambda pp: -len(pp[0]))
-        kept: list[Problem] = []
-        paths: list[Path_] = []
-        for path, problem in found:
-            if any(p[: len(path)] == path for p in paths):
+        found = [(*_where(data, positions, err), err) for err in e.errors(include_url=False)]
+        # Union types report one error per branch; keep the most specific per place:
+        # drop an error whose path leads to another kept one (longest paths first).
+        found.sort(key=lambda pwe: (-len(pwe[0]), pwe[2]["type"] in _TYPE_WORDS))  # a wrong type last
+        covered: set[Path_] = set()
+        kept: list[tuple[Path_, Location, Any]] = []
+        for path, where, err in found:
+            if path in covered:
                 continue
-            paths.append(path)
-            kept.append(problem)
-        raise SpecError(kept) from None
+            covered.update(path[:i] for i in range(len(path) + 1))
+            kept.append((path, where, err))
+        kept.sort(key=lambda pwe: (pwe[1].line, pwe[1].col))  # file order, as SpecError reports
+        problems = [_problem(data, path, where, err) for path, where, err in kept[:MAX_PROBLEMS]]
+        raise SpecError(problems, len(kept) - len(problems)) from None
 
 
 class _Resolver:
@@ -238,6 +252,7 @@ class _Resolver:
         self.d = d
         self.pos = pos
         self.problems: list[Problem] = []
+        self.omitted = 0  # problems past MAX_PROBLEMS, counted only
         self.n = len(d.states)
         self.valid = set(range(1, self.n + 1))
         self.sensor_names = {s.name for s in d.sensing.sensors}
@@ -245,6 +260,9 @@ class _Resolver:
 
     # -- reporting helpers ----------------------------------------------------
     def bad(self, path: Path_, what: str, fix: str, key: bool = False) -> None:
+        if len(self.problems) >= MAX_PROBLEMS:
+            self.omitted += 1
+            return
         where = self.pos.key_of(path) if key else self.pos.of(path)
         self.problems.append(Problem(where, what, fix))
 
@@ -314,15 +332,23 @@ class _Resolver:
             seen.add(s.name)
             self.name_free((*path, "name"), s.name, "sensor name")
             self.sensor_name_free((*path, "name"), s.name)
-            if s.from_deg == s.to_deg:
+        sensors = tuple(Sensor(s.name, s.from_deg, s.to_deg, i) for i, s in enumerate(self.d.sensing.sensors))
+        for sensor in sensors:
+            if sensor.span_deg == 0:
                 self.bad(
-                    (*path, "to_deg"),
-                    "the sector is empty (from_deg == to_deg)",
-                    "make to_deg differ from from_deg (from > to wraps through 180)",
+                    ("sensing", "sensors", sensor.index, "to_deg"),
+                    f"the sector from {sensor.from_deg:g} to {sensor.to_deg:g} degrees is empty (one direction)",
+                    "a sector runs counter-clockwise from from_deg to to_deg; -180 to 180 is the whole circle",
                 )
         self.name_free(("meta", "name"), self.d.meta.name, "meta.name")
+        if self.d.meta.name in C_HEADERS:
+            self.bad(
+                ("meta", "name"),
+                f"meta.name '{self.d.meta.name}' names a C or avr-libc header, which the generated header includes",
+                "choose another name",
+            )
         self.name_free(("meta", "c_prefix"), self.d.meta.c_prefix, "meta.c_prefix")
-        return tuple(Sensor(s.name, s.from_deg, s.to_deg, i) for i, s in enumerate(self.d.sensing.sensors))
+        return sensors
 
     def states(self) -> tuple[State, ...]:
         ids = sorted(self.d.states)
@@ -530,6 +556,42 @@ class _Resolver:
             location=self.pos.key_of(("motion",)),
         )
 
+    def identifiers(self) -> None:
+        """No two spec names may become one identifier of the generated C, nor one that the
+        generator declares itself (header guard included)."""
+        d = self.d
+        first: dict[str, tuple[Path_, str] | None] = {}
+        found = c_identifiers(
+            d.meta.c_prefix,
+            d.meta.name,
+            [(name, (("actions", name), f"action name '{name}'")) for name in d.actions],
+            [(st.name, (("states", k, "name"), f"state name '{st.name}'")) for k, st in d.states.items()],
+            [
+                (s.name, (("sensing", "sensors", i, "name"), f"sensor name '{s.name}'"))
+                for i, s in enumerate(d.sensing.sensors)
+            ],
+            (("meta", "name"), f"meta.name '{d.meta.name}' (the header guard)"),
+        )
+        for ident, origin in found:
+            if ident not in first:
+                first[ident] = origin
+                continue
+            earlier = first[ident]
+            if origin is None or earlier == origin:
+                continue
+            path, what = origin
+            key = path[0] == "actions"
+            if earlier is None:
+                self.bad(path, f"{what} becomes {ident}, which the generated C defines too", "rename it", key=key)
+                continue
+            line = (self.pos.key_of(earlier[0]) if earlier[0][0] == "actions" else self.pos.of(earlier[0])).line
+            self.bad(
+                path,
+                f"{what} and {earlier[1]} (line {line}) both become {ident} in the generated C",
+                "rename one of them",
+                key=key,
+            )
+
     def examples(self) -> tuple[Example, ...]:
         examples: list[Example] = []
         for i, ex in enumerate(self.d.examples):
@@ -542,6 +604,23 @@ class _Resolver:
                 )
         return tuple(examples)
 
+    def tunable(self) -> tuple[Tunable, ...]:
+        found: list[Tunable] = []
+        for i, t in enumerate(self.d.tunable):
+            path: Path_ = ("tunable", i)
+            sensor, _, _ = t.param.partition(".")
+            if t.param != "threshold_m" and sensor not in self.sensor_names:
+                self.bad(
+                    (*path, "param"), f"unknown sensor '{sensor}'", f"use one of {', '.join(sorted(self.sensor_names))}"
+                )
+            elif not t.min < t.max:
+                self.bad((*path, "max"), f"range {t.min}..{t.max} is empty", "give a 'max' above 'min'")
+            elif any(u.param == t.param for u in found):
+                self.bad((*path, "param"), f"'{t.param}' is listed twice", "list each parameter once")
+            else:
+                found.append(Tunable(t.param, t.min, t.max, t.step, self.pos.of(path)))
+        return tuple(found)
+
     def resolve(self, file: str, raw: bytes) -> Spec:
         d = self.d
         sensors, states, actions = self.sensors(), self.states(), self.actions()
@@ -550,8 +629,10 @@ class _Resolver:
         counter = self.counter()
         invariants, mirror, examples = self.invariants(), self.mirror(), self.examples()
         motion = self.motion()
+        self.identifiers()
+        tunable = self.tunable()
         if self.problems:
-            raise SpecError(self.problems)
+            raise SpecError(self.problems, self.omitted)
         return Spec(
             path=file,
             sha256=hashlib.sha256(raw).hexdigest(),
@@ -578,6 +659,12 @@ class _Resolver:
             locations={section: self.pos.key_of((section,)) for section in d.model_fields_set},
             beams=BeamPolicy(empty_sector_blocked=d.sensing.beams.empty_sector == "blocked"),
             motion=motion,
+            no_opposite_turn_cycles=(
+                self.pos.key_of(("properties", "no_opposite_turn_cycles"))
+                if d.properties.no_opposite_turn_cycles
+                else None
+            ),
+            tunable=tunable,
         )
 
 

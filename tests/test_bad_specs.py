@@ -32,8 +32,8 @@ TEXT_OK = BAD / "text_ok"
 GENERATED = ROOT / "generated"
 ERROR_LINE = re.compile(r"^(?P<file>.+?):(?P<line>\d+):(?P<col>\d+): (?P<what>.+) — (?P<fix>.+)$")
 SECONDS = re.compile(r"\b\d+\.\d{3}\b")
-MORE = re.compile(r"^\.\.\. and \d+ more problems$")
-CLI_WIDTH = 400  # the CLI's stderr console wraps longer lines, which would split a problem
+MORE = re.compile(r"^.+: \d+ more problems not shown — fix the ones above first$")
+CLI_WIDTH = 400  # problem texts are capped (spec/errors.py), so a line stays short enough to read
 MARKER = "bad-spec-executed"  # what the !!python/... specs would `touch` if a tag ever ran
 # Written beside the generated files by other tests and tools (mypy, cargo, pip wheel); all
 # git-ignored, none the generator's output.
@@ -106,7 +106,7 @@ EXPECTED: dict[str, tuple[int, int, str, int]] = {
     "python_object_new": (11, 16, "YAML tag '!!python/object/new:os.system' is not allowed", 1),
     "python_subprocess": (5, 10, "YAML tag '!!python/object/apply:subprocess.check_call' is not allowed", 1),
     "python_tag_via_directive": (7, 10, "YAML tag '!!python/object/apply:os.system' is not allowed", 1),
-    "reserved_c": (29, 13, "action name 'register' is a C keyword", 1),
+    "reserved_c": (29, 13, "action name 'register' is a C or C++ keyword", 1),
     "reserved_generated_local": (13, 14, "sensor name 'index' is a name the generated code uses", 1),
     "reserved_python": (13, 14, "sensor name 'lambda' is a Python keyword or builtin", 1),
     "reserved_rust": (18, 13, "state name 'match' is a Rust keyword or type", 1),
@@ -180,8 +180,6 @@ def staging_dirs() -> list[Path]:
 def problems(stderr: str, file: str) -> list[re.Match[str]]:
     """The problem lines of a refused run; fails on any other line."""
     lines = stderr.strip().splitlines()
-    if lines and lines[-1] == "nothing written":  # generate, after checks found the tables ill-formed
-        lines.pop()
     found = []
     for text in lines:
         assert len(text) <= CLI_WIDTH, text
@@ -219,8 +217,8 @@ def test_bad_spec_is_refused_by_check_and_generate(cli: CliServer, name: str) ->
         hits = [m for m in found if words in m["what"]]
         assert hits, result.stderr
         assert (int(hits[0]["line"]), int(hits[0]["col"])) == (line, col), hits[0].group(0)
-        reported[command] = [m.group(0) for m in found]
-    assert reported["check"] == reported["generate"]
+        reported[command] = [m.group(0).removesuffix("; generated: nothing written") for m in found]
+    assert reported["check"] == reported["generate"]  # generate adds that it wrote nothing, on the same line
     assert files(GENERATED) == before
     assert staging_dirs() == []
     assert not (ROOT / MARKER).exists()
@@ -268,9 +266,10 @@ def test_size_limit_is_exact(tmp_path: Path) -> None:
         load(path)
 
 
-@pytest.mark.parametrize(("target", "words"), [("/dev/zero", "over the"), ("tests", "cannot read the file")])
+@pytest.mark.parametrize(("target", "words"), [("/dev/zero", "not a regular file"), ("tests", "not a regular file")])
 def test_endless_or_unreadable_input_is_refused(cli: CliServer, target: str, words: str) -> None:
-    """st_size of /dev/zero is 0: the loader must cap what it reads, not trust the size."""
+    """A device or a directory is refused before it is read (the loader also caps what it
+    reads, test_size_limit_is_exact)."""
     result = cli.run("check", target, cwd=ROOT, timeout=20)
     assert result.returncode == 2
     [problem] = problems(result.stderr, target)

@@ -41,6 +41,16 @@ BROKEN: dict[str, tuple[str, dict[str, Any], list[int]]] = {
     "examples_stale_mark": ("examples", {"k": 2, "k1": 1, "narrated": "forward"}, [54, 125]),
     "sectors_overlap": ("sectors_disjoint", {"sectors": ["front", "left"]}, [21]),
     "blind_sector_clear": ("blind_sector_blocked", {"sector": "front"}, [21]),
+    "opposite_turn_cycles": (
+        "no_opposite_turn_cycles",
+        {
+            "pairs": [
+                {"direction": way, "cells": [{"k": 3, "k1": 5, "action": "left"}, {"k": 5, "k1": 3, "action": "right"}]}
+                for way in ("cw", "ccw")
+            ]
+        },
+        [56, 58, 118],
+    ),
 }
 
 
@@ -115,8 +125,8 @@ def test_check_json_contract() -> None:
     result = run_cli("check", "--json")
     assert result.returncode == 0
     data = json.loads(result.stdout)
-    assert set(data) == {"spec", "sha256", "checks"}
-    assert data["spec"] == "spec/wall_following.yaml" and len(data["sha256"]) == 64
+    assert set(data) == {"wallspec", "spec", "spec_sha256", "checks"}
+    assert data["spec"] == "spec/wall_following.yaml" and len(data["spec_sha256"]) == 64
     for c in data["checks"]:
         assert {"name", "status", "counterexample", "location", "seconds"} <= set(c)
         assert c["status"] in ("proved", "failed", "error")

@@ -27,7 +27,7 @@ def test_a_passing_report_writes_four_consistent_files(tmp_path: Path) -> None:
     assert data["verdict"] == "pass"
     assert set(data["sections"]) == {"checks", "drift", "conformance", "laps", "baseline"}
     cases = junit_cases(tmp_path / "junit.xml")
-    assert len(cases) == data["junit"]["tests"] == 10 + 5 + 3  # proofs, conformance targets, 1 world x 3 targets
+    assert len(cases) == data["junit"]["tests"] == 11 + 5 + 3  # checks, conformance targets, 1 world x 3 targets
     assert sum(1 for c in cases if not c.is_passed) == data["junit"]["failures"] == 0
     md = (tmp_path / "report.md").read_text()
     assert md.splitlines()[0] == "# wallspec report: PASS"
@@ -36,6 +36,7 @@ def test_a_passing_report_writes_four_consistent_files(tmp_path: Path) -> None:
     assert "data:image/png;base64," in html and "<script" not in html and "http" not in html.split("<body>")[1]
 
 
+@pytest.mark.slow
 def test_a_failing_proof_shows_in_all_four_files(tmp_path: Path) -> None:
     result = run_cli("report", str(FIXTURES / "broken" / "mirror_broken.yaml"), "--out", str(tmp_path), *FAST)
     assert result.returncode == 1

@@ -80,8 +80,9 @@ def _int(model: z3.ModelRef, term: z3.ExprRef) -> int:
 
 
 class Checker:
-    def __init__(self, spec: Spec) -> None:
+    def __init__(self, spec: Spec, edited: frozenset[tuple[int, int, Direction]] = frozenset()) -> None:
         self.spec = spec
+        self.edited = edited  # cells the user changed: a failure that involves one names it first
         self.enc = Encoding(spec)
         self.k, self.k1 = z3.Int("k"), z3.Int("k1")
         self.cw = z3.Bool("cw")
@@ -154,9 +155,12 @@ class Checker:
                 {"sensors": flags(m, s)},
                 [str(self.spec.locations["states"])],
             )
+        predicates = [enc.predicate(k, s) for k in self.spec.state_ids]
+        if len(predicates) > 1 and _solve(z3.AtLeast(*predicates, 2)) is None:
+            return  # no sensor values match two states: one query instead of one per pair
         for a in self.spec.state_ids:
             for b in self.spec.state_ids:
-                if a < b:
+                if a < b:  # there is an overlap: the first pair in order names it, as it always has
                     m = _solve(enc.predicate(a, s), enc.predicate(b, s))
                     if m is not None:
                         raise _Failed(
@@ -191,13 +195,25 @@ class Checker:
         enc, k, k1 = self.enc, self.k, self.k1
         s = enc.sensor_vars("")
         fx = enc.counter_var("fx")
+        # The table and the state predicates are built and asserted once; each invariant is
+        # one push/pop on the same solver, so many invariants cost linear time, not
+        # invariants x table size.
+        act = enc.decide(k, k1, fx)
+        solver = z3.Solver()
+        solver.set("timeout", SOLVER_TIMEOUT_MS)
+        solver.add(enc.in_state(k, s), enc.valid(k1))
         for inv in self.spec.invariants:
             condition = [enc.cube(inv.when, s)]
             if inv.unless is not None:
                 condition.append(z3.Not(enc.cube(inv.unless, s)))
-            act = enc.decide(k, k1, fx)
             forbidden = z3.Or(*[act == self.spec.code(a) for a in sorted(inv.forbid)])
-            m = _solve(enc.in_state(k, s), enc.valid(k1), *condition, forbidden)
+            solver.push()
+            solver.add(*condition, forbidden)
+            verdict = solver.check()
+            if verdict == z3.unknown:
+                raise RuntimeError(f"z3 gave up: {solver.reason_unknown()}")
+            m = solver.model() if verdict == z3.sat else None
+            solver.pop()
             if m is not None:
                 ki, k1i, fxi = _int(m, k), _int(m, k1), _int(m, fx)
                 sensors = {n: z3.is_true(m.eval(v, model_completion=True)) for n, v in s.items()}
@@ -230,7 +246,11 @@ class Checker:
         expect = z3.IntVal(HOLE)
         for a, b in mir.actions.items():
             expect = z3.If(act == self.spec.code(a), z3.IntVal(self.spec.code(b)), expect)
-        m = _solve(*pairing, mirrored != expect)
+        ways = {"cw": cw, "ccw": z3.Not(cw)}
+        edited = [z3.And(k == a, k1 == b, ways[w]) for a, b, w in sorted(self.edited)]
+        m = (_solve(*pairing, mirrored != expect, z3.Or(edited)) if edited else None) or _solve(
+            *pairing, mirrored != expect
+        )
         if m is not None:
             ki, k1i, mki, mk1i, way = _int(m, k), _int(m, k1), _int(m, mk), _int(m, mk1), self._way(m, cw)
             other: Direction = "ccw" if way == "cw" else "cw"
@@ -381,12 +401,26 @@ CHECKS: tuple[CheckDef, ...] = (
         _sensing_check(sensing.blind_sector_not_blocked),
         False,
     ),
+    CheckDef(
+        "no_opposite_turn_cycles",
+        "no two cells k -> k' -> k turn opposite ways (listed; fails only when declared)",
+        False,
+        lambda checker: _dithering(checker),
+    ),
 )
 
 
-def run_checks(spec: Spec, only: set[str] | None = None) -> list[CheckResult]:
-    """Run every check (or those named) on a loaded spec."""
-    checker = Checker(spec)
+def _dithering(checker: Checker) -> list[str]:
+    from .dithering import no_opposite_turn_cycles  # its own module, which imports this one
+
+    return no_opposite_turn_cycles(checker)
+
+
+def run_checks(
+    spec: Spec, only: set[str] | None = None, edited: frozenset[tuple[int, int, Direction]] = frozenset()
+) -> list[CheckResult]:
+    """Run every check (or those named) on a loaded spec; ``edited`` cells come first in messages."""
+    checker = Checker(spec, edited)
     results: list[CheckResult] = []
     for c in CHECKS:
         if (only is not None and c.name not in only) or not c.applies(spec):

@@ -39,16 +39,36 @@ def run_vectors(target: Target, vectors: dict[str, Any]) -> list[Mismatch]:
         got = target.decide(case["k"], case["k1"], case["fx"])
         if got != case["action"]:
             bad.append(Mismatch(f"decide({case['k']}, {case['k1']}, {case['fx']})", case["action"], got))
-    for seq in vectors["sequences"]:
-        ctl = target.controller()
-        actions = [ctl.step(k) for k in expand(seq["steps"])]
-        expected = expand(seq["actions"])
-        if actions != expected:
-            at = next(i for i, (a, b) in enumerate(zip(actions, expected, strict=True)) if a != b)
-            bad.append(Mismatch(f"sequence {seq['name']} step {at}", expected[at], actions[at]))
-        final = {"k1": ctl.k1, "fx": ctl.fx}
-        if final != seq["final"]:
-            bad.append(Mismatch(f"sequence {seq['name']} final state", seq["final"], final))
+    limit = target.fx_bits
+    for seq in [*vectors["sequences"], *vectors.get("from_state", [])]:
+        if "start" in seq and limit is not None and seq["start_bits"] > limit:
+            continue  # its stored counter cannot be set to this value
+        steps, expected = expand(seq["steps"]), expand(seq["actions"])
+        stepped = target.controller()
+        batch = target.controller()  # the batch call must give exactly the per-step results
+        for ctl in (stepped, batch):
+            if "start" in seq:
+                ctl.k1, ctl.fx = seq["start"]["k1"], seq["start"]["fx"]
+        for label, ctl, actions in (
+            ("", stepped, [stepped.step(k) for k in steps]),
+            (" batch run", batch, batch.run(steps)),
+        ):
+            if actions != expected:
+                at = next(
+                    (i for i, (a, b) in enumerate(zip(actions, expected, strict=False)) if a != b),
+                    min(len(actions), len(expected)),
+                )
+                end = None  # one list ended early
+                bad.append(
+                    Mismatch(
+                        f"sequence {seq['name']}{label} step {at}",
+                        expected[at] if at < len(expected) else end,
+                        actions[at] if at < len(actions) else end,
+                    )
+                )
+            final = {"k1": ctl.k1, "fx": ctl.fx}
+            if final != seq["final"]:
+                bad.append(Mismatch(f"sequence {seq['name']}{label} final state", seq["final"], final))
     bad += _run_motion(target, vectors)
     return bad
 
@@ -95,13 +115,14 @@ def c_header(vectors: dict[str, Any], name: str, prefix: str) -> str:
         f"#define INIT {prefix}_init",
         f"#define DECIDE {prefix}_decide",
         f"#define STEP {prefix}_step",
+        f"#define RUN {prefix}_run",
         f"static uint8_t classify_flags(const uint8_t *f) {{ return {prefix}_classify({flags}); }}",
         f"#define N_SENSORS {n_sensors}",
         "typedef struct { uint8_t k, k1; int32_t fx; int8_t action; } decide_case_t;",
         "typedef struct { uint8_t value; uint32_t repeat; } step_run_t;",
         "typedef struct { int8_t value; uint32_t repeat; } action_run_t;",
         "typedef struct { const char *name; uint32_t first_step, n_steps, first_action, n_actions;"
-        " uint8_t final_k1; int32_t final_fx; } sequence_t;",
+        " uint8_t final_k1; int32_t final_fx; uint8_t start_k1; int32_t start_fx; uint8_t start_bits; } sequence_t;",
     ]
     lines += _c_array(
         "classify_cases", "uint8_t", [", ".join(map(str, c["flags"])) + f", {c['k']}" for c in vectors["classify"]]
@@ -117,10 +138,16 @@ def c_header(vectors: dict[str, Any], name: str, prefix: str) -> str:
     steps: list[str] = []
     actions: list[str] = []
     seqs: list[str] = []
-    for seq in vectors["sequences"]:
+    for seq in [*vectors["sequences"], *vectors.get("from_state", [])]:
+        # start_bits 0: from wf_init; a start past 32 bits is for Python only.
+        start = seq.get("start", {"k1": 0, "fx": 0})
+        bits = seq.get("start_bits", 0)
+        if bits > 32:
+            continue
         seqs.append(
             f'{{"{seq["name"]}", {len(steps)}u, {len(seq["steps"])}u, {len(actions)}u, '
-            f"{len(seq['actions'])}u, {seq['final']['k1']}u, {_int32(seq['final']['fx'])}}}"
+            f"{len(seq['actions'])}u, {seq['final']['k1']}u, {_int32(seq['final']['fx'])}, "
+            f"{start['k1']}u, {_int32(start['fx'])}, {bits}u}}"
         )
         steps += [f"{{{v}u, {n}u}}" for v, n in seq["steps"]]
         actions += [f"{{{v}, {n}u}}" for v, n in seq["actions"]]

@@ -38,11 +38,11 @@ PerceptTuple = tuple[int, ...]
 
 
 class Stepper(Protocol):
-    @property
-    def k1(self) -> int: ...
-    @property
-    def fx(self) -> int: ...
+    k1: int
+    fx: int
+
     def step(self, k: int) -> int: ...
+    def run(self, ks: Sequence[int]) -> list[int]: ...
     def command(self, action: int, percept: PerceptTuple) -> tuple[int, int]:
         """(v mm/s, omega mrad/s) for the action just returned by ``step``."""
         ...
@@ -51,6 +51,9 @@ class Stepper(Protocol):
 class Target(Protocol):
     @property
     def name(self) -> str: ...
+    @property
+    def fx_bits(self) -> int | None:
+        """Bits of the stored counter, or None when it holds any integer (Python)."""
 
     def classify(self, flags: Sequence[bool]) -> int: ...
     def decide(self, k: int, k1: int, fx: int) -> int: ...
@@ -85,6 +88,7 @@ class _ReferenceStepper(semantics.Controller):
 class Reference:
     spec: Spec
     name: str = "reference"
+    fx_bits: int | None = None
 
     def classify(self, flags: Sequence[bool]) -> int:
         return semantics.classify(self.spec, flags)
@@ -106,6 +110,7 @@ class Reference:
 class PythonModule:
     module: ModuleType
     name: str = "python"
+    fx_bits: int | None = None
 
     def classify(self, flags: Sequence[bool]) -> int:
         return int(self.module.classify(*flags))
@@ -134,12 +139,23 @@ class _PythonStepper:
     def k1(self) -> int:
         return int(self._ctl.k1)
 
+    @k1.setter
+    def k1(self, value: int) -> None:
+        self._ctl.k1 = value
+
     @property
     def fx(self) -> int:
         return int(self._ctl.fx)
 
+    @fx.setter
+    def fx(self, value: int) -> None:
+        self._ctl.fx = value
+
     def step(self, k: int) -> int:
         return int(self._ctl.step(k))
+
+    def run(self, ks: Sequence[int]) -> list[int]:
+        return [int(a) for a in self._ctl.run(ks)]
 
     def command(self, action: int, percept: PerceptTuple) -> tuple[int, int]:
         v, omega = self._module.command_mm(self._ctl, action, self._module.Percept(*percept))
@@ -152,18 +168,35 @@ class _CController:
     def __init__(self, lib: NativeLibrary) -> None:
         self._lib = lib
         self._state = lib.state_type()
-        lib.fn("init")(ctypes.byref(self._state))
+        self._ref = ctypes.byref(self._state)  # built once: a ctypes call costs per argument object
+        self._step = lib.fn("step")
+        lib.fn("init")(self._ref)
 
     @property
     def k1(self) -> int:
         return int(self._state.k1)
 
+    @k1.setter
+    def k1(self, value: int) -> None:
+        self._state.k1 = value
+
     @property
     def fx(self) -> int:
         return int(self._state.fx)
 
+    @fx.setter
+    def fx(self, value: int) -> None:
+        self._state.fx = value
+
     def step(self, k: int) -> int:
-        return int(self._lib.fn("step")(ctypes.byref(self._state), k))
+        return int(self._step(self._ref, k))
+
+    def run(self, ks: Sequence[int]) -> list[int]:
+        """One ``<prefix>_run`` call for the whole sequence."""
+        n = len(ks)
+        actions = (ctypes.c_int8 * n)()
+        self._lib.fn("run")(self._ref, (ctypes.c_uint8 * n)(*ks), actions, n)
+        return list(actions)
 
     def command(self, action: int, percept: PerceptTuple) -> tuple[int, int]:
         v, omega = ctypes.c_int16(), ctypes.c_int16()
@@ -181,7 +214,8 @@ class NativeLibrary:
         self.name = name
         self.path = path
         self._lib = ctypes.CDLL(str(path))
-        fx_type = {8: ctypes.c_int8, 16: ctypes.c_int16, 32: ctypes.c_int32}[spec.counter.width_bits]
+        self.fx_bits: int | None = spec.counter.storage_bits
+        fx_type = {8: ctypes.c_int8, 16: ctypes.c_int16, 32: ctypes.c_int32}[spec.counter.storage_bits]
         self.state_type: type[ctypes.Structure] = type(
             "State", (ctypes.Structure,), {"_fields_": [("k1", ctypes.c_uint8), ("fx", fx_type)]}
         )
@@ -208,20 +242,28 @@ class NativeLibrary:
             "perceive": (ctypes.c_uint8, scan),
             "perceive_ex": (None, [*scan, percept]),
             "command": (None, [pointer, ctypes.c_int8, percept, i16, i16]),
+            "run": (
+                ctypes.c_int8,
+                [pointer, ctypes.POINTER(ctypes.c_uint8), ctypes.POINTER(ctypes.c_int8), ctypes.c_size_t],
+            ),
         }
+        self._fns: dict[str, Any] = {}  # looked up once: attribute lookup on a CDLL is slow
         for short, (restype, argtypes) in signatures.items():
             fn = self.fn(short)
             fn.restype, fn.argtypes = restype, argtypes
+        self._classify, self._decide = self.fn("classify"), self.fn("decide")
 
     def fn(self, short: str) -> Any:
         """The ctypes function ``<prefix>_<short>``."""
-        return getattr(self._lib, f"{self._prefix}_{short}")
+        if short not in self._fns:
+            self._fns[short] = getattr(self._lib, f"{self._prefix}_{short}")
+        return self._fns[short]
 
     def classify(self, flags: Sequence[bool]) -> int:
-        return int(self.fn("classify")(*[int(bool(f)) for f in flags]))
+        return int(self._classify(*[int(bool(f)) for f in flags]))
 
     def decide(self, k: int, k1: int, fx: int) -> int:
-        return int(self.fn("decide")(k, k1, fx))
+        return int(self._decide(k, k1, fx))
 
     def controller(self) -> Stepper:
         return _CController(self)
@@ -303,19 +345,19 @@ def cargo_target_dir(generated: Path, build: Path) -> Path:
 
 
 def build_rust(spec: Spec, generated: Path, build: Path) -> Path:
-    """``cargo build --release`` of generated/rust; the cdylib is copied to a name unique to
+    """``cargo build --release`` of generated/rust/cdylib; the cdylib is copied to a name unique to
     its sources, so a process never dlopens a stale library of the same path."""
     crate = generated / "rust"
     if shutil.which("cargo") is None:
         raise BuildError("cargo is not installed — install Rust (rustup or Debian's cargo)")
-    sources = [crate / "Cargo.toml", crate / "src" / "lib.rs"]
+    sources = [crate / "Cargo.toml", crate / "src" / "lib.rs", crate / "cdylib" / "Cargo.toml"]
     out = build / f"lib{spec.name}-rust-{_digest(sources)}.so"
     if not out.exists():
         target_dir = cargo_target_dir(generated, build)
         env = {**os.environ, "CARGO_TARGET_DIR": str(target_dir)}
-        _run(["cargo", "build", "--release", "--quiet", "--offline"], cwd=crate, env=env)
+        _run(["cargo", "build", "--release", "--quiet", "--offline"], cwd=crate / "cdylib", env=env)
         tmp = out.with_suffix(f".{os.getpid()}.tmp")
-        shutil.copyfile(target_dir / "release" / f"lib{spec.name}.so", tmp)
+        shutil.copyfile(target_dir / "release" / f"lib{spec.name}_ffi.so", tmp)
         os.replace(tmp, out)
     return out
 

@@ -4,8 +4,18 @@
   how the check cost grows with synthetic specs of 3 to 6 sensors (ratio to 3 sensors);
 - firmware: wf_step cycles, flash and RAM on an ATmega2560 in simavr, against the
   hand-written nested-if version (targets: <= 60 cycles, <= 320 B flash, <= 5 B state);
+- loader: the worst flood spec under the 1 MB cap (unknown keys, invariants, a `when` list,
+  examples) is loaded or refused in < 3 s of CPU, against the paper spec's load;
+- review: `wallspec review` of two specs over 200 rooms plus the built-in worlds (one
+  implementation) against a single-spec campaign of the same rooms (target <= 2.2x);
 - host: wf_decide calls per second for C and Rust against nested-if C (target >= 200 M/s),
-  and the generated Python decide against the reference semantics (target >= 2 M/s).
+  and the generated Python decide against the reference semantics (target >= 2 M/s); the batch
+  call wf_run in C and Rust against wf_decide (target >= 600 M steps/s), Python Controller.run
+  and step against a naive dict-lookup controller (targets >= 6 M/s, step faster than the dict);
+- sim: real-time factor of a full lap with the compiled lidar against the numpy one (today's
+  loop), `wallspec sim` start-up, and campaign rooms per CPU-minute against today's jobs
+  (numpy lidar, plots of failed rooms);
+- checker CPU time at 3..7 sensors (target < 5 s at 7) and on the paper spec (< 0.5 s).
 
 Figures are the median of several runs; the machine is noisy, so compare the ratios.
 Results also go to build/bench.json.
@@ -13,8 +23,11 @@ Results also go to build/bench.json.
 
 from __future__ import annotations
 
+import contextlib
 import json
+import math
 import random
+import resource
 import statistics
 import subprocess
 import sys
@@ -32,8 +45,9 @@ from rich.table import Table
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
+from tests.support.floods import FLOODS  # noqa: E402
 from tests.support.specgen import synthetic, write  # noqa: E402
-from wallspec.spec import load  # noqa: E402
+from wallspec.spec import SpecError, load  # noqa: E402
 from wallspec.verify.checks import run_checks  # noqa: E402
 from wallspec.verify.firmware import run_firmware, toolchain_missing  # noqa: E402
 from wallspec.verify.targets import build_rust, load_python  # noqa: E402
@@ -45,19 +59,36 @@ console = Console(width=120)
 rows: list[dict[str, Any]] = []
 
 
-def record(area: str, figure: str, value: float, unit: str, baseline: float | None = None,
-           target: str = "", met: bool | None = None) -> None:
+def record(
+    area: str,
+    figure: str,
+    value: float,
+    unit: str,
+    baseline: float | None = None,
+    target: str = "",
+    met: bool | None = None,
+) -> None:
     ratio = value / baseline if baseline else None
-    rows.append({"area": area, "figure": figure, "value": value, "unit": unit, "baseline": baseline,
-                 "ratio": ratio, "target": target, "met": met})
+    rows.append(
+        {
+            "area": area,
+            "figure": figure,
+            "value": value,
+            "unit": unit,
+            "baseline": baseline,
+            "ratio": ratio,
+            "target": target,
+            "met": met,
+        }
+    )
 
 
-def median_time(fn: Callable[[], object], runs: int = 5) -> float:
+def median_time(fn: Callable[[], object], runs: int = 5, clock: Callable[[], float] = time.perf_counter) -> float:
     times = []
     for _ in range(runs):
-        start = time.perf_counter()
+        start = clock()
         fn()
-        times.append(time.perf_counter() - start)
+        times.append(clock() - start)
     return statistics.median(times)
 
 
@@ -67,13 +98,39 @@ def bench_checker() -> None:
     check = median_time(lambda: subprocess.run([wallspec, "check"], cwd=ROOT, check=True, capture_output=True))
     record("checker", "wallspec check, paper spec, with start-up", check, "s", python_start,
            "< 2 s", check < 2.0)
+    paper = load(ROOT / "spec" / "wall_following.yaml")
+    paper_cpu = median_time(partial(run_checks, paper), clock=time.process_time)
+    record("checker", "all checks, paper spec, CPU without start-up", paper_cpu, "s", target="< 0.5",
+           met=paper_cpu < 0.5)
     with tempfile.TemporaryDirectory() as tmp:
         base = None
-        for n in range(3, 7):
+        for n in range(3, 8):
             spec = load(write(synthetic(n), Path(tmp) / f"s{n}.yaml"))
-            seconds = median_time(partial(run_checks, spec), runs=3 if n < 6 else 1)
+            seconds = median_time(partial(run_checks, spec), runs=3 if n < 6 else 1, clock=time.process_time)
             base = base or seconds
-            record("checker", f"all checks, {n} sensors / {2 ** n} states", seconds, "s", base)
+            record("checker", f"all checks CPU, {n} sensors / {2 ** n} states", seconds, "s", base,
+                   "< 5" if n == 7 else "", seconds < 5.0 if n == 7 else None)
+
+
+def _load_cpu_seconds(path: Path) -> float:
+    """CPU seconds to load or refuse a spec (the machine is shared: wall time is not its cost)."""
+    start = time.process_time()
+    with contextlib.suppress(SpecError):
+        load(path)
+    return time.process_time() - start
+
+
+def bench_loader() -> None:
+    paper = min(_load_cpu_seconds(ROOT / "spec" / "wall_following.yaml") for _ in range(5))
+    with tempfile.TemporaryDirectory() as tmp:
+        worst = 0.0
+        for name, make in FLOODS.items():
+            path = Path(tmp) / f"flood_{name}.yaml"
+            path.write_bytes(make())
+            seconds = statistics.median(_load_cpu_seconds(path) for _ in range(3))
+            worst = max(worst, seconds)
+            record("loader", f"flood under the 1 MB cap: {name.replace('_', ' ')}", seconds, "s CPU", paper)
+        record("loader", "worst flood spec, loaded or refused", worst, "s CPU", paper, "< 3 s", worst < 3.0)
 
 
 def bench_firmware() -> None:
@@ -88,19 +145,40 @@ def bench_firmware() -> None:
         for label, seqs in (("uniform random k", uniform), ("wall-following mix", wall)):
             gen = run_firmware(GENERATED / "c" / "wallfollow.c", GENERATED / "c", seqs, Path(tmp) / "g")
             base = run_firmware(NESTED_IF, GENERATED / "c", seqs, Path(tmp) / "b")
-            record("firmware", f"wf_step cycles mean ({label})", gen.cycles_mean, "cycles", base.cycles_mean,
-                   "<= 60", gen.cycles_mean <= 60)
+            record(
+                "firmware",
+                f"wf_step cycles mean ({label})",
+                gen.cycles_mean,
+                "cycles",
+                base.cycles_mean,
+                "<= 60",
+                gen.cycles_mean <= 60,
+            )
             record("firmware", f"wf_step cycles max ({label})", gen.cycles_max, "cycles", base.cycles_max)
-        record("firmware", "controller flash (code + tables)", gen.flash_bytes, "B", base.flash_bytes,
-               "<= 320", gen.flash_bytes <= 320)
-        record("firmware", "controller RAM (state + static)", gen.ram_bytes, "B", base.ram_bytes,
-               "<= 5", gen.ram_bytes <= 5)
+        record(
+            "firmware",
+            "controller flash (code + tables)",
+            gen.flash_bytes,
+            "B",
+            base.flash_bytes,
+            "<= 320",
+            gen.flash_bytes <= 320,
+        )
+        record(
+            "firmware",
+            "controller RAM (state + static)",
+            gen.ram_bytes,
+            "B",
+            base.ram_bytes,
+            "<= 5",
+            gen.ram_bytes <= 5,
+        )
 
 
-def _native_rate(objects: list[str], tmp: Path, name: str, extra: list[str] | None = None) -> float:
+def _native_rate(objects: list[str], tmp: Path, name: str, driver: str = "decide_bench.c") -> float:
     exe = tmp / name
-    subprocess.run(["gcc", "-O2", "-std=c99", f"-I{GENERATED / 'c'}", str(ROOT / "tests" / "bench" / "decide_bench.c"),
-                    *objects, "-o", str(exe), *(extra or [])], check=True)
+    subprocess.run(["gcc", "-O2", "-std=c99", f"-I{GENERATED / 'c'}", str(ROOT / "tests" / "bench" / driver),
+                    *objects, "-o", str(exe)], check=True)
     rates = []
     for _ in range(5):
         out = subprocess.run([str(exe), "200000000"], check=True, capture_output=True, text=True).stdout.split()
@@ -119,6 +197,11 @@ def bench_host() -> None:
         rust_rate = _native_rate([str(lib.absolute())], tmp, "rust")  # no soname: linked by its full path
         record("host", "Rust wf_decide (cdylib)", rust_rate / 1e6, "M calls/s", baseline / 1e6, ">= 200",
                rust_rate >= 200e6)
+        drivers = (("C", [str(GENERATED / "c" / "wallfollow.c")]), ("Rust (cdylib)", [str(lib.absolute())]))
+        for label, objects in drivers:
+            run_rate = _native_rate(objects, tmp, f"run_{label[0]}", "run_bench.c")
+            record("host", f"{label} wf_run, uniform random k", run_rate / 1e6, "M steps/s", c_rate / 1e6,
+                   ">= 600", run_rate >= 600e6)
     module = load_python(spec, GENERATED)
     from wallspec.spec.semantics import decide as reference_decide
 
@@ -134,60 +217,223 @@ def bench_host() -> None:
     reference_rate = rate(lambda k, k1, fx: reference_decide(spec, k, k1, fx))
     record("host", "Python decide", python_rate / 1e6, "M calls/s", reference_rate / 1e6, ">= 2",
            python_rate >= 2e6)
+    bench_python_steps(module)
+
+
+def bench_python_steps(module: Any) -> None:
+    """Controller.run and .step of the generated module against a naive controller that looks
+    every action up in a dict; best of many interleaved rounds (the machine is shared)."""
+    rng = random.Random(2020)
+    ks = [rng.randint(1, 8) for _ in range(10000)]
+    table = {(k, k1, cw): module.decide(k, k1, 0 if cw else -1)
+             for k in range(1, 9) for k1 in range(1, 9) for cw in (True, False)}
+
+    def naive(ks: list[int]) -> list[int]:
+        k1, fx, out = 1, 0, []
+        for k in ks:
+            out.append(table[(k, k1, fx >= 0)])
+            if k1 == 2:
+                fx = min(fx + 1, 127)
+            elif k1 == 4:
+                fx = max(fx - 1, -128)
+            k1 = k
+        return out
+
+    def stepped(ks: list[int]) -> list[int]:
+        step = module.Controller().step
+        return [step(k) for k in ks]
+
+    def batch(ks: list[int]) -> list[int]:
+        actions: list[int] = module.Controller().run(ks)
+        return actions
+
+    assert naive(ks) == stepped(ks) == batch(ks)
+    best: dict[str, float] = {}
+    for _ in range(20):
+        for name, fn in (("naive", naive), ("step", stepped), ("run", batch)):
+            best[name] = min(best.get(name, math.inf), timeit.timeit(partial(fn, ks), number=3) / 3)
+    rates = {name: len(ks) / seconds / 1e6 for name, seconds in best.items()}
+    record("host", "Python Controller.run", rates["run"], "M steps/s", rates["naive"], ">= 6", rates["run"] >= 6)
+    record("host", "Python Controller.step", rates["step"], "M steps/s", rates["naive"], "> dict loop",
+           rates["step"] > rates["naive"])
 
 
 def bench_sim() -> None:
-    """Real-time factor of a full lap per world (one process), where the time goes, and the
-    numpy lidar against pymunk's segment_query_first."""
+    """Real-time factor of a full lap per world (one process, C controller), compiled lidar against
+    the numpy one measured in the same run; where the time goes; one scan of each caster against
+    pymunk's segment_query_first; `wallspec sim` start-up."""
     import numpy as np
     import pymunk
 
     from wallspec.sim.controllers import controller, robot_from_spec
-    from wallspec.sim.lidar import RayCaster, pymunk_scan
-    from wallspec.sim.run import simulate
+    from wallspec.sim.lidar import LidarConfig, RayCaster, pymunk_scan
+    from wallspec.sim.lidar_native import NativeCaster, native_library
+    from wallspec.sim.run import SimConfig, simulate
     from wallspec.sim.world import WALL_RADIUS_M, builtin_world, builtin_world_names
 
     spec = load(ROOT / "spec" / "wall_following.yaml")
     robot = robot_from_spec(spec)
-    factors = []
+    factors: dict[str, list[float]] = {"compiled": [], "numpy": []}
     for name in builtin_world_names():
         world = builtin_world(name)
-        best = None
+        best: dict[str, Any] = {}
         for _ in range(3):
-            r = simulate(world, robot, controller("c", spec, GENERATED, BUILD), impl="c", seed=0, max_time_s=900.0)
-            best = r if best is None or r.real_time_factor > best.real_time_factor else best
-        assert best is not None
-        factors.append(best.real_time_factor)
-        total = best.time_physics_s + best.time_lidar_s + best.time_controller_s
-        record("sim", f"{name}: real-time factor of a lap (C)", best.real_time_factor, "x")
+            for kind in ("numpy", "compiled"):
+                config = SimConfig(lidar=LidarConfig(caster=kind))
+                r = simulate(world, robot, controller("c", spec, GENERATED, BUILD), impl="c", seed=0,
+                             max_time_s=900.0, config=config)
+                if kind not in best or r.real_time_factor > best[kind].real_time_factor:
+                    best[kind] = r
+        assert best["compiled"].actions_sha256 == best["numpy"].actions_sha256, name
+        for kind in factors:
+            factors[kind].append(best[kind].real_time_factor)
+        fast = best["compiled"]
+        record("sim", f"{name}: real-time factor of a lap (C)", fast.real_time_factor, "x",
+               best["numpy"].real_time_factor)
+        total = fast.time_physics_s + fast.time_lidar_s + fast.time_controller_s
         for part in ("physics", "lidar", "controller"):
-            share = 100 * getattr(best, f"time_{part}_s") / total
-            record("sim", f"{name}: share of loop time in {part}", share, "%")
-    median = float(np.median(factors))
-    record("sim", "median real-time factor over the worlds", median, "x", target=">= 1000", met=median >= 1000)
+            record("sim", f"{name}: share of loop time in {part}", 100 * getattr(fast, f"time_{part}_s") / total, "%")
+    median = float(np.median(factors["compiled"]))
+    record("sim", "median real-time factor over the worlds (compiled lidar)", median, "x",
+           float(np.median(factors["numpy"])), ">= 4000", median >= 4000)
     world = builtin_world("complex_room")
     caster = RayCaster.from_world(world, WALL_RADIUS_M, 360, 10.0)
+    lib = native_library()
+    assert lib is not None, "the compiled caster does not build"
+    native = NativeCaster(caster, lib)
     space = pymunk.Space()
     for ax, ay, bx, by in world.wall_segments().tolist():
         space.add(pymunk.Segment(space.static_body, (ax, ay), (bx, by), WALL_RADIUS_M))
     x, y, h = world.start.x, world.start.y, world.start.heading_rad
     numpy_s = min(timeit.repeat(lambda: caster.cast(x, y, h), number=200, repeat=5)) / 200
+    native_s = min(timeit.repeat(lambda: native.cast(x, y, h), number=2000, repeat=5)) / 2000
     pymunk_s = min(timeit.repeat(lambda: pymunk_scan(space, x, y, h, 360, 10.0), number=20, repeat=5)) / 20
     record("sim", "lidar scan, numpy caster (360 beams)", numpy_s * 1e3, "ms", pymunk_s * 1e3)
+    record("sim", "lidar scan, compiled caster (360 beams)", native_s * 1e3, "ms", numpy_s * 1e3)
+    wallspec = str(Path(sys.executable).with_name("wallspec"))
+    imports = median_time(lambda: subprocess.run([sys.executable, "-c", "import wallspec.cli"], check=True))
+    startup = median_time(lambda: subprocess.run(
+        [wallspec, "sim", "--world", "simple_room", "--impl", "c", "--max-time", "0.1", "--json"],
+        cwd=ROOT, check=False, capture_output=True))
+    record("sim", "wallspec sim start-up (0.1 s run, C)", startup, "s", imports)
+
+
+def bench_campaign() -> None:
+    """Rooms x targets per CPU-minute (this process and its workers) of a campaign as it runs now
+    (compiled lidar, no plots, spec and targets loaded once per worker) against today's jobs
+    (numpy lidar, failed rooms plotted); the same rooms and targets, in one run."""
+    from wallspec.sim.campaign import Faults, run_campaign
+
+    def cpu() -> float:
+        own, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+        return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
+
+    rates = {}
+    impls, rooms = ("python", "c", "rust"), 4
+    with tempfile.TemporaryDirectory() as tmp:
+        for label, plots, caster in (("today", "failed", "numpy"), ("now", "none", "compiled")):
+            start = cpu()
+            result = run_campaign(str(ROOT / "spec" / "wall_following.yaml"), impls, rooms, 0, Faults(),
+                                  out_dir=Path(tmp) / label, generated=GENERATED, build=BUILD,
+                                  plots=plots, caster=caster)  # type: ignore[arg-type]
+            rates[label] = len(result["runs"]) / ((cpu() - start) / 60.0)
+    record("campaign", f"rooms x targets per CPU-minute ({rooms} rooms x {len(impls)})", rates["now"], "runs/min",
+           rates["today"], ">= 4x", rates["now"] >= 4 * rates["today"])
+
+
+def bench_review() -> None:
+    """A review of two specs (the paper and the README's edit) against a one-spec campaign of
+    the same rooms, both through the CLI on both cores. BENCH_REVIEW_ROOMS sets the rooms."""
+    import os
+
+    rooms = os.environ.get("BENCH_REVIEW_ROOMS", "200")
+    paper = ROOT / "spec" / "wall_following.yaml"
+    exe = str(Path(sys.executable).with_name("wallspec"))
+    with tempfile.TemporaryDirectory() as tmp:
+        edit = Path(tmp) / "edit.yaml"
+        row = "    1: [forward, left, fx, right, left, right, fx, fx]"
+        edit.write_text(paper.read_text().replace(row, "    1: [forward, left, fx, right, forward, forward, fx, fx]"))
+
+        def run(*args: str) -> float:
+            start = time.perf_counter()
+            subprocess.run([exe, *args], cwd=ROOT, capture_output=True, check=False)
+            return time.perf_counter() - start
+
+        common = ("--seed", "0", "--max-time", "900")
+        campaign = run("sim", "--campaign", rooms, "--impl", "c", *common, "--out", f"{tmp}/campaign")
+        review = run("review", str(paper), str(edit), "--rooms", rooms, *common, "--out", f"{tmp}/review")
+    ratio = review / campaign
+    record(
+        "review",
+        f"review, {rooms} rooms + built-in worlds, 2 specs, C (vs one-spec campaign)",
+        review,
+        "s",
+        campaign,
+        target="<= 2.2x",
+        met=ratio <= 2.2,
+    )
+
+
+TUNE_ROOMS, TUNE_BUDGET = 16, 20
+
+
+def _tune(method: str, **evaluator: bool) -> dict[str, Any]:
+    """One small tune of the paper spec in a fresh directory; adds its candidates per minute."""
+    from wallspec.sim.executor import LocalExecutor
+    from wallspec.tune.run import Settings, tune
+    from wallspec.tune.search import Method
+
+    spec = ROOT / "spec" / "wall_following.yaml"
+    way: Method = "random" if method == "random" else "local"
+    settings = Settings(str(spec), TUNE_ROOMS, 0, 5, 1_000_005, 200.0, way, 0.01, 0.01)
+    with tempfile.TemporaryDirectory() as tmp, LocalExecutor() as pool:
+        start = time.perf_counter()
+        result = tune(spec, Path(tmp) / "t", settings, pool, budget=TUNE_BUDGET, time_s=None,
+                      evaluator_options=evaluator)
+        minutes = (time.perf_counter() - start) / 60
+    c = result["candidates"]
+    return {**c, "per_minute": c["evaluated"] / minutes, "laps": result["train"]["best"]["laps"],
+            "paper_laps": result["train"]["paper"]["laps"],
+            "rooms_per_candidate": c["rooms_simulated"] / c["evaluated"]}
+
+
+def bench_tune() -> None:
+    """`wallspec tune`: candidates per minute with reuse and racing against naive full
+    re-simulation of every candidate (the same search, the same rooms, in the same run);
+    local search against random search at the same budget."""
+    fast = _tune("local")
+    naive = _tune("local", reuse=False, racing=False)
+    rand = _tune("random")
+    n = f"{TUNE_ROOMS} rooms, {TUNE_BUDGET} candidates"
+    record("tune", f"candidates per minute, reuse + racing ({n})", fast["per_minute"], "/min", naive["per_minute"])
+    record("tune", "rooms simulated per candidate, reuse + racing", fast["rooms_per_candidate"], "rooms",
+           naive["rooms_per_candidate"])
+    record("tune", "share of room runs reused", 100 * fast["reused_share"], "%")
+    record("tune", f"best training laps, local search (spec: {fast['paper_laps']})", fast["laps"], "laps",
+           rand["laps"])
+    record("tune", "best training laps, naive evaluation (must equal local search)", naive["laps"], "laps",
+           fast["laps"], target="= local search", met=naive["laps"] == fast["laps"])
 
 
 def main() -> int:
-    for section in (bench_checker, bench_firmware, bench_host, bench_sim):
+    for section in (
+        bench_checker, bench_loader, bench_firmware, bench_host, bench_sim, bench_campaign, bench_review, bench_tune
+    ):
         console.print(f"[bold]{section.__name__.removeprefix('bench_')}[/] ...")
         section()
     table = Table(title="wallspec bench (baseline measured in the same run)")
     for column in ("area", "figure", "value", "baseline", "ratio", "target", "met"):
         table.add_column(column)
     for r in rows:
-        table.add_row(r["area"], r["figure"], f"{r['value']:.4g} {r['unit']}",
-                      "" if r["baseline"] is None else f"{r['baseline']:.4g}",
-                      "" if r["ratio"] is None else f"{r['ratio']:.2f}x", r["target"],
-                      {True: "[green]yes[/]", False: "[red]NO[/]", None: ""}[r["met"]])
+        table.add_row(
+            r["area"],
+            r["figure"],
+            f"{r['value']:.4g} {r['unit']}",
+            "" if r["baseline"] is None else f"{r['baseline']:.4g}",
+            "" if r["ratio"] is None else f"{r['ratio']:.2f}x",
+            r["target"],
+            {True: "[green]yes[/]", False: "[red]NO[/]", None: ""}[r["met"]],
+        )
     console.print(table)
     BUILD.mkdir(exist_ok=True)
     (BUILD / "bench.json").write_text(json.dumps(rows, indent=2) + "\n")

@@ -7,8 +7,10 @@ controller for physics tests.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 from functools import cache
+from pathlib import Path
 
 import pytest
 
@@ -16,6 +18,7 @@ from tests.conftest import PAPER
 from wallspec.sim.controllers import TargetController, controller, robot_from_spec
 from wallspec.sim.geometry import FloatArray
 from wallspec.sim.robot import Percept, RobotConfig
+from wallspec.sim.world import builtin_world_names
 from wallspec.spec import Spec, load
 from wallspec.spec.semantics import perceive_scan
 
@@ -25,8 +28,31 @@ def paper_spec() -> Spec:
     return load(PAPER)
 
 
+def straight_ahead(directory: Path) -> Path:
+    """The paper spec without its motion block, in ``directory``: forward drives straight
+    ahead at its declared speed, no wall steers it (the motion before wall following)."""
+    text = re.sub(r"^motion:\n(?: .*\n)*", "", PAPER.read_text(encoding="utf-8"), count=1, flags=re.M)
+    assert "follow_action" not in text
+    path = directory / "straight_ahead.yaml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
 def paper_robot() -> RobotConfig:
     return robot_from_spec(paper_spec())
+
+
+def lapping_worlds() -> list[object]:
+    """The built-in worlds for tests that demand an honest lap.  With the spec's wall following
+    the corners world's loop runs more than the coverage reach (1.02 m) from its right wall for
+    4.25 m (x = 12, y 2.5..6.7) and misses three short stretches in recesses: it passes 88 % of
+    the outer wall (lap_coverage 0.880 with every target, seed 0; 0.881 seed 1), no honest lap
+    at the default 90 %.  A strict xfail, so that it is noticed once the motion laps it."""
+    reason = "passes 88 % of the outer wall with wall following at 0.7 m (honest lap needs 90 %)"
+    return [
+        pytest.param(name, marks=pytest.mark.xfail(strict=True, reason=reason)) if name == "corners" else name
+        for name in builtin_world_names()
+    ]
 
 
 FORWARD, RIGHT, LEFT = (paper_spec().code(name) for name in ("forward", "right", "left"))

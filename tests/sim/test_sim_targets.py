@@ -9,19 +9,18 @@ import numpy as np
 import pytest
 
 from tests.conftest import PAPER, run_cli
-from tests.sim.conftest import paper_robot, paper_spec
+from tests.sim.conftest import lapping_worlds, paper_robot, paper_spec
 from wallspec.sim.campaign import Faults
 from wallspec.sim.controllers import controller, robot_from_spec
 from wallspec.sim.geometry import point_segment_distances
 from wallspec.sim.lidar import LidarConfig
 from wallspec.sim.run import Blind, RunResult, SimConfig, simulate
-from wallspec.sim.world import WALL_RADIUS_M, builtin_world, builtin_world_names, load_world
+from wallspec.sim.world import WALL_RADIUS_M, builtin_world, load_world
 from wallspec.spec import Spec, load
 
 JSON_KEYS = {
     "world",
     "impl",
-    "spec_sha256",
     "lap_completed",
     "paper_lap_completed",
     "lap_time_s",
@@ -34,11 +33,13 @@ JSON_KEYS = {
     "real_time_factor",
     "steps",
     "actions_sha256",
+    "lap_coverage",
+    "coverage_threshold",
 }
 
 
 @pytest.mark.sim_lap
-@pytest.mark.parametrize("world", builtin_world_names())
+@pytest.mark.parametrize("world", lapping_worlds())
 def test_python_c_and_rust_lap_with_identical_actions(world: str) -> None:
     runs = {
         impl: simulate(
@@ -55,13 +56,14 @@ def test_sim_json_has_the_pinned_keys() -> None:
     result = run_cli("sim", "--world", "simple_room", "--impl", "c", "--json")
     assert result.returncode == 0, result.stderr
     data = json.loads(result.stdout)
-    assert set(data) >= JSON_KEYS and data["lap_completed"] is True and data["impl"] == "c"
-    assert data["spec_sha256"] == paper_spec().sha256
+    assert data["spec_sha256"] == paper_spec().sha256 and data["spec"] == "spec/wall_following.yaml"
+    (run,) = data["runs"]
+    assert set(run) >= JSON_KEYS and run["lap_completed"] is True and run["impl"] == "c"
 
 
 def test_sim_without_a_lap_exits_1() -> None:
     result = run_cli("sim", "--world", "corners", "--impl", "python", "--max-time", "20", "--json")
-    assert result.returncode == 1 and json.loads(result.stdout)["lap_completed"] is False
+    assert result.returncode == 1 and json.loads(result.stdout)["runs"][0]["lap_completed"] is False
 
 
 @pytest.mark.parametrize(
@@ -77,6 +79,9 @@ def test_sim_without_a_lap_exits_1() -> None:
         (("--world", "corners", "--impl", "c", "--seed", "-1"), "--seed"),
         (("--campaign", "-3"), "--campaign"),
         (("--campaign", "2", "--world", "corners"), "--world does not go"),
+        (("--world", "corners", "--impl", "c", "--lap-coverage", "0"), "--lap-coverage"),
+        (("--world", "corners", "--impl", "c", "--lap-coverage", "1.01"), "--lap-coverage"),
+        (("--campaign", "2", "--lap-coverage", "0.8"), "--lap-coverage does not go"),
     ],
 )
 def test_sim_bad_input_exits_2(args: tuple[str, ...], words: str) -> None:
@@ -157,6 +162,8 @@ def test_campaign_saves_failures_as_replayable_worlds(tmp_path: Path) -> None:
         "30",
         "--out",
         str(tmp_path),
+        "--plots",
+        "failed",
     )
     assert result.returncode == 0, result.stderr
     data = json.loads((tmp_path / "campaign.json").read_text())
