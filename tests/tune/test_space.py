@@ -41,7 +41,7 @@ def test_invariants_prune_actions(paper: Spec) -> None:
     allowed = {o.entries[0]: o.allowed for o in space.orbits}
     assert "forward" not in allowed[(3, 2, None)]  # front blocked: never forward
     assert "stop" not in allowed[(1, 1, None)]  # the invalid-input action is never searched
-    assert allowed[(5, 1, None)] == ("right",)  # left and front blocked: only right is left
+    assert allowed[(5, 1, None)] == ("right", "left")  # front blocked: forward pruned, turns in place allowed
 
 
 @settings(max_examples=8, deadline=None)

@@ -53,6 +53,12 @@ def _restrictive_spec(tmp_path: Path) -> Path:
         ("only_left_when_right_and_front", {"front": True, "right": True, "left": False}, ["forward", "right"]),
         ("never_turn_in_corridor", {"front": False, "left": True, "right": True}, ["left", "right"]),
     ]
+    every_side = {"front": True, "left": True, "right": True}
+    for side, turn in (("left", "left"), ("right", "right")):  # the turn invariants the paper spec dropped
+        data["properties"]["invariants"].append(
+            {"name": f"no_{turn}_turn_into_{side}", "doc": "test", "when": {side: True}, "unless": dict(every_side),
+             "forbid": [turn]}
+        )
     del data["properties"]["mirror"]  # the invariants alone reject an unencoded edit often enough
     for name, when, forbid in extra:
         data["properties"]["invariants"].append({"name": name, "doc": "test", "when": when, "forbid": forbid})
