@@ -225,7 +225,10 @@ def test_small_tune_best_checks_and_generates(tmp_path: Path) -> None:
     assert result["candidates"]["evaluated"] == 30 == sum(rec["proof"] == "proved" for rec in records)
     assert result["train"]["best"]["laps"] >= result["train"]["paper"]["laps"]
     assert set(result["holdout"]) == {"paper", "best"} and "best_train_minus_holdout" in result["gap"]
-    assert (out / "progress.png").stat().st_size > 0 and (out / "review.md").exists()
+    assert (out / "progress.png").stat().st_size > 0
+    review_md = (out / "review" / "review.md").read_text(encoding="utf-8")  # the real `wallspec review`
+    assert review_md.splitlines()[0].split(":")[0].strip("# *") in ("better", "worse", "no significant change")
+    assert {"review.html", "review.json", "review.lcov"} <= {p.name for p in (out / "review").iterdir()}
     assert all(r.status == "proved" for r in run_checks(load(out / "best.yaml")))
     assert run_cli("check", str(out / "best.yaml")).returncode == 0
     assert run_cli("generate", str(out / "best.yaml"), "--out", str(tmp_path / "gen")).returncode == 0

@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from wallspec.sim.campaign import Faults
+from wallspec.sim.executor import Executor
 from wallspec.sim.world import parse_world
 from wallspec.spec import Spec
 from wallspec.verify.diff import diff, render
@@ -54,13 +55,23 @@ def collect(
     out_dir: Path,
     generated: Path,
     build: Path,
+    executor: Executor | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> Review:
     old, new = specs
     d = diff(old, new)
     changed: set[Cell] = {(c.k, c.k1, c.direction) for c in d.changes}
     records = run_pairs(
-        specs, places, seeds, impl, faults, max_time_s, generated=generated, build=build, progress=progress
+        specs,
+        places,
+        seeds,
+        impl,
+        faults,
+        max_time_s,
+        generated=generated,
+        build=build,
+        executor=executor,
+        progress=progress,
     )
     counts: tuple[Counter[Cell], Counter[Cell]] = (Counter(), Counter())
     for r in records:

@@ -4,8 +4,8 @@ at once whether the room flipped, and keeps the per-scan traces only of flipped 
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
@@ -16,6 +16,7 @@ import numpy as np
 from wallspec.sim.campaign import Faults
 from wallspec.sim.controllers import controller, robot_from_spec
 from wallspec.sim.diagnose import diagnose
+from wallspec.sim.executor import Executor, open_executor
 from wallspec.sim.rooms import random_room_info
 from wallspec.sim.run import RunResult, simulate
 from wallspec.sim.world import World, dump_world, resolve_world
@@ -116,10 +117,11 @@ def run_pairs(
     *,
     generated: Path,
     build: Path,
-    workers: int = 2,
+    executor: Executor | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> list[dict[str, Any]]:
-    """Every place x both specs; the records in place order."""
+    """Every place x both specs; the records in place order. ``executor``: the campaign's
+    (a local pool on all cores when None)."""
     for spec in specs:  # build each native target once, before the workers start
         controller(impl, spec, generated, build)
     jobs = [
@@ -127,9 +129,15 @@ def run_pairs(
         for place, seed in zip(places, seeds, strict=True)
     ]
     records = []
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    with open_executor() if executor is None else _borrowed(executor) as pool:
         for done, record in enumerate(pool.map(run_pair, jobs), start=1):
             records.append(record)
             if progress is not None:
                 progress(done, len(jobs))
     return records
+
+
+@contextmanager
+def _borrowed(executor: Executor) -> Iterator[Executor]:
+    """An executor the caller owns and closes."""
+    yield executor

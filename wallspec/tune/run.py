@@ -204,7 +204,10 @@ def tune(
             "best_train_minus_holdout": result["train"]["best"]["lap_rate"] - result["holdout"]["best"]["lap_rate"],
             "paper_train_minus_holdout": result["train"]["paper"]["lap_rate"] - result["holdout"]["paper"]["lap_rate"],
         }
-        result["review"] = str(review(spec_path, best_path, held["paper"], held["best"], out))
+        log("review of the spec against best.yaml on the held-out rooms")
+        result["review"] = str(
+            review(spec_path, best_path, settings.holdout_seeds, faults, settings.max_time_s, executor, out)
+        )
     plot_progress(stats.best_curve, n_train, out / "progress.png")
     _write_atomic(out / "result.json", json.dumps(finite(result), indent=2, allow_nan=False) + "\n")
     return result
