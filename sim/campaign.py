@@ -35,6 +35,7 @@ from wallspec.verify.targets import Target, load_target
 
 Plots = Literal["none", "failed", "all"]
 PLOTS: tuple[Plots, ...] = ("none", "failed", "all")
+FILES = "_files"  # a record's files (path in the output -> bytes), taken out before the summary
 
 
 @dataclass(frozen=True)
@@ -67,12 +68,10 @@ class Job:
     seed: int
     faults: Faults
     max_time_s: float
-    failures_dir: str | None  # where the worker writes a failing room
+    failures_dir: str | None  # where a failing room's world file will be, or None to keep none
     generated: str
     build: str
-    failures_shown: str = ""  # where that room will be once the campaign is swapped in
     plots: Plots = "none"
-    laps_dir: str | None = None  # where plots of completed laps go with plots="all"
     caster: Literal["compiled", "numpy"] = "compiled"  # "numpy": the reference lidar (bench baseline)
 
 
@@ -88,11 +87,14 @@ def _worker_target(impl: str, spec_path: str, generated: str, build: str) -> Tar
     return load_target(impl, _worker_spec(spec_path), Path(generated), Path(build))
 
 
-def _plot(result: RunResult, world: World, out: Path, spec: Spec) -> None:
+def _plot(result: RunResult, world: World, folder: str, spec: Spec) -> dict[str, bytes]:
+    """The run's plots as files under ``folder`` (relative), drawn in a scratch directory of
+    this worker: a worker on another machine returns them instead of writing them."""
     from wallspec.sim.plots import plot_run  # matplotlib is imported only when plotting
 
-    out.mkdir(parents=True, exist_ok=True)
-    plot_run(result, world, out, {a.code: a.name for a in spec.actions})
+    with tempfile.TemporaryDirectory(prefix="wallspec-plots-") as scratch:
+        paths = plot_run(result, world, scratch, {a.code: a.name for a in spec.actions})
+        return {f"{folder}/{p.name}": p.read_bytes() for p in paths}
 
 
 def run_job(job: Job) -> dict[str, Any]:
@@ -113,18 +115,16 @@ def run_job(job: Job) -> dict[str, Any]:
         config=config,
     )
     row = room_run(info, result)
-    record: dict[str, Any] = {"impl": job.impl, **asdict(row)}
-    if result.lap_completed and job.plots == "all" and job.laps_dir is not None:
-        _plot(result, world, Path(job.laps_dir), spec)
+    # Files travel back with the record (FILES), so the parent writes them wherever the worker ran.
+    record: dict[str, Any] = {"impl": job.impl, **asdict(row), FILES: {}}
+    if result.lap_completed and job.plots == "all" and job.failures_dir is not None:
+        record[FILES] |= _plot(result, world, "laps", spec)
     if not result.lap_completed and job.failures_dir is not None:
-        out = Path(job.failures_dir)
-        out.mkdir(parents=True, exist_ok=True)
-        world_file = out / f"{world.name}.yaml"
-        world_file.write_text(dump_world(world), encoding="utf-8")
+        record[FILES][f"failures/{world.name}.yaml"] = dump_world(world).encode()
         if job.plots != "none":
-            _plot(result, world, out, spec)
+            record[FILES] |= _plot(result, world, "failures", spec)
         f = job.faults
-        shown = Path(job.failures_shown or job.failures_dir) / world_file.name
+        shown = Path(job.failures_dir) / f"{world.name}.yaml"
         record["world_file"] = str(shown)
         record["replay"] = (
             f"wallspec sim {job.spec_path} --world {shown} --impl {job.impl} "
@@ -162,37 +162,21 @@ def run_campaign(
     spec = load(spec_path)
     for impl in impls:  # build the native targets once, before the workers start
         controller(impl, spec, generated, build)
-    with tempfile.TemporaryDirectory(prefix=".campaign-") as staging:
-        failures = str(Path(staging) / "failures") if out_dir is not None else None
-        shown = str(out_dir / "failures") if out_dir is not None else ""
-        laps = str(Path(staging) / "laps") if out_dir is not None else None
-        jobs = [
-            Job(
-                spec_path,
-                impl,
-                seed + i,
-                faults,
-                max_time_s,
-                failures,
-                str(generated),
-                str(build),
-                failures_shown=shown,
-                plots=plots,
-                laps_dir=laps,
-                caster=caster,
-            )
-            for i in range(count)
-            for impl in impls
-        ]
-        records = _run_jobs(jobs, executor, workers, progress)
-        result = _summary(spec.path, spec.sha256, impls, count, seed, faults, records)
-        if out_dir is not None:
-            files = {
-                p.relative_to(staging).as_posix(): p.read_bytes() for p in Path(staging).rglob("*") if p.is_file()
-            }
-            text = json.dumps(finite(result), indent=2, default=str, allow_nan=False)
-            files["campaign.json"] = (text + "\n").encode()
-            write_tree(out_dir, files, keep_foreign=False)
+    failures = str(out_dir / "failures") if out_dir is not None else None
+    jobs = [
+        Job(spec_path, impl, seed + i, faults, max_time_s, failures, str(generated), str(build), plots, caster)
+        for i in range(count)
+        for impl in impls
+    ]
+    records = _run_jobs(jobs, executor, workers, progress)
+    files: dict[str, bytes] = {}
+    for r in records:
+        files |= r.pop(FILES)
+    result = _summary(spec.path, spec.sha256, impls, count, seed, faults, records)
+    if out_dir is not None:  # written all at once: an interrupted campaign leaves the last one intact
+        text = json.dumps(finite(result), indent=2, default=str, allow_nan=False)
+        files["campaign.json"] = (text + "\n").encode()
+        write_tree(out_dir, files, keep_foreign=False)
     return result
 
 

@@ -173,7 +173,7 @@ def test_ctrl_c_during_report_keeps_the_previous_report(tmp_path: Path) -> None:
     before = {"report.md": b"previous\n", "report.json": b"{}\n"}
     for name, data in before.items():
         (out / name).write_bytes(data)
-    result = interrupt(["report", "--out", str(out), "--worlds", "corners"], after=4.0)
+    result = interrupt(["report", "--out", str(out), "--worlds", "corners"], after="report: ")  # under way
     assert result.returncode == 130 and result.stderr.strip().splitlines()[-1] == INTERRUPTED, result.stderr
     assert "Traceback" not in result.stderr
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
@@ -184,7 +184,7 @@ def test_ctrl_c_during_a_campaign_keeps_the_previous_campaign(tmp_path: Path) ->
     out = tmp_path / "campaign"
     out.mkdir()
     (out / "campaign.json").write_text('{"previous": true}\n')
-    result = interrupt(["sim", "--campaign", "6", "--impl", "python", "--out", str(out)], after=4.0)
+    result = interrupt(["sim", "--campaign", "400", "--impl", "python", "--out", str(out)], after=3.0)  # ~1 min
     assert result.returncode == 130 and result.stderr.strip().splitlines()[-1] == INTERRUPTED, result.stderr
     assert "Traceback" not in result.stderr
     assert [p.name for p in out.iterdir()] == ["campaign.json"]
