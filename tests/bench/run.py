@@ -415,10 +415,20 @@ def bench_tune() -> None:
            fast["laps"], target="= local search", met=naive["laps"] == fast["laps"])
 
 
-def main() -> int:
-    for section in (
-        bench_checker, bench_loader, bench_firmware, bench_host, bench_sim, bench_campaign, bench_review, bench_tune
-    ):
+SECTIONS = (
+    bench_checker, bench_loader, bench_firmware, bench_host, bench_sim, bench_campaign, bench_review, bench_tune
+)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``make bench`` runs every section; ``make bench ONLY=sim,host`` (or arguments here) some."""
+    names = {s.__name__.removeprefix("bench_"): s for s in SECTIONS}
+    chosen = [a for arg in (sys.argv[1:] if argv is None else argv) for a in arg.split(",") if a]
+    unknown = sorted(set(chosen) - set(names))
+    if unknown:
+        console.print(f"bench: unknown section {', '.join(unknown)} — use {', '.join(names)}", markup=False)
+        return 2
+    for section in [names[n] for n in chosen] or SECTIONS:
         console.print(f"[bold]{section.__name__.removeprefix('bench_')}[/] ...")
         section()
     table = Table(title="wallspec bench (baseline measured in the same run)")
