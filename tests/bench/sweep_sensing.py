@@ -1,0 +1,97 @@
+"""The sensing-geometry sweep behind the sector angles in spec/wall_following.yaml.
+
+The paper gives no sector angles, so they are chosen by measurement: every combination of
+side sectors and front half-width below runs the same seeded random rooms (C target, wall
+keeping on, Tables 1-3 unchanged), and the table ranks them by the honest lap rate
+(`lap_completed`: once round the outer wall, >= 90 % of it), then by collisions.
+
+    .venv/bin/python tests/bench/sweep_sensing.py --rooms 40 --seed 0
+
+prints a Markdown table (the README's) and writes build/sweep_sensing.json.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+from ruamel.yaml import YAML
+
+from wallspec.sim.campaign import Faults, run_campaign
+
+ROOT = Path(__file__).resolve().parents[2]
+PAPER = ROOT / "spec" / "wall_following.yaml"
+SIDES = ((0, 180), (10, 170), (30, 150), (30, 120))  # left sector, degrees; right is its mirror
+FRONT_HALF = (20, 30, 45)  # front sector +-, degrees
+
+
+def variant(side: tuple[int, int], front: int, folder: Path) -> Path:
+    """The paper spec with these sector angles (everything else, comments included, kept)."""
+    yaml = YAML(typ="rt")
+    data = yaml.load(PAPER.read_text(encoding="utf-8"))
+    angles = {"front": (-front, front), "left": side, "right": (-side[1], -side[0])}
+    for sensor in data["sensing"]["sensors"]:
+        sensor["from_deg"], sensor["to_deg"] = angles[sensor["name"]]
+    path = folder / f"sides_{side[0]}_{side[1]}_front_{front}.yaml"
+    with path.open("w", encoding="utf-8") as f:
+        yaml.dump(data, f)
+    return path
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rooms", type=int, default=40)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--max-time", type=float, default=900.0)
+    args = parser.parse_args(argv)
+    rows: list[dict[str, Any]] = []
+    with tempfile.TemporaryDirectory(prefix="wallspec-sweep-") as scratch:
+        for side in SIDES:
+            for front in FRONT_HALF:
+                spec = variant(side, front, Path(scratch))
+                start = time.monotonic()
+                result = run_campaign(
+                    str(spec),
+                    ("c",),
+                    args.rooms,
+                    args.seed,
+                    Faults(noise_std_m=0.0, dropout=0.0),
+                    max_time_s=args.max_time,
+                    build=ROOT / "build" / "sweep",
+                )
+                runs = result["runs"]
+                honest = sum(r["lap_completed"] for r in runs)
+                row = {
+                    "left_deg": list(side),
+                    "front_half_deg": front,
+                    "rooms": len(runs),
+                    "honest_laps": honest,
+                    "paper_laps": sum(r["paper_lap_completed"] for r in runs),
+                    "collisions": sum(r["collisions"] for r in runs),
+                    "rooms_with_collisions": sum(r["collisions"] > 0 for r in runs),
+                }
+                rows.append(row)
+                print(f"{row} ({time.monotonic() - start:.0f} s)", file=sys.stderr, flush=True)
+    rows.sort(key=lambda r: (-r["honest_laps"], r["rooms_with_collisions"]))
+    print(f"Sweep: {args.rooms} rooms from seed {args.seed}, C, no lidar faults, --max-time {args.max_time:g}\n")
+    print("| left sector (right mirrored) | front | honest laps | paper-rule laps | rooms with collisions |")
+    print("| --- | --- | --- | --- | --- |")
+    for r in rows:
+        n = r["rooms"]
+        print(
+            f"| {r['left_deg'][0]}..{r['left_deg'][1]}° | ±{r['front_half_deg']}° | "
+            f"{r['honest_laps']}/{n} ({100 * r['honest_laps'] / n:.0f} %) | "
+            f"{r['paper_laps']}/{n} | {r['rooms_with_collisions']} |"
+        )
+    (ROOT / "build").mkdir(exist_ok=True)
+    (ROOT / "build" / "sweep_sensing.json").write_text(json.dumps(rows, indent=2) + "\n", encoding="utf-8")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
