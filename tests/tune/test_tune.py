@@ -53,6 +53,12 @@ def _restrictive_spec(tmp_path: Path) -> Path:
         ("only_left_when_right_and_front", {"front": True, "right": True, "left": False}, ["forward", "right"]),
         ("never_turn_in_corridor", {"front": False, "left": True, "right": True}, ["left", "right"]),
     ]
+    every_side = {"front": True, "left": True, "right": True}
+    for side, turn in (("left", "left"), ("right", "right")):  # the turn invariants the paper spec dropped
+        data["properties"]["invariants"].append(
+            {"name": f"no_{turn}_turn_into_{side}", "doc": "test", "when": {side: True}, "unless": dict(every_side),
+             "forbid": [turn]}
+        )
     del data["properties"]["mirror"]  # the invariants alone reject an unencoded edit often enough
     for name, when, forbid in extra:
         data["properties"]["invariants"].append({"name": name, "doc": "test", "when": when, "forbid": forbid})
@@ -219,7 +225,10 @@ def test_small_tune_best_checks_and_generates(tmp_path: Path) -> None:
     assert result["candidates"]["evaluated"] == 30 == sum(rec["proof"] == "proved" for rec in records)
     assert result["train"]["best"]["laps"] >= result["train"]["paper"]["laps"]
     assert set(result["holdout"]) == {"paper", "best"} and "best_train_minus_holdout" in result["gap"]
-    assert (out / "progress.png").stat().st_size > 0 and (out / "review.md").exists()
+    assert (out / "progress.png").stat().st_size > 0
+    review_md = (out / "review" / "review.md").read_text(encoding="utf-8")  # the real `wallspec review`
+    assert review_md.splitlines()[0].split(":")[0].strip("# *") in ("better", "worse", "no significant change")
+    assert {"review.html", "review.json", "review.lcov"} <= {p.name for p in (out / "review").iterdir()}
     assert all(r.status == "proved" for r in run_checks(load(out / "best.yaml")))
     assert run_cli("check", str(out / "best.yaml")).returncode == 0
     assert run_cli("generate", str(out / "best.yaml"), "--out", str(tmp_path / "gen")).returncode == 0
