@@ -2,8 +2,8 @@
 
 The paper gives no sector angles, so they are chosen by measurement: every combination of
 side sectors and front half-width below runs the same seeded random rooms (C target, wall
-keeping on, Tables 1-3 unchanged), and the table ranks them by the honest lap rate
-(`lap_completed`: once round the outer wall, >= 90 % of it), then by collisions.
+keeping on, Tables 1-3 unchanged), and the table ranks them by the built-in worlds lapped, then the
+honest lap rate (`lap_completed`: once round the outer wall, >= 90 % of it), then collisions.
 
     .venv/bin/python tests/bench/sweep_sensing.py --rooms 40 --seed 0
 
@@ -23,6 +23,10 @@ from typing import Any
 from ruamel.yaml import YAML
 
 from wallspec.sim.campaign import Faults, run_campaign
+from wallspec.sim.controllers import controller, robot_from_spec
+from wallspec.sim.run import simulate
+from wallspec.sim.world import builtin_world, builtin_world_names
+from wallspec.spec import load
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "spec" / "wall_following.yaml"
@@ -41,6 +45,20 @@ def variant(side: tuple[int, int], front: int, folder: Path) -> Path:
     with path.open("w", encoding="utf-8") as f:
         yaml.dump(data, f)
     return path
+
+
+def builtin_laps(spec_path: Path, max_time_s: float) -> list[str]:
+    """The built-in worlds this geometry laps honestly (C, seed 0, no lidar faults)."""
+    spec = load(spec_path)
+    robot = robot_from_spec(spec)
+    quiet = Faults(noise_std_m=0.0, dropout=0.0).config(0)
+    lapped = []
+    for name in builtin_world_names():
+        ctl = controller("c", spec, build=ROOT / "build" / "sweep")
+        r = simulate(builtin_world(name), robot, ctl, impl="c", seed=0, max_time_s=max_time_s, config=quiet)
+        if r.lap_completed:
+            lapped.append(name)
+    return lapped
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -65,6 +83,7 @@ def main(argv: list[str] | None = None) -> int:
                     build=ROOT / "build" / "sweep",
                 )
                 runs = result["runs"]
+                worlds = builtin_laps(spec, args.max_time)
                 honest = sum(r["lap_completed"] for r in runs)
                 row = {
                     "left_deg": list(side),
@@ -74,17 +93,22 @@ def main(argv: list[str] | None = None) -> int:
                     "paper_laps": sum(r["paper_lap_completed"] for r in runs),
                     "collisions": sum(r["collisions"] for r in runs),
                     "rooms_with_collisions": sum(r["collisions"] > 0 for r in runs),
+                    "builtin_laps": len(worlds),
+                    "builtin_missed": sorted(set(builtin_world_names()) - set(worlds)),
                 }
                 rows.append(row)
                 print(f"{row} ({time.monotonic() - start:.0f} s)", file=sys.stderr, flush=True)
-    rows.sort(key=lambda r: (-r["honest_laps"], r["rooms_with_collisions"]))
+    rows.sort(key=lambda r: (-r["builtin_laps"], -r["honest_laps"], r["rooms_with_collisions"]))
     print(f"Sweep: {args.rooms} rooms from seed {args.seed}, C, no lidar faults, --max-time {args.max_time:g}\n")
-    print("| left sector (right mirrored) | front | honest laps | paper-rule laps | rooms with collisions |")
-    print("| --- | --- | --- | --- | --- |")
+    print("| left sector (right mirrored) | front | built-in worlds lapped | honest laps | paper-rule laps | "
+          "rooms with collisions |")
+    print("| --- | --- | --- | --- | --- | --- |")
     for r in rows:
         n = r["rooms"]
         print(
-            f"| {r['left_deg'][0]}..{r['left_deg'][1]}° | ±{r['front_half_deg']}° | "
+            f"| {r['left_deg'][0]}..{r['left_deg'][1]}° | ±{r['front_half_deg']}° | {r['builtin_laps']}/5"
+            + (f" (not {', '.join(r['builtin_missed'])})" if r["builtin_missed"] else "")
+            + " | "
             f"{r['honest_laps']}/{n} ({100 * r['honest_laps'] / n:.0f} %) | "
             f"{r['paper_laps']}/{n} | {r['rooms_with_collisions']} |"
         )
