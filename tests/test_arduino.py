@@ -53,10 +53,13 @@ def test_library_json_is_a_platformio_manifest_of_the_same_library() -> None:
     assert [LIBRARY / example["base"] / f for f in example["files"]] == [SKETCH]
 
 
-def test_the_sketch_runs_scan_perceive_step_motor() -> None:
-    loop = SKETCH.read_text().split("void loop()")[1]
-    order = [loop.index(call) for call in ("read_scan()", "wf_perceive(", "wf_step(", "drive(v_mmps")]
+def test_the_sketch_runs_scan_perceive_step_command_motor() -> None:
+    text = SKETCH.read_text()
+    loop = text.split("void loop()")[1]
+    calls = ("read_scan()", "wf_perceive_ex(", "wf_step(", "wf_command(", "drive(v_mmps")
+    order = [loop.index(call) for call in calls]
     assert order == sorted(order)
+    assert "_V_MMPS" not in text and "switch" not in text  # the motion is wf_command's, not a table of its own
 
 
 def run(cmd: list[str]) -> None:

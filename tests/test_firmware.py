@@ -12,6 +12,7 @@ import pytest
 
 from tests.conftest import ROOT
 from wallspec.codegen.vectors import expand
+from wallspec.report.collect import FIRMWARE_TARGETS
 from wallspec.verify.conformance import read_vectors
 from wallspec.verify.firmware import FirmwareResult, run_firmware, toolchain_missing
 from wallspec.verify.firmware.motion import MotionFirmwareResult, run_motion_firmware
@@ -48,6 +49,15 @@ def test_firmware_figures_are_reported(firmware: FirmwareResult) -> None:
     assert firmware.state_bytes == 2
     assert firmware.flash_bytes > 64  # at least the 64-byte rules table
     assert firmware.ram_bytes == firmware.state_bytes  # no static RAM beyond the caller's state
+
+
+def test_the_decision_code_keeps_its_flash_budget_without_the_perception(
+    firmware: FirmwareResult, motion_firmware: MotionFirmwareResult
+) -> None:
+    # Sizes are exact (no timing): the report's <= 320 B is the decision controller alone;
+    # perception and motion are a figure of their own, far larger than the budget.
+    assert firmware.flash_bytes <= FIRMWARE_TARGETS["flash_bytes"]
+    assert firmware.flash_bytes + motion_firmware.motion_flash_bytes > FIRMWARE_TARGETS["flash_bytes"]
 
 
 def test_firmware_rejects_a_controller_that_disagrees(tmp_path: Path, vectors: dict[str, Any]) -> None:

@@ -59,3 +59,59 @@ def test_a_readme_example_prints_what_it_shows(block: str, tmp_path: Path, cli: 
     wanted = pattern(expected)
     outputs = (result.stdout, result.stderr, result.stdout + result.stderr)
     assert any(wanted.fullmatch(text) for text in outputs), f"{command}\n{result.stdout}{result.stderr}"
+
+
+def test_the_ros_2_node_runs_on_the_generated_python_api(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The README's node, with stand-ins for the ROS 2 modules: one scan with a wall close on
+    the left gives the twist the generated perception, step and command give: forward,
+    steered away from the wall (the declared motion alone would drive straight)."""
+    import math
+    import sys
+    import types
+
+    from wallspec.spec import load
+    from wallspec.verify.targets import load_python
+
+    wallfollow = load_python(load(ROOT / "spec" / "wall_following.yaml"), ROOT / "generated")
+    section = README[README.index("### In a ROS 2 node (Python)") :]
+    source = section[section.index("```python\n") + len("```python\n") : section.index("\n```\n")]
+    published: list[object] = []
+
+    class Node:
+        def __init__(self, name: str) -> None:
+            self.name = name
+
+        def create_publisher(self, _type: object, _topic: str, _depth: int) -> types.SimpleNamespace:
+            return types.SimpleNamespace(publish=published.append)
+
+        def create_subscription(self, *_args: object) -> None:
+            return None
+
+        def get_logger(self) -> types.SimpleNamespace:
+            return types.SimpleNamespace(debug=lambda _text: None)
+
+    def twist() -> types.SimpleNamespace:
+        return types.SimpleNamespace(linear=types.SimpleNamespace(x=0.0), angular=types.SimpleNamespace(z=0.0))
+
+    fakes = {
+        "rclpy": types.SimpleNamespace(init=lambda: None, spin=lambda _node: None),
+        "rclpy.node": types.SimpleNamespace(Node=Node),
+        "geometry_msgs.msg": types.SimpleNamespace(Twist=twist),
+        "sensor_msgs.msg": types.SimpleNamespace(LaserScan=object),
+        "wallfollow": wallfollow,
+    }
+    for name, module in fakes.items():
+        monkeypatch.setitem(sys.modules, name, module)
+    namespace: dict[str, object] = {"__name__": "readme_node"}
+    exec(compile(source, "README.md", "exec"), namespace)
+    node = namespace["WallFollower"]()  # type: ignore[operator]
+    ranges = [5.0] * 360
+    ranges[90] = 0.6  # a wall on the left, nearer than the 0.7 m to keep
+    scan = types.SimpleNamespace(ranges=ranges, angle_min=0.0, angle_increment=2 * math.pi / 360)
+    node.on_scan(scan)
+    ctl = wallfollow.Controller()
+    percept = wallfollow.perceive_ex(ranges, 0.0, 2 * math.pi / 360)
+    expected = wallfollow.command(ctl, ctl.step(percept.k), percept)
+    (sent,) = published
+    assert (sent.linear.x, sent.angular.z) == expected  # type: ignore[attr-defined]
+    assert expected[0] == wallfollow.MOTION[wallfollow.FORWARD][0] and expected[1] < 0  # forward, turning right

@@ -18,7 +18,7 @@ from tests.sim.conftest import paper_robot, paper_spec
 from tests.support.bags import write_ros1_bag, write_ros2_bag
 from tests.support.cli_server import CliServer
 from wallspec.sim.controllers import controller, declared_motions
-from wallspec.sim.replay import action_of, answering_commands
+from wallspec.sim.replay import ReplayError, SectorStepper, action_of, answering_commands
 from wallspec.sim.rosbag_io import Command
 from wallspec.sim.run import RunResult, ScanSample, SimConfig, simulate
 from wallspec.sim.world import resolve_world
@@ -214,3 +214,11 @@ def test_each_scan_is_answered_by_the_first_command_before_the_next_scan() -> No
     commands = [Command(t, 0.2, 0.0) for t in (0.05, 0.1, 0.12, 0.25)]
     answered = answering_commands(np.array([0.0, 0.1, 0.2, 0.3]), commands)
     assert answered == [commands[0], commands[1], commands[3], None]
+
+
+def test_a_scan_longer_than_the_c_abi_takes_is_a_replay_error() -> None:
+    stepper = SectorStepper(controller("c", paper_spec()))
+    with pytest.raises(ReplayError, match=r"at most 65535 beams.* — replay it with --impl python"):
+        stepper.step(np.full(70_000, 5.0), 0.0, 2 * math.pi / 70_000)
+    python = SectorStepper(controller("python", paper_spec()))
+    assert python.step(np.full(70_000, 5.0), 0.0, 2 * math.pi / 70_000).k == 1  # nothing near: clear
