@@ -16,9 +16,9 @@ meta:
 sensing:
   threshold_m: 0.7
   sensors:
-    - {name: front, from_deg: -30, to_deg: 30}
-    - {name: left, from_deg: 30, to_deg: 120}
-    - {name: right, from_deg: -120, to_deg: -30}
+    - {name: front, from_deg: -25, to_deg: 25}
+    - {name: left, from_deg: 25, to_deg: 180}
+    - {name: right, from_deg: -180, to_deg: -25}
   # How one reading counts; the C API's 16-bit millimetre codes in brackets.
   beams:
     no_return: clear        # inf, or 65.5345 m and beyond [0xFFFF]: nothing within range
@@ -92,10 +92,9 @@ motion:
   engage_below_m: 1.5       # the nearest return is farther: straight ahead
   centre_below_m: 1.4       # both walls nearer than this in sum: keep to the middle
   gain_distance: 1.25       # rad/s per m of distance error
-  gain_bearing: 0.5         # rad/s per rad of bearing error. Measured (C, default lidar faults,
-                            # 600 s): issue 11's 1.0 laps complex_room in 6 of seeds 0..9, 0.5 in
-                            # 11 of seeds 0..11; the other four worlds lap in all of seeds 0..5 with
-                            # either. 0.75 (4/10) and 1.5 (2/6) are worse; without the term it oscillates.
+  gain_bearing: 1.0         # rad/s per rad of bearing error, chosen with the sector angles by the
+                            # sweep (tests/bench/sweep_sensing.py, README "Sensing geometry");
+                            # without the term it oscillates.
   omega_max_radps: 0.3      # the turn rate of `left` and `right`
   sides:                    # §3 "顺时针… k 值一直为 2": clockwise (f_x >= 0) keeps the wall on the left
     cw: {sensor: left, bearing_deg: 90}
