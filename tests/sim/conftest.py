@@ -43,16 +43,8 @@ def paper_robot() -> RobotConfig:
 
 
 def lapping_worlds() -> list[object]:
-    """The built-in worlds for tests that demand an honest lap.  With the spec's wall following
-    the corners world's loop runs more than the coverage reach (1.02 m) from its right wall for
-    4.25 m (x = 12, y 2.5..6.7) and misses three short stretches in recesses: it passes 88 % of
-    the outer wall (lap_coverage 0.880 with every target, seed 0; 0.881 seed 1), no honest lap
-    at the default 90 %.  A strict xfail, so that it is noticed once the motion laps it."""
-    reason = "passes 88 % of the outer wall with wall following at 0.7 m (honest lap needs 90 %)"
-    return [
-        pytest.param(name, marks=pytest.mark.xfail(strict=True, reason=reason)) if name == "corners" else name
-        for name in builtin_world_names()
-    ]
+    """The built-in worlds for tests that demand an honest lap: all of them."""
+    return list(builtin_world_names())
 
 
 FORWARD, RIGHT, LEFT = (paper_spec().code(name) for name in ("forward", "right", "left"))

@@ -397,24 +397,12 @@ def test_the_simulator_laps_plain_rooms_honestly(name: str) -> None:
 
 
 @pytest.mark.sim_lap
-def test_the_corners_world_passes_88_percent_of_its_wall() -> None:
-    # Pinned to today's motion (wall following at 0.7 m): the corners world closes a loop with
-    # the start heading that keeps off its right wall and passes about 88 % of the outer wall;
-    # under the default threshold that is no lap, with the threshold lowered to 80 % it is.
-    default = run(builtin_world("corners"))
-    assert not default.lap_completed and 0.8 < default.lap_coverage < 0.9
-    assert old_strict_lap(default.pose[:, :2], default.pose[:, 2])
-    lower = run(builtin_world("corners"), config=SimConfig(criteria=LapCriteria(coverage_threshold=0.8)))
-    assert lower.lap_completed and lower.coverage_threshold == 0.8 and 0.8 <= lower.lap_coverage < 0.9
-
-
-@pytest.mark.sim_lap
 def test_sim_takes_the_coverage_threshold_and_reports_it() -> None:
     result = run_cli("sim", "--world", "corners", "--impl", "python", "--lap-coverage", "0.8", "--json")
     assert result.returncode == 0, result.stderr
     (data,) = json.loads(result.stdout)["runs"]
     assert data["lap_completed"] is True and data["coverage_threshold"] == 0.8
-    assert 0.8 <= data["lap_coverage"] < 0.9
+    assert data["lap_coverage"] >= 0.8
 
 
 # -- path metrics ----------------------------------------------------------------------------
