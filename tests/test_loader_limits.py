@@ -18,6 +18,13 @@ from wallspec.spec.semantics import perceive_scan
 from wallspec.spec.yamlsafe import MAX_BYTES, MAX_PROBLEMS
 
 
+def _paper_with(old: str, new: str) -> str:
+    """The paper spec with one edit; an edit that no longer matches the spec fails here."""
+    text = PAPER.read_text(encoding="utf-8")
+    assert text.count(old) == 1, f"{old!r} is not in the paper spec once"
+    return text.replace(old, new)
+
+
 def _refused(tmp_path: Path, text: str | bytes) -> SpecError:
     path = tmp_path / "spec.yaml"
     if isinstance(text, str):
@@ -82,7 +89,7 @@ def test_a_float_counter_width_is_refused_like_other_integers(tmp_path: Path) ->
 
 @pytest.mark.parametrize(("low", "high"), [(180, -180), (30, 30), (-90, -90)])
 def test_an_empty_sector_is_refused_at_its_end(tmp_path: Path, low: int, high: int) -> None:
-    text = PAPER.read_text(encoding="utf-8").replace("from_deg: -30, to_deg: 30", f"from_deg: {low}, to_deg: {high}")
+    text = _paper_with("from_deg: -25, to_deg: 25", f"from_deg: {low}, to_deg: {high}")
     error = _refused(tmp_path, text)
     assert len(error.problems) == 1 and "is empty" in error.problems[0].what
     line = next(i for i, row in enumerate(text.splitlines(), 1) if f"to_deg: {high}" in row and "front" in row)
@@ -100,9 +107,7 @@ def test_sectors_are_half_open_arcs_that_wrap() -> None:
 
 
 def test_a_sector_narrower_than_a_beam_is_blocked_not_a_crash(tmp_path: Path) -> None:
-    text = PAPER.read_text(encoding="utf-8").replace(
-        "{name: front, from_deg: -30, to_deg: 30}", "{name: front, from_deg: 0.2, to_deg: 0.8}"
-    )
+    text = _paper_with("{name: front, from_deg: -25, to_deg: 25}", "{name: front, from_deg: 0.2, to_deg: 0.8}")
     (tmp_path / "thin.yaml").write_text(text, encoding="utf-8")
     spec = load(tmp_path / "thin.yaml")
     clear = [5.0] * 360  # one beam per degree: none lies in [0.2, 0.8)

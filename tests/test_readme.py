@@ -20,6 +20,9 @@ BLOCKS = [
     for m in re.finditer(r"(?m)^( *)```\n(\1\$ wallspec .*?\n)\1```", README, re.S)
 ]
 PAPER_ROW_3 = "    3: [fx, left, fx, right, left, right, fx, fx]\n"
+SPEC_LINES = (ROOT / "spec" / "wall_following.yaml").read_text(encoding="utf-8").splitlines(keepends=True)
+# where the failing edit's cell (row 3, k1 = 2) sits: the README's failing check must name it
+ROW_3_CELL = f"my_rules.yaml:{SPEC_LINES.index(PAPER_ROW_3) + 1}:{PAPER_ROW_3.index('left') + 1}:"
 
 
 def my_rules(edit_row_3: bool) -> str:
@@ -48,7 +51,7 @@ def test_a_readme_example_prints_what_it_shows(block: str, tmp_path: Path, cli: 
     for folder in ("spec", "tests/fixtures"):
         shutil.copytree(ROOT / folder, tmp_path / folder, ignore=shutil.ignore_patterns("*.py", "__pycache__"))
     if "my_rules.yaml" in args:
-        failing = "my_rules.yaml:61:13" in block
+        failing = ROW_3_CELL in block
         (tmp_path / "my_rules.yaml").write_text(my_rules(edit_row_3=failing), encoding="utf-8")
     if args[0] == "replay":  # replays the recording the README makes just before
         record = re.search(r"(?m)^\$ (wallspec sim .*--record run\.mcap)$", README)

@@ -27,7 +27,7 @@ def test_the_paper_sensing_is_proved() -> None:
 
 def test_overlapping_sectors_are_found_with_a_shared_angle(tmp_path: Path) -> None:
     spec = load(
-        _variant(tmp_path, "{name: left, from_deg: 30, to_deg: 120}", "{name: left, from_deg: 25, to_deg: 120}")
+        _variant(tmp_path, "{name: left, from_deg: 25, to_deg: 180}", "{name: left, from_deg: 20, to_deg: 180}")
     )
     finding = sectors_overlap(spec)
     assert finding is not None and finding.counterexample["sectors"] == ["front", "left"]
@@ -36,11 +36,15 @@ def test_overlapping_sectors_are_found_with_a_shared_angle(tmp_path: Path) -> No
 
 
 def test_sectors_that_only_touch_or_wrap_do_not_overlap() -> None:
-    # A rear sector through 180 deg, touching left and right at their ends: half-open arcs.
+    # The paper's left [25, 180) and right [-180, -25) meet straight back, where 180 wraps to -180.
     paper = load(PAPER)
-    rear = replace(paper, sensors=(*paper.sensors, Sensor("rear", 120.0, -120.0, 3)))
+    assert sectors_overlap(paper) is None
+    # Sides cut back to 120 deg and a rear sector through 180 deg, touching both at their ends.
+    front, left, right = paper.sensors
+    sides = (front, replace(left, to_deg=120.0), replace(right, from_deg=-120.0))
+    rear = replace(paper, sensors=(*sides, Sensor("rear", 120.0, -120.0, 3)))
     assert sectors_overlap(rear) is None
-    wide = replace(paper, sensors=(*paper.sensors, Sensor("rear", 119.0, -120.0, 3)))
+    wide = replace(paper, sensors=(*sides, Sensor("rear", 119.0, -120.0, 3)))
     finding = sectors_overlap(wide)
     assert finding is not None and finding.counterexample["sectors"] == ["left", "rear"]
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import re
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -38,6 +39,27 @@ def _spec_with_every_cell(tmp_path: Path, action: str) -> Path:
     return path
 
 
+# The sensing before the measured sweep: front ±30°, sides to ±120°, bearing gain 0.5.
+BEFORE_THE_SWEEP = (
+    ("{name: front, from_deg: -25, to_deg: 25}", "{name: front, from_deg: -30, to_deg: 30}"),
+    ("{name: left, from_deg: 25, to_deg: 180}", "{name: left, from_deg: 30, to_deg: 120}"),
+    ("{name: right, from_deg: -180, to_deg: -25}", "{name: right, from_deg: -120, to_deg: -30}"),
+    ("gain_bearing: 1.0 ", "gain_bearing: 0.5 "),
+)
+
+
+def _before_the_sweep(tmp_path: Path) -> Path:
+    """The paper spec with the sensing it had before the sweep; room-6 dithers under it (the
+    measured sensing does not dither there), so it stays the world built for dithering."""
+    text = PAPER.read_text(encoding="utf-8")
+    for old, new in BEFORE_THE_SWEEP:
+        assert text.count(old) == 1, f"{old!r} is not in the paper spec once"
+        text = text.replace(old, new)
+    path = tmp_path / "before_the_sweep.yaml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
 def _run(spec_path: Path, world: World, seed: int, max_time_s: float) -> tuple[RunResult, Diagnosis | None]:
     spec = load(spec_path)
     robot = robot_from_spec(spec)
@@ -61,17 +83,17 @@ def test_spinning_turning_on_the_spot(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize(
-    ("room", "straight", "reason", "window"),
+    ("room", "variant", "reason", "window"),
     [
-        ("room-6", False, "dithering", (60, 120)),
-        ("room-19", True, "never_back", (150, 300)),
+        ("room-6", _before_the_sweep, "dithering", (60, 120)),
+        ("room-19", straight_ahead, "never_back", (150, 300)),
     ],
 )
 def test_reasons_in_the_hard_rooms(
-    tmp_path: Path, room: str, straight: bool, reason: str, window: tuple[float, float]
+    tmp_path: Path, room: str, variant: Callable[[Path], Path], reason: str, window: tuple[float, float]
 ) -> None:
     world = load_world(ROOT / "sim" / "worlds" / "hard" / f"{room}.yaml")
-    _, why = _run(straight_ahead(tmp_path) if straight else PAPER, world, int(room.split("-")[1]), 600)
+    _, why = _run(variant(tmp_path), world, int(room.split("-")[1]), 600)
     assert why is not None and why.reason == reason
     assert window[0] < why.at_s < window[1]
 

@@ -197,9 +197,9 @@ def test_sectors_are_by_angle_not_index_and_half_open() -> None:
     for beams in (360, 720, 90):
         ang = beam_angles_deg(beams)
         front, left, right = (ang[sector_beams(s, beams)] for s in PAPER_SECTORS)
-        assert set(front) == {a for a in ang if a < 30 or a >= 330}
-        assert set(left) == {a for a in ang if 30 <= a < 120}
-        assert set(right) == {a for a in ang if 240 <= a < 330}
+        assert set(front) == {a for a in ang if a < 25 or a >= 335}
+        assert set(left) == {a for a in ang if 25 <= a < 180}
+        assert set(right) == {a for a in ang if 180 <= a < 335}  # -180 deg, straight back, is right's
 
 
 def test_a_sector_between_two_beams_holds_none_and_never_crashes() -> None:
@@ -217,10 +217,13 @@ def test_near_reading_flags_its_sector_only() -> None:
     assert flags_k(r) == 2  # left_wall
     r[90] = 0.7  # the threshold itself is not "closer than"
     assert flags_k(r) == 1
-    r[30] = 0.3  # on the front/left boundary: the sector it starts, left
+    r[25] = 0.3  # on the front/left boundary: the sector it starts, left
     assert flags_k(r) == 2
-    r[330] = 0.3  # the start of front
+    r[335] = 0.3  # the start of front
     assert flags_k(r) == 5  # left_front
+    r = np.full(BEAMS, 5.0)
+    r[180] = 0.3  # straight back, on the left/right boundary: the sector it starts, right
+    assert flags_k(r) == 4  # right_wall
 
 
 @pytest.mark.parametrize("invalid", [0.0, math.nan, -1.0])

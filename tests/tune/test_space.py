@@ -99,19 +99,20 @@ def _with_tunable(tmp_path: Path, block: str) -> Path:
 def test_tunable_parameters_move_with_their_mirror(tmp_path: Path) -> None:
     spec = load(_with_tunable(tmp_path, (
         "  - {param: threshold_m, min: 0.5, max: 0.9, step: 0.1}\n"
-        "  - {param: left.from_deg, min: 20, max: 40, step: 10}\n"
-        "  - {param: right.to_deg, min: -40, max: -20, step: 10}\n"
+        "  - {param: left.from_deg, min: 15, max: 35, step: 10}\n"
+        "  - {param: right.to_deg, min: -35, max: -15, step: 10}\n"
     )))
     space = Space(spec)
     assert [(a.param, a.partner, a.values) for a in space.axes] == [
         ("threshold_m", None, (0.5, 0.6, 0.7, 0.8, 0.9)),
-        ("left.from_deg", "right.to_deg", (20.0, 30.0, 40.0)),
+        ("left.from_deg", "right.to_deg", (15.0, 25.0, 35.0)),
     ]
+    assert space.origin().values == (2, 1)  # the spec's 0.7 m and 25 deg
     moved = Candidate(space.origin().actions, (0, 2))
     tuned = space.materialize(moved)
     assert tuned.threshold_m == 0.5
     assert [(s.name, s.from_deg, s.to_deg) for s in tuned.sensors] == [
-        ("front", -30, 30), ("left", 40.0, 120), ("right", -120, -40.0)
+        ("front", -25, 25), ("left", 35.0, 180), ("right", -180, -35.0)
     ]
     assert space.changed_codes(space.origin(), moved) is None  # a parameter: no run can be reused
     assert prove(tuned) == []
