@@ -79,7 +79,12 @@ def test_no_arguments_prints_help_and_exits_0() -> None:
 
 def test_shell_completion_is_offered() -> None:
     assert "--install-completion" in run_cli("--help").stdout
-    result = run_cli("--show-completion", "bash")
+    # typer detects the shell from the parent process (sh under CI, which it does not support);
+    # its documented test switch takes the shell as the option's value instead.
+    env = {**os.environ, "_TYPER_COMPLETE_TEST_DISABLE_SHELL_DETECTION": "1"}
+    result = subprocess.run(
+        [*WALLSPEC, "--show-completion", "bash"], cwd=ROOT, capture_output=True, text=True, env=env, check=False
+    )
     assert result.returncode == 0 and "_WALLSPEC_COMPLETE=complete_bash" in result.stdout
 
 
