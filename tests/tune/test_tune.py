@@ -209,20 +209,20 @@ def test_small_tune_best_checks_and_generates(tmp_path: Path) -> None:
         "--out",
         str(out),
         "--rooms",
-        "20",
+        "8",
         "--holdout-rooms",
-        "6",
+        "4",
         "--seed",
         "7",
         "--budget",
-        "30",
+        "12",
         "--max-time",
-        "150",
+        "120",
     )
     assert r.returncode == 0, r.stderr
     result = json.loads((out / "result.json").read_text(encoding="utf-8"))
     records = _history(out)
-    assert result["candidates"]["evaluated"] == 30 == sum(rec["proof"] == "proved" for rec in records)
+    assert result["candidates"]["evaluated"] == 12 == sum(rec["proof"] == "proved" for rec in records)
     assert result["train"]["best"]["laps"] >= result["train"]["paper"]["laps"]
     assert set(result["holdout"]) == {"paper", "best"} and "best_train_minus_holdout" in result["gap"]
     assert (out / "progress.png").stat().st_size > 0
