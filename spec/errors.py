@@ -6,7 +6,7 @@ import unicodedata
 from dataclasses import dataclass
 
 # A message quotes spec text, which may hold anything; these caps keep a problem on one
-# short line (the CLI's stderr wraps lines longer than 400 characters).
+# short line (the CLI never wraps a problem, so a long one would run off an editor's pane).
 MAX_WHAT = 200
 MAX_FIX = 180
 

@@ -349,7 +349,7 @@ def build_rust(spec: Spec, generated: Path, build: Path) -> Path:
     its sources, so a process never dlopens a stale library of the same path."""
     crate = generated / "rust"
     if shutil.which("cargo") is None:
-        raise BuildError("cargo is not installed — install Rust (rustup or Debian's cargo)")
+        raise BuildError("cargo is not installed — install Rust 1.78 or newer (scripts/setup-system, or rustup)")
     sources = [crate / "Cargo.toml", crate / "src" / "lib.rs", crate / "cdylib" / "Cargo.toml"]
     out = build / f"lib{spec.name}-rust-{_digest(sources)}.so"
     if not out.exists():
