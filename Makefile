@@ -25,9 +25,9 @@ demo: $(STAMP)
 
 test: $(STAMP) lint
 	$(BIN)/wallspec generate --check
-	$(BIN)/pytest -n 2 -q -m "not slow"
+	$(BIN)/pytest -n 2 -q
 
-# The few long tests (kill-at-any-moment, loader fuzzing, a full failing report); CI runs them too.
+# Only the few long tests (kill-at-any-moment, loader fuzzing, a full failing report); make test runs them too.
 test-slow: $(STAMP)
 	$(BIN)/pytest -n 2 -q -m slow
 
