@@ -60,6 +60,15 @@ class Faults:
         lidar = LidarConfig(noise_std_m=self.noise_std_m, dropout=self.dropout)
         return SimConfig(lidar=lidar, blind=blind, latency_scans=self.latency_scans)
 
+    def replay_command(self, spec: str, world: str, impl: str, seed: int, max_time_s: float) -> str:
+        """The `wallspec sim` command that runs the same room again under these faults."""
+        return (
+            f"wallspec sim --world {world} --impl {impl} --spec {spec} --seed {seed} --max-time {max_time_s:g} "
+            f"--noise {self.noise_std_m:g} --dropout {self.dropout:g}"
+            + (f" --blind {self.blind_sector}" if self.blind_sector else "")
+            + (f" --latency {self.latency_scans}" if self.latency_scans else "")
+        )
+
 
 @dataclass(frozen=True)
 class Job:
@@ -123,16 +132,9 @@ def run_job(job: Job) -> dict[str, Any]:
         record[FILES][f"failures/{world.name}.yaml"] = dump_world(world).encode()
         if job.plots != "none":
             record[FILES] |= _plot(result, world, "failures", spec)
-        f = job.faults
         shown = Path(job.failures_dir) / f"{world.name}.yaml"
         record["world_file"] = str(shown)
-        record["replay"] = (
-            f"wallspec sim {job.spec_path} --world {shown} --impl {job.impl} "
-            f"--seed {job.seed} --max-time {job.max_time_s:g} --noise {f.noise_std_m:g} "
-            f"--dropout {f.dropout:g}"
-            + (f" --blind {f.blind_sector}" if f.blind_sector else "")
-            + (f" --latency {f.latency_scans}" if f.latency_scans else "")
-        )
+        record["replay"] = job.faults.replay_command(job.spec_path, str(shown), job.impl, job.seed, job.max_time_s)
     return record
 
 

@@ -238,8 +238,8 @@ void wf_command(const wf_state_t *s, int8_t action, const wf_percept_t *p, int16
 
 #if !defined(__AVR__)
 /* The batch step's counter, per k1 - 1 (spec/wall_following.yaml:96): how fx moves, the value at
- * which the move does not apply, and what fx becomes there instead (saturation: itself;
- * wrapping: the other bound). A k1 that moves nothing has 0 -> 0 + 0, so one formula serves all. */
+ * which the move does not apply, and (wrapping only) what fx becomes there instead: the
+ * other bound; a saturating counter stays. A k1 that moves nothing has 0 -> 0 + 0, so one formula serves all. */
 static const int8_t wf_move[8] = {
     0,  /* k1=1 clear */
     1,  /* k1=2 left_wall */
@@ -251,16 +251,6 @@ static const int8_t wf_move[8] = {
     0,  /* k1=8 dead_end */
 };
 static const int8_t wf_stop[8] = {
-    0,  /* k1=1 */
-    WF_FX_MAX,  /* k1=2 */
-    0,  /* k1=3 */
-    WF_FX_MIN,  /* k1=4 */
-    0,  /* k1=5 */
-    0,  /* k1=6 */
-    0,  /* k1=7 */
-    0,  /* k1=8 */
-};
-static const int8_t wf_at_stop[8] = {
     0,  /* k1=1 */
     WF_FX_MAX,  /* k1=2 */
     0,  /* k1=3 */
@@ -298,7 +288,7 @@ int8_t wf_run(wf_state_t *s, const uint8_t *ks, int8_t *actions, size_t n)
             uint8_t cell = wf_rules[row][col];
             uint8_t shift = (uint8_t)((fx >= 0) ? 0u : 4u);
             action = (int8_t)((int8_t)((cell >> shift) & 0x0Fu) + (-2));  /* stored as code - CODE_MIN */
-            fx = fx == wf_stop[col] ? wf_at_stop[col] : (int8_t)(fx + wf_move[col]);
+            fx = fx == wf_stop[col] ? fx : (int8_t)(fx + wf_move[col]);
         }
         k1 = k;
         actions[i] = action;

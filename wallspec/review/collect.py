@@ -33,16 +33,6 @@ class Review:
     figures: dict[str, bytes] = field(default_factory=dict)  # file name -> PNG
 
 
-def replay(world: str, spec_file: str, seed: int, impl: str, faults: Faults, max_time_s: float) -> str:
-    f = faults
-    return (
-        f"wallspec sim --world {world} --impl {impl} --spec {spec_file} --seed {seed} --max-time {max_time_s:g} "
-        f"--noise {f.noise_std_m:g} --dropout {f.dropout:g}"
-        + (f" --blind {f.blind_sector}" if f.blind_sector else "")
-        + (f" --latency {f.latency_scans}" if f.latency_scans else "")
-    )
-
-
 def collect(
     specs: tuple[Spec, Spec],
     labels: tuple[str, str],
@@ -106,8 +96,8 @@ def collect(
             review.figures[f"{stem}_signals.png"] = figures.signals(r["traces"], names, title)
             entry["figures"] = [f"{stem}_trajectories.png", f"{stem}_signals.png"]
             entry["replay"] = {
-                side: replay(
-                    str(out_dir / world_file), str(out_dir / f"specs/{side}.yaml"), r["seed"], impl, faults, max_time_s
+                side: faults.replay_command(
+                    str(out_dir / f"specs/{side}.yaml"), str(out_dir / world_file), impl, r["seed"], max_time_s
                 )
                 for side in ("old", "new")
             }

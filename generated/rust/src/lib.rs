@@ -225,11 +225,10 @@ impl Controller {
 }
 
 /// The batch step's counter, per k1 - 1 (spec/wall_following.yaml:96): how fx moves, the value at which
-/// the move does not apply, and what fx becomes there instead (saturation: itself; wrapping: the
-/// other bound). A k1 that moves nothing has 0 -> 0 + 0, so one formula serves all.
+/// the move does not apply, and (wrapping only) what fx becomes there instead: the other bound;
+/// a saturating counter stays. A k1 that moves nothing has 0 -> 0 + 0, so one formula serves all.
 const FX_MOVE: [i8; 8] = [0, 1, 0, -1, 0, 0, 0, 0];
 const FX_STOP: [i8; 8] = [0, FX_MAX, 0, FX_MIN, 0, 0, 0, 0];
-const FX_AT_STOP: [i8; 8] = [0, FX_MAX, 0, FX_MIN, 0, 0, 0, 0];
 
 impl Controller {
     /// Batch step: `actions[i] = self.step(ks[i])` for the first `min(ks.len(), actions.len())`
@@ -253,7 +252,7 @@ impl Controller {
             if valid(k) && valid(k1) {
                 let col = usize::from(k1 - 1);
                 action = lookup(k, k1, fx >= 0);
-                fx = if fx == FX_STOP[col] { FX_AT_STOP[col] } else { fx + FX_MOVE[col] };
+                fx = if fx == FX_STOP[col] { fx } else { fx + FX_MOVE[col] };
                 k1 = k;
             } else {
                 action = STOP; // spec/wall_following.yaml:109
