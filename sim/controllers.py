@@ -12,9 +12,9 @@ from pathlib import Path
 
 from wallspec.sim.geometry import FloatArray
 from wallspec.spec.model import Spec
-from wallspec.verify.targets import PerceptTuple, Stepper, Target, load_target
+from wallspec.verify.targets import NativeController, PerceptTuple, Stepper, Target, load_target
 
-from .robot import DEFAULT_ROBOT_RADIUS_M, RobotConfig, Sector
+from .robot import DEFAULT_ROBOT_RADIUS_M, RobotConfig, Sector, composed_tick
 
 
 def robot_from_spec(spec: Spec, radius_m: float = DEFAULT_ROBOT_RADIUS_M) -> RobotConfig:
@@ -47,6 +47,14 @@ class TargetController:
     def command(self, action: int, percept: PerceptTuple) -> tuple[float, float]:
         v_mmps, omega_mradps = self.stepper.command(action, percept)
         return v_mmps / 1000.0, omega_mradps / 1000.0
+
+    def tick(self, ranges_m: FloatArray, angle_min: float, angle_increment: float) -> tuple[int, int, float, float]:
+        """perceive, step and command of one scan; a native target does them in one foreign
+        call, to the same three functions of the same library."""
+        if isinstance(self.stepper, NativeController):
+            k, action, v_mmps, omega_mradps = self.stepper.tick(ranges_m, angle_min, angle_increment)
+            return k, action, v_mmps / 1000.0, omega_mradps / 1000.0
+        return composed_tick(self)(ranges_m, angle_min, angle_increment)
 
     @property
     def k1(self) -> int:

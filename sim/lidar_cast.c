@@ -67,7 +67,7 @@ void ls_scan(const ls_caster_t *c, double x, double y, double heading, int64_t r
         double lo = atan2(ly, lx) - (asin(fmin(c->rr[j] / dlo, 1.0)) + c->widen);
         double hi = atan2(hy, hx) + (asin(fmin(c->rr[k + j] / dhi, 1.0)) + c->widen);
         double span, ilo, ihi, hneg = 0.0, qr, qi, dd = 0.0;
-        int64_t b, first, last;
+        int64_t b, first, last, beam;
         lo = lo * inv - heading * inv;
         hi = hi * inv - heading * inv;
         span = floor_mod(hi - lo, (double)n);
@@ -91,8 +91,8 @@ void ls_scan(const ls_caster_t *c, double x, double y, double heading, int64_t r
         }
         first = (int64_t)ilo;
         last = (int64_t)ihi;
-        for (b = first; b <= last; b++) {
-            const int64_t beam = index_mod(b, n);
+        beam = index_mod(first, n); /* then counted on: one division per primitive, not per beam */
+        for (b = first; b <= last; b++, beam = beam + 1 == n ? 0 : beam + 1) {
             const double val = c->zb[2 * beam] * qr - c->zb[2 * beam + 1] * qi;
             double t;
             if (j < f) {

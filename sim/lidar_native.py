@@ -1,5 +1,6 @@
-"""The compiled ray caster: ``lidar_cast.c`` built with the system C compiler and called once per
-scan through ctypes (cast + noise in one call).
+"""The simulator's compiled hot loops, built with the system C compiler into one library:
+``lidar_cast.c``, the ray caster called once per scan through ctypes (cast + noise in one
+call), and ``physics_hold.c``, the physics hold between two scans (:mod:`sim.physics`).
 
 The library is compiled on first use into a cache directory (``$WALLSPEC_CACHE_DIR``, else
 ``$XDG_CACHE_HOME/wallspec``, else ``~/.cache/wallspec``) under a name derived from the source
@@ -28,7 +29,7 @@ Float32Array = NDArray[np.float32]
 if TYPE_CHECKING:
     from wallspec.sim.lidar import RayCaster
 
-SOURCE = Path(__file__).with_name("lidar_cast.c")
+SOURCES = (Path(__file__).with_name("lidar_cast.c"), Path(__file__).with_name("physics_hold.c"))
 # -ffp-contract=off: no fused multiply-adds, so every product rounds as numpy's does.
 FLAGS = ("-std=c99", "-O2", "-ffp-contract=off", "-Wall", "-Wextra", "-Werror", "-pedantic", "-shared", "-fPIC")
 
@@ -65,22 +66,22 @@ class _Caster(ctypes.Structure):
 
 
 def build_library(out_dir: Path) -> Path:
-    """Compile lidar_cast.c into ``out_dir`` (cached by source and flags); raises OSError or
+    """Compile the sources into ``out_dir`` (cached by sources and flags); raises OSError or
     subprocess.CalledProcessError when the compiler is missing or fails."""
     cc = os.environ.get("CC", "cc")
-    key = hashlib.sha256(SOURCE.read_bytes() + " ".join((cc, *FLAGS)).encode()).hexdigest()[:16]
-    out = out_dir / f"liblidarcast-{key}.so"
+    key = hashlib.sha256(b"".join(s.read_bytes() for s in SOURCES) + " ".join((cc, *FLAGS)).encode()).hexdigest()
+    out = out_dir / f"libsimnative-{key[:16]}.so"
     if not out.exists():
         out_dir.mkdir(parents=True, exist_ok=True)
         tmp = out.with_suffix(f".{os.getpid()}.tmp")
-        subprocess.run([cc, *FLAGS, "-o", str(tmp), str(SOURCE), "-lm"], check=True, capture_output=True)
+        subprocess.run([cc, *FLAGS, "-o", str(tmp), *map(str, SOURCES), "-lm"], check=True, capture_output=True)
         os.replace(tmp, out)
     return out
 
 
 @functools.cache
 def native_library() -> ctypes.CDLL | None:
-    """The loaded caster library, or None when it cannot be built here."""
+    """The loaded library, or None when it cannot be built here."""
     try:
         lib = ctypes.CDLL(str(build_library(cache_dir())))
     except (OSError, subprocess.CalledProcessError):
@@ -88,6 +89,9 @@ def native_library() -> ctypes.CDLL | None:
     fn = lib.ls_scan
     fn.restype = None
     fn.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_double, ctypes.c_int64]
+    hold = lib.ph_advance
+    hold.restype = None
+    hold.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int64]
     return lib
 
 

@@ -9,32 +9,46 @@ segment (touching a polygon corner can begin two contacts, one per segment).
 
 from __future__ import annotations
 
+import ctypes
 import math
-from collections.abc import Callable
 from typing import Any
 
 import pymunk
+from pymunk._chipmunk_cffi import ffi as _ffi
 from pymunk._chipmunk_cffi import lib as _cp
 
 from wallspec.sim.geometry import FloatArray
+from wallspec.sim.lidar_native import native_library
 
-
-# pymunk 7 routes attribute assignment through a Python-level ``__setattr__`` (a typing aid);
-# calling the property setters directly skips that frame, twice per physics step.
-def _setter(name: str) -> Callable[[pymunk.Body, Any], None]:
-    prop = vars(pymunk.Body)[name]
-    assert isinstance(prop, property) and prop.fset is not None
-    return prop.fset
-
-
-_set_velocity = _setter("velocity")
-_set_angular_velocity = _setter("angular_velocity")
-
-# ``Space.step`` wraps chipmunk's cpSpaceStep in bookkeeping for shapes added or removed and
-# post-step callbacks requested during a step; this simulator does neither (its one collision
-# handler only counts), so :meth:`PhysicsWorld.advance` calls cpSpaceStep directly: the same
-# C call, a third of the cost per physics step (pymunk is pinned, see pyproject.toml).
+# The hold loop calls chipmunk's C functions on the body and space pointers directly:
+# pymunk 7's property setters and ``Space.step`` add Python frames (``__setattr__``, and
+# bookkeeping for shapes added or removed and post-step callbacks requested during a step,
+# which this simulator never does; its one collision handler only counts). Same C calls,
+# about half the cost per physics step (pymunk is pinned, see pyproject.toml).
 _space_step = _cp.cpSpaceStep
+_set_velocity = _cp.cpBodySetVelocity
+_set_angular_velocity = _cp.cpBodySetAngularVelocity
+_get_angle = _cp.cpBodyGetAngle
+_get_position = _cp.cpBodyGetPosition
+
+
+class _HoldStruct(ctypes.Structure):
+    """physics_hold.c's ph_hold_t."""
+
+    _fields_ = [
+        ("step", ctypes.c_void_p),
+        ("set_velocity", ctypes.c_void_p),
+        ("set_angular_velocity", ctypes.c_void_p),
+        ("get_angle", ctypes.c_void_p),
+        ("space", ctypes.c_void_p),
+        ("body", ctypes.c_void_p),
+        ("dt", ctypes.c_double),
+    ]
+
+
+def _address(cdata: Any) -> int:
+    return int(_ffi.cast("uintptr_t", cdata))
+
 
 ROBOT_COLLISION_TYPE = 1
 WALL_COLLISION_TYPE = 2
@@ -53,6 +67,8 @@ class PhysicsWorld:
         robot_radius: float,
         start: tuple[float, float, float],
         physics_hz: float,
+        *,
+        compiled: bool = True,
     ) -> None:
         if physics_hz <= 0:
             raise ValueError("physics_hz must be > 0")
@@ -84,34 +100,57 @@ class PhysicsWorld:
         self.space = space
         self.body = body
         self.steps = 0
+        # The hold loop in C (physics_hold.c) when it builds here; else the Python loop below.
+        lib = native_library() if compiled else None
+        self._hold: tuple[Any, int] | None = None
+        if lib is not None:
+            fns = ("cpSpaceStep", "cpBodySetVelocity", "cpBodySetAngularVelocity", "cpBodyGetAngle")
+            self._hold_struct = _HoldStruct(  # kept alive: the library reads it at every hold
+                *(_address(_ffi.addressof(_cp, name)) for name in fns),
+                _address(space._space),
+                _address(body._body),
+                self.dt,
+            )
+            self._hold = (lib.ph_advance, ctypes.addressof(self._hold_struct))
+
+    @property
+    def compiled(self) -> bool:
+        """True when the hold loop runs in C."""
+        return self._hold is not None
 
     def _on_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
         self.collisions += 1
 
     def advance(self, v: float, omega: float, n_steps: int) -> None:
         """Hold the command (v, omega) for ``n_steps`` physics steps."""
-        body, dt = self.body, self.dt
-        space = self.space._space
+        if self._hold is not None:
+            advance, ptr = self._hold
+            advance(ptr, v, omega, n_steps)
+            self.steps += n_steps
+            return
+        body, space, dt = self.body._body, self.space._space, self.dt
         set_velocity, set_angular_velocity, step = _set_velocity, _set_angular_velocity, _space_step
+        get_angle, cos, sin = _get_angle, math.cos, math.sin
         if omega == 0.0 or v == 0.0:
             # The heading cannot change within the hold (no rotation commanded, and contacts
             # with a frictionless circle exert no torque), so neither does the velocity vector;
             # it is still re-imposed every step because contacts alter it.
-            a = body.angle
-            vel = (v * math.cos(a), v * math.sin(a)) if v != 0.0 else (0.0, 0.0)
+            a = get_angle(body)
+            vel = (v * cos(a), v * sin(a)) if v != 0.0 else (0.0, 0.0)
             for _ in range(n_steps):
                 set_velocity(body, vel)
                 set_angular_velocity(body, omega)
                 step(space, dt)
         else:
             for _ in range(n_steps):
-                a = body.angle
-                set_velocity(body, (v * math.cos(a), v * math.sin(a)))
+                a = get_angle(body)
+                set_velocity(body, (v * cos(a), v * sin(a)))
                 set_angular_velocity(body, omega)
                 step(space, dt)
         self.steps += n_steps
 
     def pose(self) -> tuple[float, float, float]:
         """(x, y, heading) with the heading unwrapped (continuous since the start)."""
-        p = self.body.position
-        return p.x, p.y, self.body.angle
+        body = self.body._body
+        p = _get_position(body)
+        return p.x, p.y, _get_angle(body)

@@ -13,9 +13,11 @@ The rule base itself lives in the spec; the simulator only needs what is declare
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Protocol, TypeAlias, runtime_checkable
 
 if TYPE_CHECKING:  # numpy stays unimported for the CLI, which reads the constants below
+    from collections.abc import Callable
+
     from wallspec.sim.geometry import FloatArray
 
 #: Radius of the simulated circular differential-drive robot, in metres.
@@ -90,3 +92,27 @@ class Controller(Protocol):
     def command(self, action: int, percept: Percept) -> tuple[float, float]:
         """The body velocity (v m/s, omega rad/s counter-clockwise) to hold until the next scan."""
         ...
+
+
+Tick: TypeAlias = "Callable[[FloatArray, float, float], tuple[int, int, float, float]]"
+"""One scan -> (k, action, v m/s, omega rad/s): perceive, step and command in one call."""
+
+
+@runtime_checkable
+class Ticker(Protocol):
+    """A controller that also does the three calls of one scan at once (a native target)."""
+
+    def tick(self, ranges_m: FloatArray, angle_min: float, angle_increment: float) -> tuple[int, int, float, float]:
+        """As :data:`Tick`."""
+        ...
+
+
+def composed_tick(controller: Controller) -> Tick:
+    """The :data:`Tick` of any controller: its perceive, step and command in that order."""
+
+    def tick(ranges_m: FloatArray, angle_min: float, angle_increment: float) -> tuple[int, int, float, float]:
+        percept = controller.perceive(ranges_m, angle_min, angle_increment)
+        action = controller.step(percept[0])
+        return (percept[0], action, *controller.command(action, percept))
+
+    return tick

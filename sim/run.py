@@ -20,7 +20,7 @@ import time
 from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -37,7 +37,7 @@ from wallspec.sim.laps import (
 )
 from wallspec.sim.lidar import Lidar, LidarConfig, RayCaster, scan_angles, sector_beams
 from wallspec.sim.physics import PhysicsWorld
-from wallspec.sim.robot import Controller, RobotConfig
+from wallspec.sim.robot import Controller, RobotConfig, Ticker, composed_tick
 from wallspec.sim.world import WALL_RADIUS_M, World
 
 IntArray = NDArray[np.int64]
@@ -88,6 +88,9 @@ class SimConfig:
     progress_every_s: float = 10.0
     blind: Blind | None = None
     latency_scans: int = 0  # the controller sees the scan this many scans late
+    #: ``compiled``: the physics hold in C (physics_hold.c) when it builds here; ``python``:
+    #: the same chipmunk calls from Python (the benchmark's baseline). Both give the same run.
+    physics: Literal["compiled", "python"] = "compiled"
 
     def __post_init__(self) -> None:
         if self.physics_hz < 50.0:
@@ -97,6 +100,8 @@ class SimConfig:
             raise ValueError("physics_hz must be a whole multiple of lidar.rate_hz")
         if self.latency_scans < 0:
             raise ValueError("latency_scans must be >= 0")
+        if self.physics not in ("compiled", "python"):
+            raise ValueError("physics must be 'compiled' or 'python'")
 
     @property
     def steps_per_scan(self) -> int:
@@ -195,7 +200,9 @@ def simulate(
     cfg = config or SimConfig()
     segments = world.wall_segments()
     start = (world.start.x, world.start.y, world.start.heading_rad)
-    phys = PhysicsWorld(segments, WALL_RADIUS_M, robot.radius_m, start, cfg.physics_hz)
+    phys = PhysicsWorld(
+        segments, WALL_RADIUS_M, robot.radius_m, start, cfg.physics_hz, compiled=cfg.physics == "compiled"
+    )
     caster = RayCaster.from_world(world, WALL_RADIUS_M, cfg.lidar.beams, cfg.lidar.range_m)
     lidar = Lidar(cfg.lidar, caster, np.random.default_rng(seed))
     angle_min, angle_increment = scan_angles(cfg.lidar.beams)
@@ -226,6 +233,7 @@ def simulate(
     t_phys = t_lidar = t_ctrl = 0.0
     prev_k = 1
     lap_idx: int | None = None
+    tick = controller.tick if isinstance(controller, Ticker) else composed_tick(controller)
     clock = time.perf_counter
     wall0 = clock()
     for i in range(max_scans):
@@ -241,12 +249,9 @@ def simulate(
         late.append(ranges)
         scan = late[0]  # with latency, the oldest scan kept; the first scans see the first
         c1 = clock()
-        percept = controller.perceive(scan, angle_min, angle_increment)
-        k = percept[0]
         fxs.append(getattr(controller, "fx", 0))  # the counter this step decides with
         contacts.append(phys.collisions)
-        action = controller.step(k)
-        v, omega = controller.command(action, percept)
+        k, action, v, omega = tick(scan, angle_min, angle_increment)
         c2 = clock()
         ks.append(k)
         k1s.append(prev_k)

@@ -12,6 +12,7 @@ import os
 import shutil
 import subprocess
 import sys
+import tempfile
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -162,7 +163,7 @@ class _PythonStepper:
         return int(v), int(omega)
 
 
-class _CController:
+class NativeController:
     """A wf_state_t owned by Python, stepped through the C ABI."""
 
     def __init__(self, lib: NativeLibrary) -> None:
@@ -170,6 +171,7 @@ class _CController:
         self._state = lib.state_type()
         self._ref = ctypes.byref(self._state)  # built once: a ctypes call costs per argument object
         self._step = lib.fn("step")
+        self._tick: _Tick | None = None
         lib.fn("init")(self._ref)
 
     @property
@@ -205,6 +207,62 @@ class _CController:
             ctypes.byref(self._state), action, ctypes.byref(p), ctypes.byref(v), ctypes.byref(omega)
         )
         return v.value, omega.value
+
+    def tick(self, ranges_m: npt.NDArray[np.float64], angle_min: float, angle_increment: float) -> list[int]:
+        """perceive_scan, step and command of one scan in one foreign call (native_tick.c):
+        [k, action, v mm/s, omega mrad/s]."""
+        tick = self._tick
+        if tick is None or tick.angles != (angle_min, angle_increment) or tick.beams != len(ranges_m):
+            tick = self._tick = _Tick(self._lib, self._state, len(ranges_m), angle_min, angle_increment)
+        tick.ranges[:] = ranges_m
+        tick.call(tick.ptr)
+        return list(tick.out)
+
+
+class _TickStruct(ctypes.Structure):
+    _fields_ = [
+        ("perceive_ex", ctypes.c_void_p),
+        ("step", ctypes.c_void_p),
+        ("command", ctypes.c_void_p),
+        ("state", ctypes.c_void_p),
+        ("percept", ctypes.c_void_p),
+        ("ranges", ctypes.c_void_p),
+        ("codes", ctypes.c_void_p),
+        ("n", ctypes.c_int64),
+        ("angle_min_mdeg", ctypes.c_int32),
+        ("angle_increment_mdeg", ctypes.c_int32),
+        ("out", ctypes.c_int32 * 4),
+    ]
+
+
+class _Tick:
+    """The nt_tick_t of one controller and scan shape: buffers it owns, pointers into the target."""
+
+    def __init__(
+        self, lib: NativeLibrary, state: ctypes.Structure, beams: int, angle_min: float, angle_increment: float
+    ) -> None:
+        if not 0 < beams <= 0xFFFF:
+            raise ValueError(f"a scan has 1 to 65535 beams, got {beams}")
+        self.angles = (angle_min, angle_increment)
+        self.beams = beams
+        self.ranges = np.zeros(beams)
+        self._codes = np.zeros(beams, dtype=np.uint16)
+        self._percept = lib.percept_type()
+        self._state = state  # kept alive: the struct points into these
+        fns = [ctypes.cast(lib.fn(name), ctypes.c_void_p).value for name in ("perceive_ex", "step", "command")]
+        self._struct = _TickStruct(
+            *fns,
+            ctypes.addressof(state),
+            ctypes.addressof(self._percept),
+            self.ranges.ctypes.data,
+            self._codes.ctypes.data,
+            beams,
+            semantics.angle_code(angle_min),
+            semantics.angle_code(angle_increment),
+        )
+        self.out = self._struct.out
+        self.ptr = ctypes.addressof(self._struct)
+        self.call = lib.tick_function()
 
 
 class NativeLibrary:
@@ -252,6 +310,15 @@ class NativeLibrary:
             fn = self.fn(short)
             fn.restype, fn.argtypes = restype, argtypes
         self._classify, self._decide = self.fn("classify"), self.fn("decide")
+        self._tick: Any = None
+
+    def tick_function(self) -> Any:
+        """``nt_tick`` of native_tick.c, built next to this library on first use."""
+        if self._tick is None:
+            tick = ctypes.CDLL(str(build_tick(self.path.parent))).nt_tick
+            tick.restype, tick.argtypes = None, [ctypes.c_void_p]
+            self._tick = tick
+        return self._tick
 
     def fn(self, short: str) -> Any:
         """The ctypes function ``<prefix>_<short>``."""
@@ -266,7 +333,7 @@ class NativeLibrary:
         return int(self._decide(k, k1, fx))
 
     def controller(self) -> Stepper:
-        return _CController(self)
+        return NativeController(self)
 
     def perceive(self, ranges_mm: Sequence[int], angle_min_mdeg: int, angle_increment_mdeg: int) -> PerceptTuple:
         """wf_perceive_ex; also checks that wf_perceive returns the same k."""
@@ -328,11 +395,24 @@ def build_c(spec: Spec, generated: Path, build: Path, sanitize: bool = False) ->
     source = generated / "c" / f"{spec.name}.c"
     header = source.with_suffix(".h")
     flags = [*C_FLAGS, "-O2", "-shared", "-fPIC", *(SANITIZE if sanitize else ())]
-    out = build / f"lib{spec.name}-c-{_digest([source, header], *flags)}.so"
+    return _compile(source, build / f"lib{spec.name}-c-{_digest([source, header], *flags)}.so", flags)
+
+
+TICK_SOURCE = Path(__file__).with_name("native_tick.c")
+TICK_FLAGS = (*C_FLAGS, "-O2", "-ffp-contract=off", "-shared", "-fPIC")
+
+
+def build_tick(build: Path) -> Path:
+    """Compile native_tick.c (cached by source hash)."""
+    return _compile(TICK_SOURCE, build / f"libnativetick-{_digest([TICK_SOURCE], *TICK_FLAGS)}.so", TICK_FLAGS)
+
+
+def _compile(source: Path, out: Path, flags: Sequence[str]) -> Path:
+    """``cc flags -o out source`` unless ``out`` exists; written whole (parallel builds share it)."""
     if not out.exists():
-        build.mkdir(parents=True, exist_ok=True)
+        out.parent.mkdir(parents=True, exist_ok=True)
         tmp = out.with_suffix(f".{os.getpid()}.tmp")
-        _run([os.environ.get("CC", "gcc"), *flags, "-o", str(tmp), str(source)])
+        _run([os.environ.get("CC", "gcc"), *flags, "-o", str(tmp), str(source), "-lm"])
         os.replace(tmp, out)
     return out
 
@@ -389,6 +469,21 @@ def generated_for(spec: Spec, generated: Path, build: Path) -> Path:
     tree = build / f"generated-{spec.name}-{spec.sha256[:12]}"
     write_tree(tree, render_all(spec))
     return tree
+
+
+def transient_c_target(spec: Spec) -> NativeLibrary:
+    """The spec's generated C as a loaded library, built in a scratch directory that is gone
+    when this returns (the loaded library stays mapped): for the many candidate specs of a
+    tune, which need no tree of their own."""
+    from wallspec.codegen import c
+    from wallspec.codegen.view import build
+
+    with tempfile.TemporaryDirectory(prefix="wallspec-c-") as scratch:
+        tree = Path(scratch)
+        for rel, text in c.emit(build(spec)).items():
+            (tree / rel).parent.mkdir(parents=True, exist_ok=True)
+            (tree / rel).write_text(text, encoding="utf-8")
+        return NativeLibrary("c", build_c(spec, tree, tree), spec)
 
 
 def load_target(

@@ -258,10 +258,24 @@ def bench_python_steps(module: Any) -> None:
            rates["step"] > rates["naive"])
 
 
+class _ThreeCalls:
+    """A controller seen only through perceive, step and command: the loop before the one-call
+    tick (the benchmark's baseline)."""
+
+    def __init__(self, inner: Any) -> None:
+        self.perceive, self.step, self.command = inner.perceive, inner.step, inner.command
+        self._inner = inner
+
+    @property
+    def fx(self) -> int:
+        return int(self._inner.fx)
+
+
 def bench_sim() -> None:
-    """Real-time factor of a full lap per world (one process, C controller), compiled lidar against
-    the numpy one measured in the same run; where the time goes; one scan of each caster against
-    pymunk's segment_query_first; `wallspec sim` start-up."""
+    """Real-time factor of a full lap per world (one process, C controller) against the loop of
+    before (numpy lidar, the physics hold in Python, three controller calls a scan) measured in
+    the same run; where the time goes; one scan of each caster against pymunk's
+    segment_query_first; `wallspec sim` start-up."""
     import numpy as np
     import pymunk
 
@@ -273,29 +287,33 @@ def bench_sim() -> None:
 
     spec = load(ROOT / "spec" / "wall_following.yaml")
     robot = robot_from_spec(spec)
-    factors: dict[str, list[float]] = {"compiled": [], "numpy": []}
+    factors: dict[str, list[float]] = {"compiled": [], "before": []}
+    configs = {
+        "before": SimConfig(lidar=LidarConfig(caster="numpy"), physics="python"),
+        "compiled": SimConfig(),
+    }
     for name in builtin_world_names():
         world = builtin_world(name)
         best: dict[str, Any] = {}
         for _ in range(3):
-            for kind in ("numpy", "compiled"):
-                config = SimConfig(lidar=LidarConfig(caster=kind))
-                r = simulate(world, robot, controller("c", spec, GENERATED, BUILD), impl="c", seed=0,
+            for kind, config in configs.items():
+                ctl = controller("c", spec, GENERATED, BUILD)
+                r = simulate(world, robot, _ThreeCalls(ctl) if kind == "before" else ctl, impl="c", seed=0,
                              max_time_s=900.0, config=config)
                 if kind not in best or r.real_time_factor > best[kind].real_time_factor:
                     best[kind] = r
-        assert best["compiled"].actions_sha256 == best["numpy"].actions_sha256, name
+        assert best["compiled"].actions_sha256 == best["before"].actions_sha256, name
         for kind in factors:
             factors[kind].append(best[kind].real_time_factor)
         fast = best["compiled"]
         record("sim", f"{name}: real-time factor of a lap (C)", fast.real_time_factor, "x",
-               best["numpy"].real_time_factor)
+               best["before"].real_time_factor)
         total = fast.time_physics_s + fast.time_lidar_s + fast.time_controller_s
         for part in ("physics", "lidar", "controller"):
             record("sim", f"{name}: share of loop time in {part}", 100 * getattr(fast, f"time_{part}_s") / total, "%")
     median = float(np.median(factors["compiled"]))
-    record("sim", "median real-time factor over the worlds (compiled lidar)", median, "x",
-           float(np.median(factors["numpy"])), ">= 4000", median >= 4000)
+    record("sim", "median real-time factor over the worlds", median, "x",
+           float(np.median(factors["before"])), ">= 4000", median >= 4000)
     world = builtin_world("complex_room")
     caster = RayCaster.from_world(world, WALL_RADIUS_M, 360, 10.0)
     lib = native_library()

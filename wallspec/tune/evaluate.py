@@ -20,16 +20,28 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from wallspec.sim.campaign import Faults
-from wallspec.sim.controllers import controller, robot_from_spec
+from wallspec.sim.controllers import TargetController, robot_from_spec
 from wallspec.sim.executor import Executor
 from wallspec.sim.rooms import random_room_info
 from wallspec.sim.run import simulate
 from wallspec.spec.model import Spec
 from wallspec.spec.semantics import Controller, direction, valid_state
+from wallspec.verify.targets import NativeLibrary, transient_c_target
 
 from .space import trace_code
 
-IMPL = "reference"  # the reference semantics: no code to generate per candidate
+IMPL = "c"  # the generated C of each candidate: a tenth of the reference semantics' time per room
+TARGETS_KEPT = 8  # candidates' libraries a worker keeps loaded (a racing candidate comes back)
+_targets: dict[str, NativeLibrary] = {}
+
+
+def _target(spec: Spec) -> NativeLibrary:
+    """The candidate's generated C, built once per worker process."""
+    lib = _targets.pop(spec.sha256, None) or transient_c_target(spec)
+    _targets[spec.sha256] = lib  # most recent last
+    while len(_targets) > TARGETS_KEPT:
+        del _targets[next(iter(_targets))]
+    return lib
 
 
 @dataclass(frozen=True)
@@ -76,7 +88,8 @@ def run_room(task: RoomTask) -> RoomOutcome:
     """One room with the candidate (runs in a worker)."""
     robot = robot_from_spec(task.spec)
     world, _ = random_room_info(task.seed, robot_radius_m=robot.radius_m)
-    ctl = controller(IMPL, task.spec)
+    target = _target(task.spec)
+    ctl = TargetController(target, target.controller())
     r = simulate(
         world, robot, ctl, impl=IMPL, seed=task.seed, max_time_s=task.max_time_s, config=task.faults.config(task.seed)
     )

@@ -228,8 +228,12 @@ class Space:
         )
         threshold = params.get("threshold_m", spec.threshold_m)
         return dataclasses.replace(
-            spec, table=table, tiebreak=tiebreak, sensors=sensors, threshold_m=threshold,
-            sha256=hashlib.sha256(c.key().encode()).hexdigest(),
+            spec,
+            table=table,
+            tiebreak=tiebreak,
+            sensors=sensors,
+            threshold_m=threshold,
+            sha256=hashlib.sha256(f"{spec.sha256}|{c.key()}".encode()).hexdigest(),
         )
 
 
