@@ -17,13 +17,18 @@ from ruamel.yaml import YAML
 
 from tests.conftest import PAPER, ROOT, WALLSPEC, run_cli
 from wallspec.sim.campaign import Faults, run_campaign
+from wallspec.sim.controllers import controller, robot_from_spec
 from wallspec.sim.executor import DaskExecutor, LocalExecutor
+from wallspec.sim.rooms import random_room_info
+from wallspec.sim.run import simulate
 from wallspec.spec import Spec, load
+from wallspec.spec.semantics import Controller as SemanticsController
+from wallspec.spec.semantics import direction
 from wallspec.tune.evaluate import Evaluator, RoomTask, run_room
 from wallspec.tune.history import History
 from wallspec.tune.run import Settings, tune
 from wallspec.tune.search import Search, prove
-from wallspec.tune.space import Candidate, Space, entry_codes
+from wallspec.tune.space import Candidate, Space, entry_codes, trace_code
 from wallspec.verify.checks import run_checks
 
 T = TypeVar("T")
@@ -245,3 +250,27 @@ def test_bad_options_exit_2(tmp_path: Path) -> None:
 def test_run_room_is_deterministic(paper: Spec) -> None:
     task = RoomTask(paper, 11, 60.0, Faults())
     assert run_room(task) == run_room(task)
+
+
+def test_fired_codes_and_the_c_run_equal_the_reference_semantics(paper: Spec) -> None:
+    """A room of a candidate runs on its own generated C; its outcome and the trace it fired
+    equal a run of the reference semantics, replayed step by step."""
+    space = Space(paper)
+    origin = space.origin()
+    actions = list(origin.actions)
+    i = next(j for j, o in enumerate(space.orbits) if len(o.allowed) > 1)
+    actions[i] = next(a for a in space.orbits[i].allowed if a != actions[i])
+    candidate = space.materialize(Candidate(tuple(actions), origin.values))
+    robot = robot_from_spec(candidate)
+    for seed in (11, 12):
+        outcome = run_room(RoomTask(candidate, seed, 150.0, Faults()))
+        world, _ = random_room_info(seed, robot_radius_m=robot.radius_m)
+        ref = simulate(world, robot, controller("reference", candidate), impl="reference", seed=seed,
+                       max_time_s=150.0, config=Faults().config(seed))
+        assert outcome.actions_sha256 == ref.actions_sha256
+        replay = SemanticsController(candidate)
+        codes = set()
+        for k in ref.k.tolist():
+            codes.add(trace_code(k, replay.k1, direction(candidate, replay.fx)))
+            replay.step(k)
+        assert outcome.fired == tuple(sorted(codes))

@@ -19,13 +19,14 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from wallspec.review.cells import fired
 from wallspec.sim.campaign import Faults
 from wallspec.sim.controllers import TargetController, robot_from_spec
 from wallspec.sim.executor import Executor
 from wallspec.sim.rooms import random_room_info
-from wallspec.sim.run import simulate
+from wallspec.sim.run import RunResult, simulate
 from wallspec.spec.model import Spec
-from wallspec.spec.semantics import Controller, direction, valid_state
+from wallspec.spec.semantics import valid_state
 from wallspec.verify.targets import NativeLibrary, transient_c_target
 
 from .space import trace_code
@@ -73,15 +74,10 @@ class RoomOutcome:
         return cls(**{**data, "fired": tuple(data["fired"])})
 
 
-def fired_codes(spec: Spec, ks: Sequence[int]) -> tuple[int, ...]:
-    """The (k, k1, direction) trace codes a run with this k sequence looked up, sorted."""
-    ctl = Controller(spec)
-    fired: set[int] = set()
-    for k in ks:
-        if valid_state(spec, k) and valid_state(spec, ctl.k1):
-            fired.add(trace_code(k, ctl.k1, direction(spec, ctl.fx)))
-        ctl.step(k)
-    return tuple(sorted(fired))
+def fired_codes(spec: Spec, result: RunResult) -> tuple[int, ...]:
+    """The (k, k1, direction) trace codes the run looked up, sorted (from its k, k1 and f_x logs)."""
+    looked_up = [cell for cell in fired(result, spec) if valid_state(spec, cell[0]) and valid_state(spec, cell[1])]
+    return tuple(sorted(trace_code(k, k1, way) for k, k1, way in looked_up))
 
 
 def run_room(task: RoomTask) -> RoomOutcome:
@@ -101,7 +97,7 @@ def run_room(task: RoomTask) -> RoomOutcome:
         repeated_path=r.repeated_path,
         wall_coverage=r.wall_coverage,
         actions_sha256=r.actions_sha256,
-        fired=fired_codes(task.spec, r.k.tolist()),
+        fired=fired_codes(task.spec, r),
     )
 
 
