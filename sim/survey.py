@@ -49,6 +49,7 @@ class RoomRun:
     real_time_factor: float
     actions_sha256: str
     lap_coverage: float = 0.0
+    repeated_path: float = 0.0  # share of the path driven over again (sim.laps.repeated_path)
     extra: dict[str, Any] = field(default_factory=dict)
 
 
@@ -88,6 +89,7 @@ def room_run(info: RoomInfo, r: RunResult) -> RoomRun:
         real_time_factor=r.real_time_factor,
         actions_sha256=r.actions_sha256,
         lap_coverage=r.lap_coverage,
+        repeated_path=r.repeated_path,
     )
 
 
