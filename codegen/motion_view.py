@@ -31,6 +31,7 @@ class SideView:
     bit: int
     bearing_mdeg: int
     sign: int  # +1: the wall is on the left (omega grows with the distance error)
+    mask: int  # the bits of every sector searched for the wall (``sensor`` and ``also``)
 
 
 @dataclass(frozen=True)
@@ -91,6 +92,7 @@ def build(spec: Spec) -> MotionView:
                 bits[spec.motion.sides[way].sensor],
                 g.bearing_mdeg[way],
                 1 if g.bearing_mdeg[way] >= 0 else -1,
+                sum(1 << bits[name] for name in spec.motion.sides[way].sensors),
             )
             for way in DIRECTIONS
         )

@@ -95,6 +95,11 @@ Distance = Annotated[float, AfterValidator(_finite), Field(gt=0, lt=65)]
 
 class Side(_Strict):
     sensor: Identifier = Field(description="the sector whose nearest return is the followed wall")
+    also: Annotated[list[Identifier], Field(max_length=MAX_SENSORS - 1)] = Field(
+        default_factory=list,
+        description="more sectors searched for that nearest return (their union with 'sensor'); "
+        "'sensor' still names the side in the generated API",
+    )
     bearing_deg: Finite = Field(ge=-180, le=180, description="bearing of that return when parallel, CCW")
 
 

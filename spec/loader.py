@@ -542,6 +542,15 @@ class _Resolver:
                     f"unknown sensor '{side.sensor}'",
                     f"use one of {', '.join(sorted(self.sensor_names))}",
                 )
+            for i, name in enumerate(side.also):
+                if name not in self.sensor_names:
+                    self.bad(
+                        ("motion", "sides", way, "also", i),
+                        f"unknown sensor '{name}'",
+                        f"use one of {', '.join(sorted(self.sensor_names))}",
+                    )
+                elif name == side.sensor or name in side.also[:i]:
+                    self.bad(("motion", "sides", way, "also", i), f"sensor '{name}' is listed twice", "list it once")
         if m.sides.cw.sensor == m.sides.ccw.sensor:
             self.bad(("motion", "sides", "ccw", "sensor"), "both directions follow the same sector", "name two sectors")
         return Motion(
@@ -552,7 +561,7 @@ class _Resolver:
             gain_distance=m.gain_distance,
             gain_bearing=m.gain_bearing,
             omega_max_radps=m.omega_max_radps,
-            sides={way: Side(side.sensor, side.bearing_deg) for way, side in sides.items()},
+            sides={way: Side(side.sensor, side.bearing_deg, tuple(side.also)) for way, side in sides.items()},
             location=self.pos.key_of(("motion",)),
         )
 

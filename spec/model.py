@@ -133,10 +133,18 @@ class BeamPolicy:
 
 @dataclass(frozen=True)
 class Side:
-    """The followed wall for one counter direction: its sector and its bearing when parallel."""
+    """The followed wall for one counter direction: its sector and its bearing when parallel.
+    The wall's nearest return is sought in ``sensor`` and the ``also`` sectors; ``sensor``
+    names the side (the generated percept's ``<sensor>_mm`` and ``<sensor>_mdeg``)."""
 
     sensor: str
     bearing_deg: float
+    also: tuple[str, ...] = ()
+
+    @property
+    def sensors(self) -> tuple[str, ...]:
+        """Every sector searched for the followed wall's nearest return."""
+        return (self.sensor, *self.also)
 
 
 @dataclass(frozen=True)

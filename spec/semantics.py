@@ -182,7 +182,10 @@ def perceive(spec: Spec, ranges_mm: Sequence[int], angle_min_mdeg: int, angle_in
     threshold = min(milli(spec.threshold_m), RANGE_NONE)  # "no return" is never near
     valid = [False] * len(arcs)
     near = [False] * len(arcs)
-    sides = {name: next(s.index for s in spec.sensors if s.name == name) for name in side_sensors(spec)}
+    index = {s.name: s.index for s in spec.sensors}
+    sides = {} if spec.motion is None else {
+        spec.motion.sides[way].sensor: [index[n] for n in spec.motion.sides[way].sensors] for way in DIRECTIONS
+    }
     best = {name: (RANGE_NONE, 0) for name in sides}
     for i, r in enumerate(ranges_mm):
         a = wrap_mdeg(angle_min_mdeg + i * (angle_increment_mdeg % FULL_TURN_MDEG))
@@ -192,8 +195,8 @@ def perceive(spec: Spec, ranges_mm: Sequence[int], angle_min_mdeg: int, angle_in
             if in_arc(a, start, span):
                 valid[j] = True
                 near[j] = near[j] or r < threshold
-        for name, j in sides.items():
-            if r != RANGE_NONE and r < best[name][0] and in_arc(a, *arcs[j]):
+        for name, js in sides.items():
+            if r != RANGE_NONE and r < best[name][0] and any(in_arc(a, *arcs[j]) for j in js):
                 best[name] = (r, a)
     blind = spec.beams.empty_sector_blocked
     flags = tuple(n or (blind and not v) for n, v in zip(near, valid, strict=True))
