@@ -25,11 +25,13 @@ demo: $(STAMP)
 
 test: $(STAMP) lint
 	$(BIN)/wallspec generate --check
-	$(BIN)/pytest -n 2 -q
+	$(BIN)/pytest -n 2 -q -m "not slow"
 
-# Only the few long tests (kill-at-any-moment, loader fuzzing, a full failing report); make test runs them too.
+# The long tests (kill-at-any-moment generate, loader fuzzing, a full failing report, the real
+# tunes: Dask, SIGKILL and resume, the small tune). .ci/run runs them after make test. A marker
+# that selects nothing is a failure: pytest exits 5, and make with it.
 test-slow: $(STAMP)
-	$(BIN)/pytest -n 2 -q -m slow
+	$(BIN)/pytest -n 2 -q -m slow --dist loadgroup
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

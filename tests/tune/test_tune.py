@@ -28,6 +28,9 @@ from wallspec.verify.checks import run_checks
 
 T = TypeVar("T")
 R = TypeVar("R")
+# The real tunes (a Dask cluster, a SIGKILL and resume, the small tune end to end) take tens of
+# seconds each: they are marked slow (`make test-slow`), and the three that compare with the
+# module's `reference` tune share one xdist worker there (--dist loadgroup): it is run once.
 SMALL = Settings(str(PAPER), 6, 0, 3, 1_000_003, 200.0, "local", 0.01, 0.01)
 BUDGET = 8
 
@@ -69,7 +72,7 @@ def _restrictive_spec(tmp_path: Path) -> Path:
 
 
 def _search(spec: Spec, pool: LocalExecutor, out: Path, *, encode: bool, budget: int) -> Search:
-    evaluator = Evaluator(pool, (3, 4, 5), 120.0, Faults())
+    evaluator = Evaluator(pool, (3,), 60.0, Faults())  # one short room: only what is simulated matters
     search = Search(Space(spec, encode=encode), evaluator, History(out), seed=1, budget=budget, deadline=None)
     search.run()
     return search
@@ -97,7 +100,7 @@ def test_no_unproved_candidate_is_simulated(tmp_path: Path) -> None:
 def test_reused_runs_equal_fresh_ones(paper: Spec) -> None:
     space = Space(paper)
     origin = space.origin()
-    seeds = tuple(range(10, 16))
+    seeds = tuple(range(10, 14))  # two of them lapped within 200 s, so laps are reused too
     with LocalExecutor() as pool:
         parent = Evaluator(pool, seeds, 200.0, Faults()).evaluate(space.materialize(origin)).outcomes
         # the editable orbit fired in fewest rooms: most rooms can be reused
@@ -113,7 +116,7 @@ def test_reused_runs_equal_fresh_ones(paper: Spec) -> None:
         assert changed
         fast = Evaluator(pool, seeds, 200.0, Faults(), racing=False).evaluate(space.materialize(cand), parent, changed)
         fresh = Evaluator(pool, seeds, 200.0, Faults(), reuse=False).evaluate(space.materialize(cand))
-    assert fast.reused >= 1 and fast.simulated >= 1
+    assert fast.reused >= 1 and fast.simulated >= 1 and any(o.lap for o in fresh.outcomes)
     assert fast.outcomes == fresh.outcomes
 
 
@@ -129,6 +132,8 @@ def reference(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return out
 
 
+@pytest.mark.slow
+@pytest.mark.xdist_group("tune")
 def test_deterministic_for_a_seed(reference: Path, tmp_path: Path) -> None:
     with LocalExecutor(workers=1) as pool:
         tune(PAPER, tmp_path / "again", SMALL, pool, budget=BUDGET, time_s=None)
@@ -137,6 +142,8 @@ def test_deterministic_for_a_seed(reference: Path, tmp_path: Path) -> None:
     assert len(_history(reference)) == BUDGET
 
 
+@pytest.mark.slow
+@pytest.mark.xdist_group("tune")
 def test_real_dask_cluster_equals_local(reference: Path, tmp_path: Path) -> None:
     from distributed import LocalCluster
 
@@ -156,6 +163,8 @@ def test_real_dask_cluster_equals_local(reference: Path, tmp_path: Path) -> None
     assert stable(remote["runs"]) == stable(local["runs"])
 
 
+@pytest.mark.slow
+@pytest.mark.xdist_group("tune")
 def test_resume_after_sigkill(reference: Path, tmp_path: Path) -> None:
     out = tmp_path / "killed"
     s = SMALL
@@ -201,6 +210,7 @@ def test_resume_after_sigkill(reference: Path, tmp_path: Path) -> None:
     assert (out / "best.yaml").read_bytes() == (reference / "best.yaml").read_bytes()
 
 
+@pytest.mark.slow
 def test_small_tune_best_checks_and_generates(tmp_path: Path) -> None:
     out = tmp_path / "small"
     r = run_cli(
