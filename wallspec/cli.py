@@ -97,4 +97,7 @@ def main() -> None:
         code = 130
     if code == 130:  # typer turns a KeyboardInterrupt into exit 130; no command exits so itself
         problem("wallspec: interrupted — earlier output is unchanged; run the command again to finish")
+        # Objects a Ctrl-C cut off half-built (z3's, in a check) fail in their finalizers at exit;
+        # that noise would follow the one line above.
+        sys.unraisablehook = lambda _unraisable: None
     sys.exit(code if isinstance(code, int) else 0)
