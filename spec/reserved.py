@@ -75,10 +75,11 @@ def c_identifiers(
         *(f"{big}_{n}" for n in ("SPEC_SHA256", "THRESHOLD_M", "THRESHOLD_MM", "NUM_STATES", "FX_MIN", "FX_MAX")),
         *(f"{big}_{n}" for n in ("FLASH", "READ", "READ16", "RANGE_INVALID", "RANGE_NONE")),
         *(f"{p}_{n}" for n in ("state_t", "init", "classify", "decide", "step", "state_of", "rules", "cell")),
-        *(f"{p}_{n}" for n in ("run", "move", "stop", "at_stop")),  # the batch step (host builds)
+        *(f"{p}_{n}" for n in ("run", "pairs", "move", "stop", "at_stop")),  # the batch step (host builds)
         *(f"{p}_{n}" for n in ("percept_t", "perceive", "perceive_ex", "command", "in_arc", "wrap", "motion")),
         "CODE_MIN",
         "CELL",
+        "PAIR",
         "FULL_TURN_MDEG",
         "HALF_TURN_MDEG",
     ]

@@ -155,11 +155,14 @@ def test_a_rule_edit_regenerates_only_that_cells_lines(tmp_path: Path) -> None:
         ),
     )
     assert changed["c/wallfollow.h"] == []
-    for path in ("c/wallfollow.c", "python/wallfollow/__init__.py", "rust/src/lib.rs"):
-        old, new = changed[path]
-        assert old.startswith("-") and new.startswith("+"), changed[path]
-        assert "LEFT, LEFT" in old and "RIGHT, RIGHT" in new  # the (cw, ccw) pair of that one cell
-        assert old.replace("LEFT, LEFT", "RIGHT, RIGHT", 1)[1:] == new[1:]
+    # The C holds the row twice: wf_rules (nibbles, also on the MCU) and the batch step's wf_pairs.
+    tables = {"c/wallfollow.c": 2, "python/wallfollow/__init__.py": 1, "rust/src/lib.rs": 1}
+    for path, rows in tables.items():
+        assert len(changed[path]) == 2 * rows, changed[path]
+        for old, new in zip(changed[path][::2], changed[path][1::2], strict=True):
+            assert old.startswith("-") and new.startswith("+"), changed[path]
+            assert "LEFT, LEFT" in old and "RIGHT, RIGHT" in new  # the (cw, ccw) pair of that one cell
+            assert old.replace("LEFT, LEFT", "RIGHT, RIGHT", 1)[1:] == new[1:]
 
 
 def test_editing_in_a_copy_keeps_generated_untouched(

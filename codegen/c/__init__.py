@@ -29,6 +29,8 @@ def emit(view: View) -> dict[str, str]:
         "guard": f"{view.spec.name.upper()}_H",
         "fx_type": fx_type,
         "ufx_type": ufx_type,
+        # The batch loop's fx: a narrow counter is held as an int, which needs no sign extension a step.
+        "fx_local": "int" if bits < 32 else fx_type,
         "full_width": full,
         # INT*_MIN spelled so it is an int-typed constant expression of the right width.
         "fx_min": f"INT{width}_MIN" if full else str(counter.min),

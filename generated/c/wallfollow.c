@@ -237,10 +237,34 @@ void wf_command(const wf_state_t *s, int8_t action, const wf_percept_t *p, int16
 #undef HALF_TURN_MDEG
 
 #if !defined(__AVR__)
+/* The batch step's rules: wf_rules again, a byte per action, so a step reads its action
+ * instead of unpacking it: [k - 1][k1 - 1][0] is the clockwise action, [1] the counter-clockwise one. */
+#define PAIR(cw, ccw) { WF_ACTION_##cw, WF_ACTION_##ccw }
+static const int8_t wf_pairs[8][8][2] = {
+    /* k=1 clear: spec/wall_following.yaml:64 (Table 1 row 1), :78 (cw), :86 (ccw) */
+    { PAIR(FORWARD, FORWARD), PAIR(LEFT, LEFT), PAIR(LEFT, RIGHT), PAIR(RIGHT, RIGHT), PAIR(LEFT, LEFT), PAIR(RIGHT, RIGHT), PAIR(LEFT, RIGHT), PAIR(LEFT, RIGHT) },
+    /* k=2 left_wall: spec/wall_following.yaml:65 (Table 1 row 2), :79 (cw), :87 (ccw) */
+    { PAIR(FORWARD, FORWARD), PAIR(FORWARD, FORWARD), PAIR(FORWARD, FORWARD), PAIR(RIGHT, RIGHT), PAIR(FORWARD, FORWARD), PAIR(RIGHT, RIGHT), PAIR(FORWARD, RIGHT), PAIR(FORWARD, RIGHT) },
+    /* k=3 front_wall: spec/wall_following.yaml:66 (Table 1 row 3), :80 (cw), :88 (ccw) */
+    { PAIR(RIGHT, LEFT), PAIR(LEFT, LEFT), PAIR(RIGHT, LEFT), PAIR(RIGHT, RIGHT), PAIR(LEFT, LEFT), PAIR(RIGHT, RIGHT), PAIR(LEFT, RIGHT), PAIR(LEFT, RIGHT) },
+    /* k=4 right_wall: spec/wall_following.yaml:67 (Table 1 row 4), :81 (cw), :89 (ccw) */
+    { PAIR(FORWARD, FORWARD), PAIR(LEFT, LEFT), PAIR(FORWARD, FORWARD), PAIR(FORWARD, FORWARD), PAIR(LEFT, LEFT), PAIR(FORWARD, FORWARD), PAIR(LEFT, FORWARD), PAIR(LEFT, FORWARD) },
+    /* k=5 left_front: spec/wall_following.yaml:68 (Table 1 row 5) */
+    { PAIR(RIGHT, RIGHT), PAIR(RIGHT, RIGHT), PAIR(RIGHT, RIGHT), PAIR(RIGHT, RIGHT), PAIR(RIGHT, RIGHT), PAIR(RIGHT, RIGHT), PAIR(RIGHT, RIGHT), PAIR(RIGHT, RIGHT) },
+    /* k=6 right_front: spec/wall_following.yaml:69 (Table 1 row 6) */
+    { PAIR(LEFT, LEFT), PAIR(LEFT, LEFT), PAIR(LEFT, LEFT), PAIR(LEFT, LEFT), PAIR(LEFT, LEFT), PAIR(LEFT, LEFT), PAIR(LEFT, LEFT), PAIR(LEFT, LEFT) },
+    /* k=7 corridor: spec/wall_following.yaml:70 (Table 1 row 7) */
+    { PAIR(FORWARD, FORWARD), PAIR(FORWARD, FORWARD), PAIR(FORWARD, FORWARD), PAIR(FORWARD, FORWARD), PAIR(FORWARD, FORWARD), PAIR(FORWARD, FORWARD), PAIR(FORWARD, FORWARD), PAIR(FORWARD, FORWARD) },
+    /* k=8 dead_end: spec/wall_following.yaml:71 (Table 1 row 8), :82 (cw), :90 (ccw) */
+    { PAIR(RIGHT, LEFT), PAIR(RIGHT, RIGHT), PAIR(RIGHT, LEFT), PAIR(LEFT, LEFT), PAIR(RIGHT, RIGHT), PAIR(LEFT, LEFT), PAIR(RIGHT, LEFT), PAIR(RIGHT, LEFT) },
+};
+#undef PAIR
+
 /* The batch step's counter, per k1 - 1 (spec/wall_following.yaml:96): how fx moves, the value at
  * which the move does not apply, and (wrapping only) what fx becomes there instead: the
- * other bound; a saturating counter stays. A k1 that moves nothing has 0 -> 0 + 0, so one formula serves all. */
-static const int8_t wf_move[8] = {
+ * other bound; a saturating counter stays. A k1 that moves nothing has 0 -> 0 + 0, so one formula serves all.
+ * They have the type the loop holds fx in, so its compare and add read them straight from the table. */
+static const int wf_move[8] = {
     0,  /* k1=1 clear */
     1,  /* k1=2 left_wall */
     0,  /* k1=3 front_wall */
@@ -250,7 +274,7 @@ static const int8_t wf_move[8] = {
     0,  /* k1=7 corridor */
     0,  /* k1=8 dead_end */
 };
-static const int8_t wf_stop[8] = {
+static const int wf_stop[8] = {
     0,  /* k1=1 */
     WF_FX_MAX,  /* k1=2 */
     0,  /* k1=3 */
@@ -261,40 +285,36 @@ static const int8_t wf_stop[8] = {
     0,  /* k1=8 */
 };
 
-/* Batch step, without branches on valid input: the state stays in locals (actions may alias *s), the
- * counter's move comes from a table, so one fx follows the last by a compare and a select. A state
- * set from outside (k1 no state, fx out of range) goes through wf_step until one valid step has
- * made it whole; from then on it stays whole. */
+/* Batch step, without branches on valid input: the state stays in locals (actions may alias *s), k1
+ * as its column col = k1 - 1 and fx as int; the counter's move comes from a table, so one
+ * fx follows the last by a compare and a select. A state set from outside (k1 no state, fx out of
+ * range) goes through wf_step until one valid step has made it whole; from then on it stays whole. */
 int8_t wf_run(wf_state_t *s, const uint8_t *ks, int8_t *actions, size_t n)
 {
     int8_t action = WF_ACTION_STOP;
     size_t i = 0;
-    uint8_t k1;
-    int8_t fx;
+    unsigned col;
+    int fx;
     while (i < n && ((uint8_t)(s->k1 - 1u) >= WF_NUM_STATES)) {
         action = wf_step(s, ks[i]);
         actions[i++] = action;
     }
-    k1 = s->k1;
+    col = (unsigned)s->k1 - 1u;
     fx = s->fx;
     for (; i < n; i++) {
-        uint8_t k = ks[i], row = (uint8_t)(k - 1u), col = (uint8_t)(k1 - 1u);
+        unsigned row = (unsigned)ks[i] - 1u;
         if (row >= WF_NUM_STATES) {
             action = WF_ACTION_STOP;
             actions[i] = action;  /* spec/wall_following.yaml:109 */
             continue;
         }
-        {
-            uint8_t cell = wf_rules[row][col];
-            uint8_t shift = (uint8_t)((fx >= 0) ? 0u : 4u);
-            action = (int8_t)((int8_t)((cell >> shift) & 0x0Fu) + (-2));  /* stored as code - CODE_MIN */
-            fx = fx == wf_stop[col] ? fx : (int8_t)(fx + wf_move[col]);
-        }
-        k1 = k;
+        action = wf_pairs[row][col][fx < 0];
+        fx = fx == wf_stop[col] ? fx : fx + wf_move[col];
+        col = row;
         actions[i] = action;
     }
-    s->k1 = k1;
-    s->fx = fx;
+    s->k1 = (uint8_t)(col + 1u);
+    s->fx = (int8_t)fx;
     return action;
 }
 #endif /* !__AVR__ */
