@@ -103,13 +103,12 @@ class Controller:
         self.fx = 0
 
     def step(self, k: int) -> int:
-        # decide() and the counter update, inlined: a call costs more than the lookup.
+        # decide() and the counter update, inlined: a call costs more than the lookup. The range
+        # tests are written out, not chained: CPython runs a chained comparison more slowly.
         k1 = self.k1
-        if 0 < k <= 8 and 0 < k1 <= 8:  # NUM_STATES
+        fx = self.fx
+        if k >= 1 and k <= 8 and k1 >= 1 and k1 <= 8 and fx >= -128 and fx <= 127:
             self.k1 = k
-            fx = self.fx
-            if not FX_MIN <= fx <= FX_MAX:  # set from outside its range: clamped into it first
-                fx = self.fx = min(max(fx, FX_MIN), FX_MAX)
             # spec/wall_following.yaml:96: the counter moves on the previous state.
             if k1 == 2:
                 if fx < 127:
@@ -117,10 +116,18 @@ class Controller:
             elif k1 == 4:
                 if fx > -128:
                     self.fx = fx - 1
-            return _RULES[k][k1][fx < 0]  # index 0 clockwise, 1 counter-clockwise
-        if 0 < k <= 8:
-            self.fx = min(max(self.fx, FX_MIN), FX_MAX)  # set from outside its range: clamped into it
-            self.k1 = k  # a k1 out of range (set from outside) decides stop and moves no counter
+            # A constant index, not the bool fx < 0: CPython indexes a tuple by an int faster.
+            if fx < 0:
+                return _RULES[k][k1][1]  # counter-clockwise
+            return _RULES[k][k1][0]  # clockwise
+        if not 1 <= k <= 8:  # NUM_STATES
+            return STOP  # spec/wall_following.yaml:109
+        # A state set from outside: fx is clamped into its range first, then the step counts as
+        # usual; a k1 that is no state decides stop and moves no counter.
+        self.fx = min(max(fx, FX_MIN), FX_MAX)
+        if 1 <= k1 <= 8:
+            return self.step(k)
+        self.k1 = k
         return STOP  # spec/wall_following.yaml:109
 
     def run(self, ks: Iterable[int]) -> list[int]:
