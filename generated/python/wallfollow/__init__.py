@@ -191,12 +191,13 @@ class Percept(NamedTuple):
 
 def range_code(r: float) -> int:
     """A range in metres as a uint16 millimetre code, rounded half up (at least 1 mm)."""
-    if math.isnan(r) or r <= 0.0:
+    if not r > 0.0:  # also NaN
         return RANGE_INVALID
     mm = r * 1000.0
     if not mm < RANGE_NONE - 0.5:
         return RANGE_NONE
-    return max(1, math.floor(mm + 0.5))
+    code = math.floor(mm + 0.5)
+    return code if code > 1 else 1
 
 
 def angle_code(rad: float) -> int:
@@ -222,19 +223,41 @@ def _in_arc(a: int, start: int, span: int) -> bool:
     return rel < span
 
 
-def perceive_mm(ranges_mm: Sequence[int], angle_min_mdeg: int, angle_increment_mdeg: int) -> Percept:
-    """The integer perception: beam i at angle_min + i * angle_increment (mdeg)."""
-    a = _wrap(angle_min_mdeg)
-    step = angle_increment_mdeg % _FULL_TURN
-    valid = near = 0
-    left_mm, left_mdeg = RANGE_NONE, 0
-    right_mm, right_mdeg = RANGE_NONE, 0
-    for r in ranges_mm:
-        if r != RANGE_INVALID:
+_SHAPES_KEPT: Final = 4
+_beam_tables: dict[tuple[int, int, int], tuple[tuple[int, int], ...]] = {}
+
+
+def _beam_table(angle_min_mdeg: int, angle_increment_mdeg: int, n: int) -> tuple[tuple[int, int], ...]:
+    """(angle mdeg, sector bits) of each beam of a scan shape. A lidar sends the same shape scan
+    after scan, so it is worked out once (the last few shapes are kept)."""
+    key = (angle_min_mdeg, angle_increment_mdeg, n)
+    table = _beam_tables.get(key)
+    if table is None:
+        a = _wrap(angle_min_mdeg)
+        step = angle_increment_mdeg % _FULL_TURN
+        beams = []
+        for _ in range(n):
             inside = 0
             for bit, (start, span) in enumerate(_ARCS):
                 if _in_arc(a, start, span):
                     inside |= 1 << bit
+            beams.append((a, inside))
+            a += step
+            if a >= _HALF_TURN:
+                a -= _FULL_TURN
+        if len(_beam_tables) >= _SHAPES_KEPT:
+            _beam_tables.clear()
+        table = _beam_tables[key] = tuple(beams)
+    return table
+
+
+def perceive_mm(ranges_mm: Sequence[int], angle_min_mdeg: int, angle_increment_mdeg: int) -> Percept:
+    """The integer perception: beam i at angle_min + i * angle_increment (mdeg)."""
+    valid = near = 0
+    left_mm, left_mdeg = RANGE_NONE, 0
+    right_mm, right_mdeg = RANGE_NONE, 0
+    for r, (a, inside) in zip(ranges_mm, _beam_table(angle_min_mdeg, angle_increment_mdeg, len(ranges_mm))):
+        if r != RANGE_INVALID:
             valid |= inside
             if r < THRESHOLD_MM:
                 near |= inside
@@ -242,16 +265,14 @@ def perceive_mm(ranges_mm: Sequence[int], angle_min_mdeg: int, angle_increment_m
                 left_mm, left_mdeg = r, a
             if inside & 4 and r < right_mm:
                 right_mm, right_mdeg = r, a
-        a += step
-        if a >= _HALF_TURN:
-            a -= _FULL_TURN
     flags = near | (~valid & 7)  # spec/wall_following.yaml:26: a sector with no valid beam is blocked
     return Percept(_STATE_OF[flags], left_mm, left_mdeg, right_mm, right_mdeg)
 
 
 def perceive_ex(ranges: Sequence[float], angle_min: float, angle_increment: float) -> Percept:
     """Perception of a scan in metres and radians, as sensor_msgs/LaserScan carries it."""
-    return perceive_mm([range_code(float(r)) for r in ranges], angle_code(angle_min), angle_code(angle_increment))
+    code = range_code  # a local: looked up once, not once a beam
+    return perceive_mm([code(float(r)) for r in ranges], angle_code(angle_min), angle_code(angle_increment))
 
 
 def perceive(ranges: Sequence[float], angle_min: float, angle_increment: float) -> int:
