@@ -339,7 +339,10 @@ def bench_sim() -> None:
 def bench_campaign() -> None:
     """Rooms x targets per CPU-minute (this process and its workers) of a campaign as it runs now
     (compiled lidar, no plots, spec and targets loaded once per worker) against today's jobs
-    (numpy lidar, failed rooms plotted); the same rooms and targets, in one run."""
+    (numpy lidar, failed rooms plotted); the same rooms and targets, in one run.
+    BENCH_CAMPAIGN_ROOMS sets the rooms (default 10)."""
+    import os
+
     from wallspec.sim.campaign import Faults, run_campaign
 
     def cpu() -> float:
@@ -347,7 +350,7 @@ def bench_campaign() -> None:
         return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
 
     rates = {}
-    impls, rooms = ("python", "c", "rust"), 4
+    impls, rooms = ("python", "c", "rust"), int(os.environ.get("BENCH_CAMPAIGN_ROOMS", "10"))
     with tempfile.TemporaryDirectory() as tmp:
         for label, plots, caster in (("today", "failed", "numpy"), ("now", "none", "compiled")):
             start = cpu()
