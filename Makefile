@@ -27,8 +27,8 @@ test: $(STAMP) lint
 	$(BIN)/wallspec generate --check
 	$(BIN)/pytest -n 2 -q -m "not slow"
 
-# The long tests (kill-at-any-moment generate, loader fuzzing, a full failing report, the real
-# tunes: Dask, SIGKILL and resume, the small tune). .ci/run runs them after make test. A marker
+# The long tests (kill-at-any-moment generate, loader fuzzing, a full failing report, tunes:
+# determinism, a Dask cluster, SIGKILL and resume). .ci/run runs them after make test. A marker
 # that selects nothing is a failure: pytest exits 5, and make with it.
 test-slow: $(STAMP)
 	$(BIN)/pytest -n 2 -q -m slow --dist loadgroup
@@ -50,9 +50,10 @@ report: $(STAMP)
 generate: $(STAMP)
 	$(BIN)/wallspec generate
 
+TUNE_SPEC ?= spec/wall_following.yaml
 TUNE_TIME ?= 7200
 tune: $(STAMP)
-	$(BIN)/wallspec tune spec/wall_following.yaml --rooms 100 --holdout-rooms 200 --seed 0 --time $(TUNE_TIME) --out reports/tune $(if $(EXECUTOR),--executor $(EXECUTOR)) $(if $(RESUME),--resume)
+	$(BIN)/wallspec tune $(TUNE_SPEC) --rooms 100 --holdout-rooms 200 --seed 0 --time $(TUNE_TIME) --out reports/tune $(if $(EXECUTOR),--executor $(EXECUTOR)) $(if $(RESUME),--resume)
 
 clean:
 	rm -rf $(VENV) build reports

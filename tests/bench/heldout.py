@@ -6,7 +6,8 @@
 Each spec runs the same seeded rooms (C target) noise-free and with sigma = 2 cm noise and
 5 % dropouts. Per spec and setting: the paper-rule lap (back at the start), the strict lap
 (once round the wall that is followed, >= 90 % of the outer wall passed, 0 collisions: the
-tune's score), rooms with a collision, mean time of the strict laps, mean repeated path.
+tune's score), rooms with a collision, mean time of the strict laps, mean repeated path, mean
+wall coverage, and the failure classes (sim.survey).
 The campaigns go to OUT/<spec>-<setting>/campaign.json, the table to OUT/heldout.md.
 """
 
@@ -16,6 +17,7 @@ import argparse
 import json
 import statistics
 import sys
+from collections import Counter
 from pathlib import Path
 from typing import Any
 
@@ -38,6 +40,7 @@ def row(runs: list[dict[str, Any]]) -> dict[str, Any]:
         "mean_lap_time_s": statistics.fmean(times) if times else None,
         "mean_repeated_path": statistics.fmean(r["repeated_path"] for r in runs) if runs else None,
         "mean_wall_coverage": statistics.fmean(r["wall_coverage"] for r in runs) if runs else None,
+        "failures": dict(Counter(r["mode"] for r in runs if r["mode"] != "lap").most_common()),
     }
 
 
@@ -46,8 +49,8 @@ def markdown(results: dict[str, dict[str, dict[str, Any]]], rooms: int, seed: in
         f"Held-out rooms: {rooms} from seed {seed} (C target).",
         "",
         "| spec | faults | strict lap, ≥ 90 % wall, 0 collisions | lap by the paper's rule | rooms with a collision "
-        "| mean strict lap time | mean repeated path | mean wall coverage |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| mean strict lap time | mean repeated path | mean wall coverage | failures |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for spec, by_setting in results.items():
         for setting, r in by_setting.items():
@@ -56,7 +59,8 @@ def markdown(results: dict[str, dict[str, dict[str, Any]]], rooms: int, seed: in
             lines.append(
                 f"| `{spec}` | {setting} | {r['strict_laps']}/{n} = {r['strict_laps'] / n:.1%} "
                 f"| {r['paper_rule_laps'] / n:.1%} | {r['collision_rooms']} | {time} "
-                f"| {r['mean_repeated_path']:.3f} | {r['mean_wall_coverage']:.3f} |"
+                f"| {r['mean_repeated_path']:.3f} | {r['mean_wall_coverage']:.3f} "
+                f"| {', '.join(f'{mode} {n}' for mode, n in r['failures'].items())} |"
             )
     return "\n".join(lines) + "\n"
 

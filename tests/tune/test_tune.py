@@ -215,8 +215,8 @@ def test_resume_after_sigkill(reference: Path, tmp_path: Path) -> None:
     assert (out / "best.yaml").read_bytes() == (reference / "best.yaml").read_bytes()
 
 
-@pytest.mark.slow
 def test_small_tune_best_checks_and_generates(tmp_path: Path) -> None:
+    """The small tune of make test: 20 rooms, 30 candidates (about 20 s on 2 cores)."""
     out = tmp_path / "small"
     r = run_cli(
         "tune",
@@ -224,20 +224,20 @@ def test_small_tune_best_checks_and_generates(tmp_path: Path) -> None:
         "--out",
         str(out),
         "--rooms",
-        "8",
+        "20",
         "--holdout-rooms",
         "4",
         "--seed",
         "7",
         "--budget",
-        "12",
+        "30",
         "--max-time",
         "120",
     )
     assert r.returncode == 0, r.stderr
     result = json.loads((out / "result.json").read_text(encoding="utf-8"))
     records = _history(out)
-    assert result["candidates"]["evaluated"] == 12 == sum(rec["proof"] == "proved" for rec in records)
+    assert result["candidates"]["evaluated"] == 30 == sum(rec["proof"] == "proved" for rec in records)
     assert result["train"]["best"]["laps"] >= result["train"]["paper"]["laps"]
     assert set(result["holdout"]) == {"paper", "best"} and "best_train_minus_holdout" in result["gap"]
     assert (out / "progress.png").stat().st_size > 0
