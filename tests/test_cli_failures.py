@@ -136,11 +136,23 @@ def test_out_as_a_dangling_symlink_is_refused(tmp_path: Path, cli: CliServer) ->
     assert sorted(p.name for p in tmp_path.iterdir()) == ["gen"]
 
 
+def _default_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def interrupt(args: list[str], after: float | str, timeout: float = 300) -> subprocess.CompletedProcess[str]:
     """Run wallspec in its own process group and Ctrl-C the group (as a terminal does)
     ``after`` seconds, or once ``after`` appears on stderr."""
     proc = subprocess.Popen(
-        [*WALLSPEC, *args], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True
+        [*WALLSPEC, *args],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+        # As from a terminal: a suite started in the background (`cmd &` in a script) hands
+        # its children SIGINT ignored, and Python then never raises KeyboardInterrupt.
+        preexec_fn=_default_sigint,
     )
     assert proc.stderr is not None
     if isinstance(after, str):
