@@ -8,8 +8,10 @@ same answer on either executor: the jobs are seeded and the simulator is determi
 
 from __future__ import annotations
 
+import ctypes
 import os
 import signal
+import sys
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import ProcessPoolExecutor
 from types import TracebackType
@@ -43,9 +45,17 @@ class _Closing:
         raise NotImplementedError
 
 
-def _ignore_interrupts() -> None:
-    """Workers leave Ctrl-C to the parent, which stops the batch and reports it once."""
+PR_SET_PDEATHSIG = 1  # prctl(2): a signal for this process when its parent dies
+
+
+def _start_worker() -> None:
+    """Workers leave Ctrl-C to the parent, which stops the batch and reports it once; and they
+    end with it, even when it is killed with SIGKILL and cannot stop them (Linux)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if sys.platform.startswith("linux"):
+        ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+        if os.getppid() == 1:  # the parent died before the call: nobody is left to signal us
+            os._exit(1)
 
 
 class LocalExecutor(_Closing):
@@ -61,7 +71,7 @@ class LocalExecutor(_Closing):
 
     def map(self, fn: Callable[[T], R], items: Iterable[T]) -> Iterator[R]:
         if self._pool is None:  # started on first use: a fully reused batch starts nothing
-            self._pool = ProcessPoolExecutor(max_workers=self.workers, initializer=_ignore_interrupts)
+            self._pool = ProcessPoolExecutor(max_workers=self.workers, initializer=_start_worker)
         return self._pool.map(fn, items)
 
     def close(self, wait: bool = True) -> None:

@@ -96,7 +96,8 @@ def main() -> None:
             raise
         code = 130
     if code == 130:  # typer turns a KeyboardInterrupt into exit 130; no command exits so itself
-        problem("wallspec: interrupted — earlier output is unchanged; run the command again to finish")
+        again = "run it again with --resume to go on" if args[:1] == ["tune"] else "run the command again to finish"
+        problem(f"wallspec: interrupted — earlier output is unchanged; {again}")
         # Objects a Ctrl-C cut off half-built (z3's, in a check) fail in their finalizers at exit;
         # that noise would follow the one line above.
         sys.unraisablehook = lambda _unraisable: None

@@ -255,6 +255,13 @@ def test_bad_options_exit_2(tmp_path: Path) -> None:
     assert r.returncode == 2 and "tcp://HOST:8786" in r.stderr and len(r.stderr.strip().splitlines()) == 1
     r = run_cli("tune", str(PAPER), "--out", str(tmp_path))
     assert r.returncode == 2 and "--budget" in r.stderr
+    a_file = tmp_path / "file"
+    a_file.write_text("kept\n")
+    r = run_cli("tune", str(PAPER), "--out", str(a_file), "--budget", "2")
+    assert r.returncode == 2 and r.stderr.strip().splitlines() == [
+        f"--out {a_file} exists and is not a directory — choose a directory; nothing was written"
+    ]
+    assert a_file.read_text() == "kept\n"
 
 
 def test_run_room_is_deterministic(paper: Spec) -> None:

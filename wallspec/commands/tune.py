@@ -49,6 +49,8 @@ def tune(
     for bad, what, fix in problems:
         if bad:
             refuse(what, fix)
+    if out_dir.exists() and not out_dir.is_dir():
+        refuse(f"--out {out_dir} exists and is not a directory", "choose a directory; nothing was written")
     model = load_or_exit(spec)
     settings = Settings(
         spec=model.path,
