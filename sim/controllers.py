@@ -54,7 +54,10 @@ class TargetController:
         if isinstance(self.stepper, NativeController):
             k, action, v_mmps, omega_mradps = self.stepper.tick(ranges_m, angle_min, angle_increment)
             return k, action, v_mmps / 1000.0, omega_mradps / 1000.0
-        return composed_tick(self)(ranges_m, angle_min, angle_increment)
+        return self._composed(ranges_m, angle_min, angle_increment)
+
+    def __post_init__(self) -> None:
+        self._composed = composed_tick(self)
 
     @property
     def k1(self) -> int:

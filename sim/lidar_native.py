@@ -15,7 +15,6 @@ import ctypes
 import functools
 import hashlib
 import os
-import subprocess
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -23,6 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from wallspec.sim.geometry import FloatArray
+from wallspec.verify.targets import BuildError, c_compiler, compile_library
 
 Float32Array = NDArray[np.float32]
 
@@ -66,17 +66,10 @@ class _Caster(ctypes.Structure):
 
 
 def build_library(out_dir: Path) -> Path:
-    """Compile the sources into ``out_dir`` (cached by sources and flags); raises OSError or
-    subprocess.CalledProcessError when the compiler is missing or fails."""
-    cc = os.environ.get("CC", "cc")
-    key = hashlib.sha256(b"".join(s.read_bytes() for s in SOURCES) + " ".join((cc, *FLAGS)).encode()).hexdigest()
-    out = out_dir / f"libsimnative-{key[:16]}.so"
-    if not out.exists():
-        out_dir.mkdir(parents=True, exist_ok=True)
-        tmp = out.with_suffix(f".{os.getpid()}.tmp")
-        subprocess.run([cc, *FLAGS, "-o", str(tmp), *map(str, SOURCES), "-lm"], check=True, capture_output=True)
-        os.replace(tmp, out)
-    return out
+    """Compile the sources into ``out_dir`` (cached by sources, compiler and flags); raises
+    OSError or BuildError when the compiler is missing or fails."""
+    key = hashlib.sha256(b"".join(s.read_bytes() for s in SOURCES) + " ".join((c_compiler(), *FLAGS)).encode())
+    return compile_library(SOURCES, out_dir / f"libsimnative-{key.hexdigest()[:16]}.so", FLAGS)
 
 
 @functools.cache
@@ -84,7 +77,7 @@ def native_library() -> ctypes.CDLL | None:
     """The loaded library, or None when it cannot be built here."""
     try:
         lib = ctypes.CDLL(str(build_library(cache_dir())))
-    except (OSError, subprocess.CalledProcessError):
+    except (OSError, BuildError):
         return None
     fn = lib.ls_scan
     fn.restype = None

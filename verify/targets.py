@@ -390,12 +390,17 @@ def _run(cmd: Sequence[str], cwd: Path | None = None, env: dict[str, str] | None
         raise BuildError(f"{' '.join(cmd)} failed:\n{proc.stdout}{proc.stderr}".strip())
 
 
+def c_compiler() -> str:
+    """The C compiler: ``$CC``, else gcc."""
+    return os.environ.get("CC", "gcc")
+
+
 def build_c(spec: Spec, generated: Path, build: Path, sanitize: bool = False) -> Path:
     """Compile generated/c into a shared library (cached by source hash)."""
     source = generated / "c" / f"{spec.name}.c"
     header = source.with_suffix(".h")
     flags = [*C_FLAGS, "-O2", "-shared", "-fPIC", *(SANITIZE if sanitize else ())]
-    return _compile(source, build / f"lib{spec.name}-c-{_digest([source, header], *flags)}.so", flags)
+    return compile_library([source], build / f"lib{spec.name}-c-{_digest([source, header], *flags)}.so", flags)
 
 
 TICK_SOURCE = Path(__file__).with_name("native_tick.c")
@@ -404,15 +409,18 @@ TICK_FLAGS = (*C_FLAGS, "-O2", "-ffp-contract=off", "-shared", "-fPIC")
 
 def build_tick(build: Path) -> Path:
     """Compile native_tick.c (cached by source hash)."""
-    return _compile(TICK_SOURCE, build / f"libnativetick-{_digest([TICK_SOURCE], *TICK_FLAGS)}.so", TICK_FLAGS)
+    return compile_library(
+        [TICK_SOURCE], build / f"libnativetick-{_digest([TICK_SOURCE], *TICK_FLAGS)}.so", TICK_FLAGS
+    )
 
 
-def _compile(source: Path, out: Path, flags: Sequence[str]) -> Path:
-    """``cc flags -o out source`` unless ``out`` exists; written whole (parallel builds share it)."""
+def compile_library(sources: Sequence[Path], out: Path, flags: Sequence[str]) -> Path:
+    """``$CC flags -o out sources -lm`` unless ``out`` exists; written whole, so parallel builds
+    share it. Raises BuildError when the compiler fails, OSError when there is none."""
     if not out.exists():
         out.parent.mkdir(parents=True, exist_ok=True)
         tmp = out.with_suffix(f".{os.getpid()}.tmp")
-        _run([os.environ.get("CC", "gcc"), *flags, "-o", str(tmp), str(source), "-lm"])
+        _run([c_compiler(), *flags, "-o", str(tmp), *map(str, sources), "-lm"])
         os.replace(tmp, out)
     return out
 
