@@ -33,6 +33,11 @@ class SideView:
     sign: int  # +1: the wall is on the left (omega grows with the distance error)
     mask: int  # the bits of every sector searched for the wall (``sensor`` and ``also``)
 
+    @property
+    def sector_bits(self) -> tuple[int, ...]:
+        """The sectors searched for the wall, by bit, lowest first."""
+        return tuple(bit for bit in range(self.mask.bit_length()) if self.mask >> bit & 1)
+
 
 @dataclass(frozen=True)
 class Command:

@@ -126,6 +126,8 @@ class PythonModule:
         return tuple(self.module.perceive_mm(ranges_mm, angle_min_mdeg, angle_increment_mdeg))
 
     def perceive_scan(self, ranges_m: Iterable[float], angle_min: float, angle_increment: float) -> PerceptTuple:
+        if isinstance(ranges_m, np.ndarray):  # the simulator's scan: Python floats at once, not one by one
+            ranges_m = ranges_m.tolist()
         return tuple(self.module.perceive_ex(ranges_m, angle_min, angle_increment))
 
 

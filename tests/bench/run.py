@@ -11,10 +11,12 @@
 - host: wf_decide calls per second for C and Rust against nested-if C (target >= 200 M/s),
   and the generated Python decide against the reference semantics (target >= 2 M/s); the batch
   call wf_run in C and Rust against wf_decide (target >= 600 M steps/s), Python Controller.run
-  and step against a naive dict-lookup controller (targets >= 6 M/s, step faster than the dict);
-- sim: real-time factor of a full lap with the compiled lidar against the numpy one (today's
-  loop), `wallspec sim` start-up, and campaign rooms per CPU-minute against today's jobs
-  (numpy lidar, plots of failed rooms);
+  and step against a naive dict-lookup controller (targets >= 6 M/s, step faster than the dict),
+  and Python perceive_ex against coding every reading and perceive_mm;
+- sim: real-time factor of a full lap against the loop before (numpy lidar, the physics hold in
+  Python, three controller calls a scan), and `wallspec sim` start-up;
+- campaign: rooms x targets per CPU-minute against the campaign as it ran when issue 13 was
+  measured (that loop, the spec read for every job, failed rooms plotted; target >= 4x);
 - checker CPU time at 3..7 sensors (target < 5 s at 7) and on the paper spec (< 0.5 s).
 
 Figures are the median of several runs; the machine is noisy, so compare the ratios.
@@ -218,6 +220,35 @@ def bench_host() -> None:
     record("host", "Python decide", python_rate / 1e6, "M calls/s", reference_rate / 1e6, ">= 2",
            python_rate >= 2e6)
     bench_python_steps(module)
+    bench_python_perception(module)
+
+
+def bench_python_perception(module: Any) -> None:
+    """perceive_ex of the generated module on 360-beam scans of a lap in a built-in world
+    (lidar faults on) against the plain way: every reading's range code, then perceive_mm."""
+    import numpy as np
+
+    from wallspec.sim.lidar import Lidar, LidarConfig, RayCaster, scan_angles
+    from wallspec.sim.world import WALL_RADIUS_M, builtin_world
+
+    world = builtin_world("complex_room")
+    lidar = Lidar(LidarConfig(), RayCaster.from_world(world, WALL_RADIUS_M, 360, 10.0), np.random.default_rng(0))
+    s = world.start
+    scans = [lidar.scan(s.x + 0.01 * i, s.y, s.heading_rad + 0.05 * i).tolist() for i in range(50)]
+    angle_min, angle_increment = scan_angles(360)
+    code, perceive_mm = module.range_code, module.perceive_mm
+    amin, ainc = module.angle_code(angle_min), module.angle_code(angle_increment)
+
+    def plain() -> list[Any]:
+        return [perceive_mm([code(r) for r in scan], amin, ainc) for scan in scans]
+
+    def fast() -> list[Any]:
+        return [module.perceive_ex(scan, angle_min, angle_increment) for scan in scans]
+
+    assert plain() == fast()
+    seconds = {name: min(timeit.repeat(fn, number=20, repeat=7)) / (20 * len(scans)) for name, fn in
+               (("plain", plain), ("fast", fast))}
+    record("host", "Python perceive_ex, one 360-beam scan", seconds["fast"] * 1e6, "us", seconds["plain"] * 1e6)
 
 
 def bench_python_steps(module: Any) -> None:
@@ -336,30 +367,69 @@ def bench_sim() -> None:
     record("sim", "wallspec sim start-up (0.1 s run, C)", startup, "s", imports)
 
 
+def _simulate_before(world: Any, robot: Any, ctl: Any, **kwargs: Any) -> Any:
+    """simulate() as the loop ran when issue 13 was measured: the physics hold in Python and
+    three controller calls a scan (the caster is the job's)."""
+    from dataclasses import replace
+
+    from wallspec.sim.run import simulate
+
+    config = kwargs.pop("config")
+    return simulate(world, robot, _ThreeCalls(ctl), config=replace(config, physics="python"), **kwargs)
+
+
+def _job_before(job: Any) -> dict[str, Any]:
+    """One room x target of the campaign as it ran when issue 13 was measured (in a worker):
+    the spec read again for every job, then the loop above, with the job's numpy lidar and
+    failed-room plots."""
+    from unittest import mock
+
+    from wallspec.sim import campaign
+
+    campaign._worker_spec.cache_clear()
+    with mock.patch.object(campaign, "simulate", _simulate_before):
+        return campaign.run_job(job)
+
+
 def bench_campaign() -> None:
     """Rooms x targets per CPU-minute (this process and its workers) of a campaign as it runs now
-    (compiled lidar, no plots, spec and targets loaded once per worker) against today's jobs
-    (numpy lidar, failed rooms plotted); the same rooms and targets, in one run.
+    against the campaign as it ran when issue 13 was measured: the spec read for every job, the
+    numpy lidar, the physics hold in Python, three controller calls a scan, every failed room
+    plotted. Both run today's generated targets, whose perception is their own since issue 11,
+    and today's grid path metrics; the same rooms and targets, in one run, on the same pool.
     BENCH_CAMPAIGN_ROOMS sets the rooms (default 10)."""
     import os
 
-    from wallspec.sim.campaign import Faults, run_campaign
+    from wallspec.sim.campaign import Faults, Job, run_campaign
+    from wallspec.sim.executor import open_executor
 
     def cpu() -> float:
         own, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
         return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
 
-    rates = {}
     impls, rooms = ("python", "c", "rust"), int(os.environ.get("BENCH_CAMPAIGN_ROOMS", "10"))
+    spec = str(ROOT / "spec" / "wall_following.yaml")
     with tempfile.TemporaryDirectory() as tmp:
-        for label, plots, caster in (("today", "failed", "numpy"), ("now", "none", "compiled")):
-            start = cpu()
-            result = run_campaign(str(ROOT / "spec" / "wall_following.yaml"), impls, rooms, 0, Faults(),
-                                  out_dir=Path(tmp) / label, generated=GENERATED, build=BUILD,
-                                  plots=plots, caster=caster)  # type: ignore[arg-type]
-            rates[label] = len(result["runs"]) / ((cpu() - start) / 60.0)
-    record("campaign", f"rooms x targets per CPU-minute ({rooms} rooms x {len(impls)})", rates["now"], "runs/min",
-           rates["today"], ">= 4x", rates["now"] >= 4 * rates["today"])
+        start = cpu()
+        jobs = [
+            Job(spec, impl, i, Faults(), 1200.0, f"{tmp}/failures", str(GENERATED), str(BUILD), "failed", "numpy")
+            for i in range(rooms)
+            for impl in impls
+        ]
+        with open_executor(None) as pool:
+            before = list(pool.map(_job_before, jobs))
+        rate_before = len(before) / ((cpu() - start) / 60.0)
+        start = cpu()
+        result = run_campaign(spec, impls, rooms, 0, Faults(), out_dir=Path(tmp) / "now", generated=GENERATED,
+                              build=BUILD)
+        rate_now = len(result["runs"]) / ((cpu() - start) / 60.0)
+
+    def runs(rows: list[dict[str, Any]]) -> list[tuple[str, int, str]]:
+        return [(r["impl"], r["seed"], r["actions_sha256"]) for r in rows]
+
+    assert runs(result["runs"]) == runs(before), "the two loops drove differently"
+    record("campaign", f"rooms x targets per CPU-minute ({rooms} rooms x {len(impls)})", rate_now, "runs/min",
+           rate_before, ">= 4x", rate_now >= 4 * rate_before)
 
 
 def bench_review() -> None:

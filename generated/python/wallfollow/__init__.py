@@ -224,31 +224,62 @@ def _in_arc(a: int, start: int, span: int) -> bool:
 
 
 _SHAPES_KEPT: Final = 4
-_beam_tables: dict[tuple[int, int, int], tuple[tuple[int, int], ...]] = {}
+_INF: Final = math.inf
 
 
-def _beam_table(angle_min_mdeg: int, angle_increment_mdeg: int, n: int) -> tuple[tuple[int, int], ...]:
-    """(angle mdeg, sector bits) of each beam of a scan shape. A lidar sends the same shape scan
-    after scan, so it is worked out once (the last few shapes are kept)."""
+class _Shape(NamedTuple):
+    """A scan shape worked out once: each beam's angle (mdeg) and sector bits, and the beams of
+    each sector and of each followed side as runs [start, stop) of beam indices, in index order."""
+
+    angles: tuple[int, ...]
+    inside: tuple[int, ...]
+    sectors: tuple[tuple[tuple[int, int], ...], ...]  # in sensor order
+    sides: tuple[tuple[tuple[int, int], ...], ...]  # in Percept order
+
+
+_shapes: dict[tuple[int, int, int], _Shape] = {}
+
+
+def _runs(inside: Sequence[int], mask: int) -> tuple[tuple[int, int], ...]:
+    """The beams with a bit of mask, as runs [start, stop) of consecutive indices."""
+    runs = []
+    start = -1
+    for i, bits in enumerate(inside):
+        if bits & mask and start < 0:
+            start = i
+        elif not bits & mask and start >= 0:
+            runs.append((start, i))
+            start = -1
+    if start >= 0:
+        runs.append((start, len(inside)))
+    return tuple(runs)
+
+
+def _shape(angle_min_mdeg: int, angle_increment_mdeg: int, n: int) -> _Shape:
+    """The shape of a scan. A lidar sends the same shape scan after scan, so it is worked out
+    once (the last few shapes are kept)."""
     key = (angle_min_mdeg, angle_increment_mdeg, n)
-    table = _beam_tables.get(key)
-    if table is None:
+    shape = _shapes.get(key)
+    if shape is None:
         a = _wrap(angle_min_mdeg)
         step = angle_increment_mdeg % _FULL_TURN
-        beams = []
+        angles, inside = [], []
         for _ in range(n):
-            inside = 0
+            bits = 0
             for bit, (start, span) in enumerate(_ARCS):
                 if _in_arc(a, start, span):
-                    inside |= 1 << bit
-            beams.append((a, inside))
+                    bits |= 1 << bit
+            angles.append(a)
+            inside.append(bits)
             a += step
             if a >= _HALF_TURN:
                 a -= _FULL_TURN
-        if len(_beam_tables) >= _SHAPES_KEPT:
-            _beam_tables.clear()
-        table = _beam_tables[key] = tuple(beams)
-    return table
+        sectors = tuple(_runs(inside, 1 << bit) for bit in range(len(_ARCS)))
+        sides = (_runs(inside, 2), _runs(inside, 4))
+        if len(_shapes) >= _SHAPES_KEPT:
+            _shapes.clear()
+        shape = _shapes[key] = _Shape(tuple(angles), tuple(inside), sectors, sides)
+    return shape
 
 
 def perceive_mm(ranges_mm: Sequence[int], angle_min_mdeg: int, angle_increment_mdeg: int) -> Percept:
@@ -256,7 +287,8 @@ def perceive_mm(ranges_mm: Sequence[int], angle_min_mdeg: int, angle_increment_m
     valid = near = 0
     left_mm, left_mdeg = RANGE_NONE, 0
     right_mm, right_mdeg = RANGE_NONE, 0
-    for r, (a, inside) in zip(ranges_mm, _beam_table(angle_min_mdeg, angle_increment_mdeg, len(ranges_mm))):
+    shape = _shape(angle_min_mdeg, angle_increment_mdeg, len(ranges_mm))
+    for r, a, inside in zip(ranges_mm, shape.angles, shape.inside):
         if r != RANGE_INVALID:
             valid |= inside
             if r < THRESHOLD_MM:
@@ -269,10 +301,56 @@ def perceive_mm(ranges_mm: Sequence[int], angle_min_mdeg: int, angle_increment_m
     return Percept(_STATE_OF[flags], left_mm, left_mdeg, right_mm, right_mdeg)
 
 
+def _largest_range_coded_at_most(code: int) -> float:
+    """The largest reading (m) whose range code is at most code, for 1 <= code < RANGE_NONE
+    (range_code is monotonic, so these are the readings up to it). It is (code + 0.5) / 1000 or
+    a float or two below, for every code."""
+    r = (code + 0.5) / 1000.0
+    while range_code(r) > code:
+        r = math.nextafter(r, 0.0)
+    return r
+
+
+def _nearest_return(
+    values: list[float], runs: tuple[tuple[int, int], ...], angles: tuple[int, ...], nearest: float
+) -> tuple[int, int]:
+    """(mm, mdeg) of a side, as perceive_mm finds it: the first beam in index order of the
+    side's lowest code, which is the code of its nearest valid reading."""
+    code = range_code(nearest)
+    if code == RANGE_NONE:  # no valid reading, or none with a return: perceive_mm keeps its start
+        return RANGE_NONE, 0
+    bound = _largest_range_coded_at_most(code)
+    for start, stop in runs:
+        for i in range(start, stop):
+            r = values[i]
+            if r <= bound and r > 0.0:
+                return code, angles[i]
+    return RANGE_NONE, 0  # not reached: the nearest reading is itself one of the side's
+
+
 def perceive_ex(ranges: Sequence[float], angle_min: float, angle_increment: float) -> Percept:
-    """Perception of a scan in metres and radians, as sensor_msgs/LaserScan carries it."""
-    code = range_code  # a local: looked up once, not once a beam
-    return perceive_mm([code(float(r)) for r in ranges], angle_code(angle_min), angle_code(angle_increment))
+    """Perception of a scan in metres and radians, as sensor_msgs/LaserScan carries it: the
+    percept perceive_mm gives for the readings' range codes. range_code is monotonic, so a
+    sector's lowest code is the code of its nearest valid reading, and only that one is coded."""
+    values = list(map(float, ranges))  # each reading as range_code takes it
+    shape = _shape(angle_code(angle_min), angle_code(angle_increment), len(values))
+    valid = near = 0
+    nearest = []  # each sector's nearest valid reading (m), inf if none
+    for bit, runs in enumerate(shape.sectors):
+        m = _INF
+        for start, stop in runs:
+            for r in values[start:stop]:
+                if r < m and r > 0.0:  # NaN fails both tests: a dropout, as 0 and negative readings
+                    m = r
+        if m < _INF or any(_INF in values[a:b] for a, b in runs):  # only inf: valid, no return
+            valid |= 1 << bit
+            if range_code(m) < THRESHOLD_MM:
+                near |= 1 << bit
+        nearest.append(m)
+    left_mm, left_mdeg = _nearest_return(values, shape.sides[0], shape.angles, nearest[1])
+    right_mm, right_mdeg = _nearest_return(values, shape.sides[1], shape.angles, nearest[2])
+    flags = near | (~valid & 7)  # spec/wall_following.yaml:26: a sector with no valid beam is blocked
+    return Percept(_STATE_OF[flags], left_mm, left_mdeg, right_mm, right_mdeg)
 
 
 def perceive(ranges: Sequence[float], angle_min: float, angle_increment: float) -> int:
