@@ -32,6 +32,15 @@ class SideView:
     bearing_mdeg: int
     sign: int  # +1: the wall is on the left (omega grows with the distance error)
     mask: int  # the bits of every sector searched for the wall (``sensor`` and ``also``)
+    searched: tuple[str, ...]  # their names, ``sensor`` first
+
+    @property
+    def sectors_text(self) -> str:
+        """The sectors searched, for a comment: "left sector" or "left and front_left sectors"."""
+        names = self.searched
+        if len(names) == 1:
+            return f"{names[0]} sector"
+        return f"{', '.join(names[:-1])} and {names[-1]} sectors"
 
     @property
     def sector_bits(self) -> tuple[int, ...]:
@@ -98,6 +107,7 @@ def build(spec: Spec) -> MotionView:
                 g.bearing_mdeg[way],
                 1 if g.bearing_mdeg[way] >= 0 else -1,
                 sum(1 << bits[name] for name in spec.motion.sides[way].sensors),
+                tuple(spec.motion.sides[way].sensors),
             )
             for way in DIRECTIONS
         )

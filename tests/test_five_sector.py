@@ -137,3 +137,17 @@ def test_generated_targets_run_their_vectors(five: Spec, tmp_path: Path) -> None
     if missing_compilers():
         pytest.skip(f"not installed: {', '.join(missing_compilers())}")
     assert run_vectors(NativeLibrary("c", build_c(five, tree, tmp_path / "build"), five), vectors) == []
+
+
+def test_generated_comments_name_the_prefix_and_every_searched_sector(five: Spec) -> None:
+    """No comment speaks of the paper's wf_ functions, and a side's field names all the sectors
+    its nearest return is sought in."""
+    import re
+
+    files = {rel: data.decode() for rel, data in render_all(five).items() if rel.endswith((".h", ".c", ".rs", ".py"))}
+    assert files
+    for rel, text in files.items():
+        assert not re.search(r"\bwf_[a-z]", text), rel
+    header = files["c/wallfollow5.h"]
+    assert "nearest valid return in the left and front_left sectors (cw side)" in header
+    assert "Nearest valid return in the right and front_right sectors (ccw side)" in files["rust/src/lib.rs"]

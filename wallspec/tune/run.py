@@ -107,6 +107,10 @@ def _seconds(value: float | None) -> str:
     return "none" if value is None else f"{value:.1f} s"
 
 
+def _percent(share: float) -> str:
+    return f"{100 * share:.1f} %"
+
+
 def _evidence(search: Search, best: Scored, n_rooms: int) -> dict[Entry | str, str]:
     """For each change in best: the accepted step that made it, and what it did to the score."""
     records = search.history.records
@@ -119,6 +123,8 @@ def _evidence(search: Search, best: Scored, n_rooms: int) -> dict[Entry | str, s
             f"candidate {rb['n']}: training laps {ra['laps']} -> {rb['laps']} of {n_rooms}, "
             f"mean lap time {_seconds(ra['mean_lap_time_s'])} -> {_seconds(rb['mean_lap_time_s'])}"
         )
+        if (ra["laps"], ra["mean_lap_time_s"]) == (rb["laps"], rb["mean_lap_time_s"]):  # won on the tie-break
+            text += f", mean repeated path {_percent(ra['mean_repeated_path'])} -> {_percent(rb['mean_repeated_path'])}"
         ca, cb = Candidate.from_key(a), Candidate.from_key(b)
         ea, eb = space.assignment(ca), space.assignment(cb)
         for entry in ea:
