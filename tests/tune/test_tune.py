@@ -262,6 +262,16 @@ def test_bad_options_exit_2(tmp_path: Path) -> None:
         f"--out {a_file} exists and is not a directory — choose a directory; nothing was written"
     ]
     assert a_file.read_text() == "kept\n"
+    for option, value, fix in (("--noise", "0.2", "0.05 m"), ("--dropout", "0.9", "0.5")):
+        r = run_cli("tune", str(PAPER), "--out", str(tmp_path / "t"), "--budget", "2", option, value)
+        assert r.returncode == 2 and f"{option} {float(value)}" in r.stderr and fix in r.stderr, r.stderr
+    r = run_cli("tune", str(PAPER), "--out", str(tmp_path / "t"), "--budget", "2", "--rooms", "10",
+                "--holdout-rooms", "5", "--holdout-seed", "8")
+    assert r.returncode == 2 and r.stderr.strip().splitlines() == [
+        "the held-out rooms (seeds 8..12) overlap the training rooms (seeds 0..9) — give --holdout-seed 10 or more, "
+        "or at most -5"
+    ], r.stderr
+    assert not (tmp_path / "t").exists()
 
 
 def test_run_room_is_deterministic(paper: Spec) -> None:

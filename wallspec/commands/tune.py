@@ -43,7 +43,8 @@ def tune(
         (time_s is not None and not time_s > 0, f"--time {time_s}", "use a positive number of seconds"),
         (not max_time > 0, f"--max-time {max_time}", "use a positive number of seconds"),
         (method not in ("local", "random"), f"--method {method}", "use local or random"),
-        (not (0 <= noise <= 0.05 and 0 <= dropout <= 0.5), "--noise or --dropout", "use 0..0.05 m and 0..0.5"),
+        (not 0 <= noise <= 0.05, f"--noise {noise}", "use a sigma from 0 to 0.05 m"),
+        (not 0 <= dropout <= 0.5, f"--dropout {dropout}", "use a share from 0 to 0.5"),
         (rooms < 1 or holdout_rooms < 0, f"--rooms {rooms} / --holdout-rooms {holdout_rooms}", "use >= 1 and >= 0"),
     ]
     for bad, what, fix in problems:
@@ -64,6 +65,7 @@ def tune(
         dropout=dropout,
     )
     try:
+        settings.validate()  # before any worker starts
         with open_executor(executor) as pool:
             err.print(f"tune: {pool.description}", markup=False)
             result = run_tune(

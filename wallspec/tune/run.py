@@ -64,7 +64,12 @@ class Settings:
         if self.rooms < 1 or self.holdout_rooms < 0:
             raise TuneError(f"--rooms {self.rooms} --holdout-rooms {self.holdout_rooms} — use at least 1 training room")
         if set(self.train_seeds) & set(self.holdout_seeds):
-            raise TuneError("the held-out rooms overlap the training rooms — choose seeds further apart")
+            train, held = self.train_seeds, self.holdout_seeds
+            raise TuneError(
+                f"the held-out rooms (seeds {held[0]}..{held[-1]}) overlap the training rooms (seeds "
+                f"{train[0]}..{train[-1]}) — give --holdout-seed {train[-1] + 1} or more, "
+                f"or at most {train[0] - len(held)}"
+            )
 
 
 def _write_atomic(path: Path, text: str) -> None:
