@@ -30,9 +30,9 @@ A trajectory is ``xy`` (n, 2) in metres, optionally ``heading`` (n,) in radians 
 * :func:`repeated_path` -- share of the path within 0.2 m of a part of it driven more than
   3 s earlier.
 
-Both metrics look for neighbours through a uniform grid of cell size = the search radius
-(:func:`within`) instead of comparing all pairs, and give exactly the all-pairs values: on a
-900 s run of the irregular world, 0.019 s of CPU instead of 0.38 s.
+Both metrics look for neighbours through grids (:func:`within`) instead of comparing all pairs,
+and give exactly the all-pairs values: on four 1200 s campaign runs (seeds 0-3, C), both take
+0.016 s of CPU a run, 0.055 s with the radius-wide grid alone.
 """
 
 from __future__ import annotations
@@ -321,19 +321,44 @@ def path_length(xy: ArrayLike) -> float:
     return float(np.hypot(*np.diff(xy, axis=0).T).sum()) if len(xy) > 1 else 0.0
 
 
+def _confirm_witnesses(
+    queries: FloatArray, points: FloatArray, radius: float, r2: float, cap: IntArray, hit: BoolArray
+) -> None:
+    """Set ``hit`` for the queries whose witness (see :func:`within`) counts and is near: a point
+    that shares a cell ``radius / sqrt(2)`` wide with a query is within ``radius`` of it up to
+    rounding, which the exact comparison settles."""
+    cell = radius / math.sqrt(2.0)
+    origin = np.minimum(queries.min(axis=0), points.min(axis=0))
+    cp = np.floor((points - origin) / cell).astype(np.int64)
+    cq = np.floor((queries - origin) / cell).astype(np.int64)
+    width = int(max(cp[:, 1].max(), cq[:, 1].max())) + 1
+    keys, first = np.unique(cp[:, 0] * width + cp[:, 1], return_index=True)  # earliest point per cell
+    key_q = cq[:, 0] * width + cq[:, 1]
+    slot = np.minimum(np.searchsorted(keys, key_q), len(keys) - 1)
+    witness = first[slot]
+    d = queries - points[witness]
+    hit |= (keys[slot] == key_q) & (witness < cap) & (d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] <= r2)
+
+
 def within(
     queries: FloatArray, points: FloatArray, radius: float, limit: IntArray | None = None, max_pairs: int = 1 << 20
 ) -> BoolArray:
     """Per query: is one of ``points`` within ``radius`` (``<=``)?  With ``limit``, only the
     first ``limit[i]`` points count for query i.
 
-    A uniform grid of cell size ``radius`` puts every such point in the 3 x 3 cells round the
-    query's cell.  The query's own cell is searched first, and a query that has its answer
-    drops out; every candidate pair is still compared exactly as all pairs would be."""
+    First, each query is offered one witness: the earliest point of its cell in a grid of
+    cells ``radius / sqrt(2)`` wide, which is within ``radius`` of every point in that cell.
+    Then, for the queries without a confirmed witness, a uniform grid of cell size ``radius``
+    puts every such point in the 3 x 3 cells round the query's cell.  The query's own cell is
+    searched first, and a query that has its answer drops out.  Every pair that decides an
+    answer, witness or not, is compared exactly as all pairs would compare it."""
     hit = np.zeros(len(queries), dtype=bool)
     if not len(queries) or not len(points) or not radius > 0.0:
         return hit
     n = len(points)
+    cap = np.full(len(queries), n, dtype=np.int64) if limit is None else np.asarray(limit, dtype=np.int64)
+    r2 = radius * radius
+    _confirm_witnesses(queries, points, radius, r2, cap, hit)
     cell = radius * (1.0 + 1e-9)  # a hair wider, so rounding never puts a neighbour 2 cells off
     origin = np.minimum(queries.min(axis=0), points.min(axis=0))
     cp = np.floor((points - origin) / cell).astype(np.int64)
@@ -345,8 +370,6 @@ def within(
     order = np.argsort(key_p)
     sorted_keys = key_p[order]
     key_q = (cq[:, 0] + 1) * width + cq[:, 1] + 1
-    cap = np.full(len(queries), n, dtype=np.int64) if limit is None else np.asarray(limit, dtype=np.int64)
-    r2 = radius * radius
     for dx, dy in ((0, 0), (-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)):
         active = np.flatnonzero(~hit & (cap > 0))
         if not len(active):
