@@ -107,6 +107,10 @@ class DaskExecutor(_Closing):
         self._client.close()
 
 
+class ExecutorUnreachable(OSError):
+    """No Dask scheduler answers at the address given."""
+
+
 def parse_address(address: str | None) -> str | None:
     """None for the local pool, else a scheduler address; raises ValueError with the fix."""
     if address is None or address in ("", "local"):
@@ -121,7 +125,7 @@ def parse_address(address: str | None) -> str | None:
 def open_executor(address: str | None = None, workers: int | None = None) -> LocalExecutor | DaskExecutor:
     """The executor for ``--executor``: local (default) or a Dask scheduler address.
 
-    Raises ValueError for a malformed address and OSError when no scheduler answers.
+    Raises ValueError for a malformed address and ExecutorUnreachable when no scheduler answers.
     """
     where = parse_address(address)
     if where is None:
@@ -129,4 +133,6 @@ def open_executor(address: str | None = None, workers: int | None = None) -> Loc
     try:
         return DaskExecutor(where)
     except (OSError, TimeoutError) as e:
-        raise OSError(f"--executor {where}: no Dask scheduler answers ({e}) — start one with `dask scheduler`") from e
+        raise ExecutorUnreachable(
+            f"--executor {where}: no Dask scheduler answers ({e}) — start one with `dask scheduler`"
+        ) from e

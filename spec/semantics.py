@@ -112,7 +112,9 @@ def milli16(value: float) -> int:
 
 def range_code(r: float) -> int:
     """A float range in metres as the C API's uint16 millimetre code: NaN, 0 and negative ->
-    RANGE_INVALID; inf and 65.5345 m or more -> RANGE_NONE; else mm rounded half up, at least 1."""
+    RANGE_INVALID; inf and 65.5345 m or more -> RANGE_NONE; else mm rounded half up, at least 1.
+    Worked in double, as every target does (a numpy float32 would otherwise stay float32)."""
+    r = float(r)
     if math.isnan(r) or r <= 0.0:
         return RANGE_INVALID
     mm = r * 1000.0
@@ -122,7 +124,9 @@ def range_code(r: float) -> int:
 
 
 def angle_code(rad: float) -> int:
-    """A float angle in radians as int32 millidegrees, rounded half up (NaN -> 0, saturated)."""
+    """A float angle in radians as int32 millidegrees, rounded half up (NaN -> 0, saturated),
+    worked in double as range_code is."""
+    rad = float(rad)
     if math.isnan(rad):
         return 0
     mdeg = rad * MDEG_PER_RAD + 0.5

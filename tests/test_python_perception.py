@@ -149,3 +149,17 @@ def test_the_top_of_every_code_is_found(module: ModuleType) -> None:
     for code in range(1, semantics.RANGE_NONE):
         r = top(code)
         assert semantics.range_code(r) <= code < semantics.range_code(math.nextafter(r, math.inf)), code
+
+
+def test_float32_readings_and_angles_are_worked_in_double(module: ModuleType) -> None:
+    """A numpy float32 angle or range codes as its value widened to double, as the Rust target's
+    f32 API and the reference semantics do; numpy would otherwise compute in float32."""
+    rng = np.random.default_rng(3)
+    for value in rng.uniform(-4.0, 4.0, 2000).astype(np.float32):
+        wide = float(value)
+        assert module.angle_code(value) == module.angle_code(wide) == semantics.angle_code(value)
+        assert module.range_code(abs(value)) == module.range_code(abs(wide)) == semantics.range_code(abs(value))
+    angle_min, increment = np.float32(0.43632358), np.float32(2 * math.pi / 3)
+    scan = [0.5, 3.0, 3.0]
+    wide = module.perceive_ex(scan, float(angle_min), float(increment))
+    assert module.perceive_ex(scan, angle_min, increment) == wide

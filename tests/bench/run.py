@@ -16,7 +16,8 @@
 - sim: real-time factor of a full lap against the loop before (numpy lidar, the physics hold in
   Python, three controller calls a scan), and `wallspec sim` start-up;
 - campaign: rooms x targets per CPU-minute against the campaign as it ran when issue 13 was
-  measured (that loop, the spec read for every job, failed rooms plotted; target >= 4x);
+  measured (that loop, the spec read for every job, failed rooms plotted; target >= 4x), and
+  against the same without its plots;
 - checker CPU time at 3..7 sensors (target < 5 s at 7) and on the paper spec (< 0.5 s).
 
 Figures are the median of several runs; the machine is noisy, so compare the ratios.
@@ -400,7 +401,7 @@ def bench_campaign() -> None:
     BENCH_CAMPAIGN_ROOMS sets the rooms (default 10)."""
     import os
 
-    from wallspec.sim.campaign import Faults, Job, run_campaign
+    from wallspec.sim.campaign import Faults, Job, Plots, run_campaign
     from wallspec.sim.executor import open_executor
 
     def cpu() -> float:
@@ -409,27 +410,31 @@ def bench_campaign() -> None:
 
     impls, rooms = ("python", "c", "rust"), int(os.environ.get("BENCH_CAMPAIGN_ROOMS", "10"))
     spec = str(ROOT / "spec" / "wall_following.yaml")
+    rates: dict[str, float] = {}
+    drove: dict[str, list[tuple[str, int, str]]] = {}
     with tempfile.TemporaryDirectory() as tmp:
-        start = cpu()
-        jobs = [
-            Job(spec, impl, i, Faults(), 1200.0, f"{tmp}/failures", str(GENERATED), str(BUILD), "failed", "numpy")
-            for i in range(rooms)
-            for impl in impls
-        ]
-        with open_executor(None) as pool:
-            before = list(pool.map(_job_before, jobs))
-        rate_before = len(before) / ((cpu() - start) / 60.0)
+        before: tuple[tuple[str, Plots], ...] = (("before", "failed"), ("before, no plots", "none"))
+        for label, plots in before:
+            start = cpu()
+            jobs = [
+                Job(spec, impl, i, Faults(), 1200.0, f"{tmp}/failures", str(GENERATED), str(BUILD), plots, "numpy")
+                for i in range(rooms)
+                for impl in impls
+            ]
+            with open_executor(None) as pool:
+                rows = list(pool.map(_job_before, jobs))
+            rates[label] = len(rows) / ((cpu() - start) / 60.0)
+            drove[label] = [(r["impl"], r["seed"], r["actions_sha256"]) for r in rows]
         start = cpu()
         result = run_campaign(spec, impls, rooms, 0, Faults(), out_dir=Path(tmp) / "now", generated=GENERATED,
                               build=BUILD)
-        rate_now = len(result["runs"]) / ((cpu() - start) / 60.0)
-
-    def runs(rows: list[dict[str, Any]]) -> list[tuple[str, int, str]]:
-        return [(r["impl"], r["seed"], r["actions_sha256"]) for r in rows]
-
-    assert runs(result["runs"]) == runs(before), "the two loops drove differently"
-    record("campaign", f"rooms x targets per CPU-minute ({rooms} rooms x {len(impls)})", rate_now, "runs/min",
-           rate_before, ">= 4x", rate_now >= 4 * rate_before)
+        rates["now"] = len(result["runs"]) / ((cpu() - start) / 60.0)
+        drove["now"] = [(r["impl"], r["seed"], r["actions_sha256"]) for r in result["runs"]]
+    assert drove["now"] == drove["before"] == drove["before, no plots"], "the loops drove differently"
+    record("campaign", f"rooms x targets per CPU-minute ({rooms} rooms x {len(impls)})", rates["now"], "runs/min",
+           rates["before"], ">= 4x", rates["now"] >= 4 * rates["before"])
+    record("campaign", "the same against the loop before without its plots (the simulation alone)", rates["now"],
+           "runs/min", rates["before, no plots"])
 
 
 def bench_review() -> None:

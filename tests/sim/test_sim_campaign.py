@@ -7,7 +7,7 @@ from typing import Any
 
 import pytest
 
-from tests.conftest import PAPER, run_cli
+from tests.conftest import PAPER, ROOT, run_cli
 from wallspec.sim import campaign
 from wallspec.sim.campaign import Faults, Job, run_campaign
 from wallspec.spec import Spec, load
@@ -70,3 +70,86 @@ def test_a_worker_loads_the_spec_and_target_once(monkeypatch: pytest.MonkeyPatch
 def test_unknown_plots_choice_exits_2(tmp_path: Path) -> None:
     result = run_cli("sim", "--campaign", "1", "--plots", "some", "--out", str(tmp_path))
     assert result.returncode == 2 and "'--plots': 'some' is not one of 'none', 'failed', 'all'" in result.stderr
+
+
+@pytest.mark.parametrize(
+    ("args", "line"),
+    [
+        (["--campaign", "99999999999999", "--impl", "c"], "--campaign 99999999999999: at most 100000 rooms"),
+        (["--campaign", "1", "--all", "--impl", "c"], "--all runs every implementation — drop --impl, or --all"),
+        (["--campaign", "2", "--plot", "PLOTS"], "--plot does not go with --campaign — use --plots failed"),
+        (["--world", "corners", "--impl", "c", "--plots", "all"], "--plots all is a campaign option"),
+        (["--world", "corners", "--impl", "c", "--executor", "tcp://h:1"], "--executor is a campaign option"),
+        (["--world", "corners", "--impl", "c", "--out", "OUT"], "--out is a campaign option"),
+    ],
+)
+def test_options_that_do_not_go_together_are_refused(cli: Any, tmp_path: Path, args: list[str], line: str) -> None:
+    args = [str(tmp_path / a) if a in ("PLOTS", "OUT") else a for a in args]
+    if "--out" not in args and "--world" not in args:
+        args += ["--out", str(tmp_path / "out")]
+    r = cli.run("sim", *args, cwd=ROOT)
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and line in r.stderr, r.stderr
+    assert list(tmp_path.iterdir()) == []  # nothing was written, not even an empty folder
+
+
+def test_bad_outputs_are_refused_before_any_room_runs(cli: Any, tmp_path: Path) -> None:
+    dangling = tmp_path / "dangling"
+    dangling.symlink_to(tmp_path / "nowhere")
+    a_file = tmp_path / "a_file"
+    a_file.write_text("kept\n")
+    earlier = tmp_path / "earlier"
+    (earlier / "failures").mkdir(parents=True)
+    (earlier / "campaign.json").write_text("{}\n")
+    (earlier / "failures" / "room-3.yaml").write_text("kept\n")
+    (earlier / "notes.txt").write_text("mine\n")
+    (earlier / "failures" / "why.md").write_text("mine\n")
+    cases = {
+        dangling: "is a symlink to nothing that exists — point it at a directory, or remove it",
+        a_file / "sub": f"{a_file} is not a directory",
+        earlier: "holds failures/why.md, notes.txt, which no campaign writes",
+    }
+    for out, words in cases.items():
+        # 100 rooms would take minutes: a refusal that comes at once was made before any ran.
+        r = cli.run("sim", "--campaign", "100", "--impl", "c", "--out", str(out), cwd=ROOT, timeout=30)
+        assert r.returncode == 2 and words in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert a_file.read_text() == "kept\n" and not (tmp_path / "nowhere").exists()
+    assert sorted(p.name for p in earlier.rglob("*")) == ["campaign.json", "failures", "notes.txt", "room-3.yaml",
+                                                            "why.md"]
+
+
+def test_campaign_json_is_the_envelope_with_the_campaign(cli: Any, tmp_path: Path) -> None:
+    import json
+
+    from wallspec.commands.common import measured
+
+    r = cli.run("sim", "--campaign", "1", "--impl", "c", "--max-time", "5", "--json", "--out", str(tmp_path / "c"),
+                cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    data = json.loads(r.stdout)
+    written = json.loads((tmp_path / "c" / "campaign.json").read_text())
+    assert data["spec_sha256"] == written["spec_sha256"] and data["wallspec"]
+    # campaign.json's contents, in the --json precision every command uses
+    assert {k: data[k] for k in ("count", "seed", "targets", "runs")} == {
+        k: measured(written[k], k) for k in ("count", "seed", "targets", "runs")
+    }
+
+
+def test_an_unreachable_scheduler_is_not_called_a_write_error(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import typer
+
+    from wallspec.commands.campaign import run_campaign_command
+    from wallspec.sim.executor import ExecutorUnreachable
+
+    def unreachable(*_args: Any, **_kwargs: Any) -> None:
+        raise ExecutorUnreachable("--executor tcp://h:1: no Dask scheduler answers (refused) — start one")
+
+    monkeypatch.setattr(campaign, "run_campaign", unreachable)
+    with pytest.raises(typer.Exit) as stop:
+        run_campaign_command(load(PAPER), 1, 0, "c", Faults(), 5.0, tmp_path / "out", "none", "tcp://h:1")
+    assert stop.value.exit_code == 2
+    err = capsys.readouterr().err  # with the progress bar's last line, when stderr is no terminal
+    assert "--executor tcp://h:1: no Dask scheduler answers (refused) — start one\n" in err
+    assert "cannot write" not in err
+    assert not (tmp_path / "out").exists()

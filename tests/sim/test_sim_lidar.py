@@ -265,7 +265,7 @@ def test_compiled_scans_equal_numpy_scans(noise: float, dropout: float) -> None:
     fast = Lidar(LidarConfig(noise_std_m=noise, dropout=dropout), caster, np.random.default_rng(5))
     assert fast.compiled and not ref.compiled
     for i in range(300):
-        x, y, h = 0.6 + 0.01 * i, 2.0, 0.07 * i
+        x, y, h = 0.6 + 0.01 * i, 1.7, 0.07 * i  # clear of every wall (the box starts at y = 2)
         a, b = ref.scan(x, y, h), fast.scan(x, y, h)
         for kind in (np.isnan, np.isinf, lambda r: r == 0.0):
             assert np.array_equal(kind(a), kind(b))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, cast
 
@@ -44,19 +45,53 @@ def executor_or_exit(address: str) -> str | None:
         refuse(what, fix)
 
 
+MAX_ROOMS = 100_000  # a campaign's rows are kept in memory until it ends
+CAMPAIGN_DIRS = ("failures", "laps")  # besides campaign.json, all a campaign writes
+CAMPAIGN_SUFFIXES = (".yaml", ".png", ".svg")
+ANOTHER = "choose a new directory, or an earlier campaign's output directory"
+
+
 def campaign_out_or_exit(out_dir: Path) -> None:
-    """Refuse an output the campaign could not write, before any room runs."""
+    """Refuse an output the campaign could not write, or would write over something that is not
+    a campaign's, before any room runs."""
     where = f"--out {out_dir}"
+    if out_dir.is_symlink() and not out_dir.exists():
+        refuse("is a symlink to nothing that exists", "point it at a directory, or remove it", file=where)
     if out_dir.exists() and not out_dir.is_dir():
-        refuse("exists and is not a directory", "choose a new directory, or an earlier campaign's", file=where)
-    if out_dir.is_dir() and any(out_dir.iterdir()) and not (out_dir / "campaign.json").is_file():
-        refuse("holds files but no campaign.json: it is not a campaign's output",
-               "choose a new directory, or an earlier campaign's", file=where)
+        refuse("exists and is not a directory", ANOTHER, file=where)
+    if out_dir.is_dir() and any(out_dir.iterdir()):
+        if not (out_dir / "campaign.json").is_file():
+            refuse("holds files but no campaign.json: it is not a campaign's output", ANOTHER, file=where)
+        strangers = _not_a_campaigns(out_dir)
+        if strangers:
+            shown = ", ".join(strangers[:3]) + (f" and {len(strangers) - 3} more" if len(strangers) > 3 else "")
+            refuse(f"holds {shown}, which no campaign writes, and a campaign replaces the whole directory",
+                   f"move {'it' if len(strangers) == 1 else 'them'} out, or {ANOTHER[0].lower()}{ANOTHER[1:]}",
+                   file=where)
     parent = out_dir.absolute().parent
-    while not parent.exists():
+    while not parent.exists() and not parent.is_symlink():
         parent = parent.parent
-    if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+    if not parent.is_dir():
+        refuse(f"{parent} is not a directory", "choose a path whose folders are directories", file=where)
+    if not os.access(parent, os.W_OK | os.X_OK):
         refuse(f"cannot write into {parent}", "choose a directory you can write to", file=where)
+
+
+def _not_a_campaigns(out_dir: Path) -> list[str]:
+    """Entries of an earlier campaign's output that a campaign does not write (sorted)."""
+    found = []
+    for entry in sorted(out_dir.iterdir()):
+        if entry.name == "campaign.json" and entry.is_file():
+            continue
+        if entry.name in CAMPAIGN_DIRS and entry.is_dir() and not entry.is_symlink():
+            found += [
+                str(f.relative_to(out_dir))
+                for f in sorted(entry.rglob("*"))
+                if f.is_symlink() or not (f.is_file() and f.suffix in CAMPAIGN_SUFFIXES and f.parent == entry)
+            ]
+            continue
+        found.append(entry.name)
+    return found
 
 
 def run_campaign_command(
@@ -69,11 +104,14 @@ def run_campaign_command(
     out_dir: Path,
     plots: str,
     executor: str | None,
+    as_json: bool = False,
 ) -> None:
     from wallspec.sim.campaign import run_campaign
+    from wallspec.sim.executor import ExecutorUnreachable
+    from wallspec.spec.jsonable import finite
     from wallspec.verify.targets import BuildError
 
-    from .common import writes_or_exit
+    from .common import emit, envelope, writes_or_exit
 
     impls = (impl,) if impl else ("python", "c", "rust")
     with Progress(
@@ -82,28 +120,34 @@ def run_campaign_command(
         TextColumn("{task.completed}/{task.total} runs"),
         TimeElapsedColumn(),
         console=err,
+        disable=as_json and not sys.stderr.isatty(),
     ) as bar:
         task = bar.add_task("campaign", total=count * len(impls))
         try:
             with writes_or_exit(out_dir):
-                result = run_campaign(
-                    model.path,
-                    impls,
-                    count,
-                    seed,
-                    faults,
-                    max_time_s=max_time,
-                    out_dir=out_dir,
-                    progress=lambda done, _total: bar.update(task, completed=done),
-                    plots=cast("Plots", plots),
-                    executor=executor,
-                )
+                try:
+                    result = run_campaign(
+                        model.path,
+                        impls,
+                        count,
+                        seed,
+                        faults,
+                        max_time_s=max_time,
+                        out_dir=out_dir,
+                        progress=lambda done, _total: bar.update(task, completed=done),
+                        plots=cast("Plots", plots),
+                        executor=executor,
+                    )
+                except ExecutorUnreachable as e:  # not a write error: nothing was written
+                    what, _, fix = str(e).partition(" — ")
+                    refuse(what, fix or "check the address")
         except BuildError as e:
             refuse(f"cannot build a generated target: {e}", "see the build output above")
-        except OSError as e:  # no scheduler answers at --executor
-            what, _, fix = str(e).partition(" — ")
-            refuse(what, fix or "check the address")
-    grid = Table(title=f"campaign: {count} rooms from seed {seed}, faults {result['faults']}")
+    ok = result["identical_actions"] and all(t["collisions"] == 0 for t in result["targets"].values())
+    if as_json:
+        emit(envelope(model, **{k: v for k, v in finite(result).items() if k not in ("spec", "spec_sha256")}))
+        raise typer.Exit(0 if ok else 1)
+    grid = Table(title=f"campaign: {count} rooms from seed {seed}, {_faults_text(faults)}")
     for column in ("target", "strict lap rate", "paper lap rate", "collisions", "mean lap time s", "failure modes"):
         grid.add_column(column)
     for name, t in result["targets"].items():
@@ -123,5 +167,13 @@ def run_campaign_command(
         f"results and failing rooms in {out_dir}",
         markup=False,
     )
-    ok = result["identical_actions"] and all(t["collisions"] == 0 for t in result["targets"].values())
     raise typer.Exit(0 if ok else 1)
+
+
+def _faults_text(faults: Faults) -> str:
+    text = f"noise {faults.noise_std_m:g} m, dropout {faults.dropout:g}"
+    if faults.blind_sector:
+        text += f", {faults.blind_sector} blinded 1 s"
+    if faults.latency_scans:
+        text += f", latency {faults.latency_scans} scan{'s' if faults.latency_scans > 1 else ''}"
+    return text

@@ -19,7 +19,7 @@ from wallspec.sim.world import builtin_world_names
 from wallspec.spec import Spec
 from wallspec.verify.targets import IMPLEMENTATIONS
 
-from .campaign import campaign_out_or_exit, executor_or_exit, faults_or_exit, run_campaign_command
+from .campaign import MAX_ROOMS, campaign_out_or_exit, executor_or_exit, faults_or_exit, run_campaign_command
 from .common import DEFAULT_SPEC_PATH, emit, envelope, load_or_exit, readable_file_or_exit, refuse
 from .record import record_path_or_exit, recording_or_exit
 
@@ -27,6 +27,7 @@ if TYPE_CHECKING:
     from wallspec.sim.laps import LapCriteria
 
 WORLDS = builtin_world_names()
+DEFAULT_OUT = Path("reports/campaign")
 Impl = Literal["reference", "python", "c", "rust"]  # IMPLEMENTATIONS, as choices typer lists and checks
 ImplOpt = Annotated[Impl | None, typer.Option("--impl", help="the implementation to run")]
 WorldOpt = Annotated[str, typer.Option("--world", help=f"a built-in world ({', '.join(WORLDS)}) or a world YAML file")]
@@ -69,9 +70,7 @@ def sim(
     lap_coverage: Annotated[
         float | None, typer.Option("--lap-coverage", help="share of the outer wall a lap must pass [default: 0.9]")
     ] = None,
-    out_dir: Annotated[Path, typer.Option("--out", help="campaign: campaign.json and failing rooms")] = Path(
-        "reports/campaign"
-    ),
+    out_dir: Annotated[Path, typer.Option("--out", help="campaign: campaign.json and failing rooms")] = DEFAULT_OUT,
     plots: Annotated[
         Literal["none", "failed", "all"], typer.Option("--plots", help="campaign: plot none | failed | all rooms")
     ] = "none",
@@ -95,6 +94,16 @@ def sim(
         (not (math.isfinite(max_time) and max_time > 0), f"--max-time {max_time}", "use a positive number of seconds"),
         (seed < 0, f"--seed {seed}", "use a whole number >= 0"),
         (campaign < 0, f"--campaign {campaign}", "use a number of rooms >= 1"),
+        (campaign > MAX_ROOMS, f"--campaign {campaign}: at most {MAX_ROOMS} rooms",
+         "run several campaigns, each from its own --seed"),
+        (run_all and impl is not None, "--all runs every implementation", "drop --impl, or --all"),
+        (bool(campaign) and plot is not None, "--plot does not go with --campaign",
+         "use --plots failed or --plots all: a campaign draws into --out"),
+        (not campaign and plots != "none", f"--plots {plots} is a campaign option",
+         "add --campaign N, or give --plot DIR for this run"),
+        (not campaign and executor != "local", "--executor is a campaign option", "add --campaign N, or drop it"),
+        (not campaign and out_dir != DEFAULT_OUT, "--out is a campaign option",
+         "add --campaign N, or give --plot DIR or --record FILE for this run"),
         (bool(campaign) and bool(world), "--world does not go with --campaign", "drop --world: a campaign draws rooms"),
         (
             bool(campaign) and lap_coverage is not None,
@@ -114,7 +123,7 @@ def sim(
         campaign_out_or_exit(out_dir)
         address = executor_or_exit(executor)
         run_campaign_command(
-            model, campaign, seed, None if run_all else impl, faults, max_time, out_dir, plots, address
+            model, campaign, seed, None if run_all else impl, faults, max_time, out_dir, plots, address, as_json
         )
     if not run_all and not impl:
         refuse("--impl is required", f"use one of {', '.join(IMPLEMENTATIONS)} (or --all)")

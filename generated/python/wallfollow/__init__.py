@@ -191,6 +191,7 @@ class Percept(NamedTuple):
 
 def range_code(r: float) -> int:
     """A range in metres as a uint16 millimetre code, rounded half up (at least 1 mm)."""
+    r = float(r)  # a numpy float32 would otherwise be worked in float32: every target widens to double
     if not r > 0.0:  # also NaN
         return RANGE_INVALID
     mm = r * 1000.0
@@ -202,6 +203,7 @@ def range_code(r: float) -> int:
 
 def angle_code(rad: float) -> int:
     """An angle in radians as int32 millidegrees, rounded half up (NaN -> 0, saturated)."""
+    rad = float(rad)  # as in range_code
     if math.isnan(rad):
         return 0
     mdeg = rad * _MDEG_PER_RAD + 0.5
