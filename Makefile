@@ -9,10 +9,15 @@ STAMP := $(VENV)/.installed-$(shell sha256sum pyproject.toml | cut -c1-12)
 .PHONY: demo test test-slow lint bench fuzz report generate clean tune
 
 $(STAMP): pyproject.toml
+	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11))' 2>/dev/null || { \
+	  echo "make: wallspec needs Python 3.11 (its dependencies are pinned for it); $(PYTHON) is" \
+	    "$$($(PYTHON) --version 2>/dev/null || echo missing) — install python3.11 and run: make $(MAKECMDGOALS) PYTHON=python3.11" >&2; \
+	  exit 2; }
 	@scripts/setup-system || echo "make: carrying on without them (see the line above)"
+	@echo "make: setting up $(VENV) with the pinned dependencies (the first time takes a few minutes)"
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install -qq --upgrade pip
-	$(BIN)/pip install -qq -e '.[dev]'
+	$(BIN)/pip install --progress-bar off -e '.[dev]'
 	rm -f $(VENV)/.installed-*
 	touch $(STAMP)
 
