@@ -11,7 +11,8 @@ STAMP := $(VENV)/.installed-$(shell sha256sum pyproject.toml | cut -c1-12)
 $(STAMP): pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11))' 2>/dev/null || { \
 	  echo "make: wallspec needs Python 3.11 (its dependencies are pinned for it); $(PYTHON) is" \
-	    "$$($(PYTHON) --version 2>/dev/null || echo missing) — install python3.11 and run: make $(MAKECMDGOALS) PYTHON=python3.11" >&2; \
+	    "$$($(PYTHON) -c 'import platform; print("Python " + platform.python_version())' 2>/dev/null || echo missing)" \
+	    "— install python3.11 and run: make $(or $(MAKECMDGOALS),demo) PYTHON=python3.11" >&2; \
 	  exit 2; }
 	@scripts/setup-system || echo "make: carrying on without them (see the line above)"
 	@echo "make: setting up $(VENV) with the pinned dependencies (the first time takes a few minutes)"

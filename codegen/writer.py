@@ -159,7 +159,15 @@ def _target(out: Path) -> Path:
             ) from None
     if out.parent == out:
         raise Refused(f"{out} is a file system root", "choose a directory below it")
+    if os.path.ismount(out):
+        raise Refused(f"{out} is a mount point, which cannot be swapped for the new tree", "give a directory inside it")
     return out
+
+
+def check_replaceable(out: Path) -> None:
+    """Raise Refused, as write_tree would at the end, for an ``out`` it can never replace (a
+    dangling symlink, a file system root, a mount point): a long job checks this first."""
+    _target(out)
 
 
 def _remove(entry: Path) -> None:

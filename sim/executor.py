@@ -9,11 +9,13 @@ same answer on either executor: the jobs are seeded and the simulator is determi
 from __future__ import annotations
 
 import ctypes
+import itertools
 import os
 import signal
 import sys
+from collections import deque
 from collections.abc import Callable, Iterable, Iterator
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import Future, ProcessPoolExecutor
 from types import TracebackType
 from typing import Any, Protocol, Self, TypeVar
 
@@ -70,9 +72,23 @@ class LocalExecutor(_Closing):
         return f"local, {self.workers} processes"
 
     def map(self, fn: Callable[[T], R], items: Iterable[T]) -> Iterator[R]:
+        """Results in input order, with a few jobs per worker in flight: a huge batch is not
+        queued whole (which takes seconds, and a Ctrl-C meanwhile could not stop it)."""
         if self._pool is None:  # started on first use: a fully reused batch starts nothing
             self._pool = ProcessPoolExecutor(max_workers=self.workers, initializer=_start_worker)
-        return self._pool.map(fn, items)
+        return self._windowed(self._pool, fn, iter(items))
+
+    def _windowed(self, pool: ProcessPoolExecutor, fn: Callable[[T], R], items: Iterator[T]) -> Iterator[R]:
+        flight: deque[Future[R]] = deque(pool.submit(fn, item) for item in itertools.islice(items, 4 * self.workers))
+        try:
+            while flight:
+                result = flight.popleft().result()
+                for item in itertools.islice(items, 1):
+                    flight.append(pool.submit(fn, item))
+                yield result
+        finally:
+            for future in flight:
+                future.cancel()
 
     def close(self, wait: bool = True) -> None:
         if self._pool is not None:

@@ -67,7 +67,7 @@ class _Caster(ctypes.Structure):
 
 def build_library(out_dir: Path) -> Path:
     """Compile the sources into ``out_dir`` (cached by sources, compiler and flags); raises
-    OSError or BuildError when the compiler is missing or fails."""
+    BuildError when the compiler is missing or fails, OSError when ``out_dir`` is not writable."""
     key = hashlib.sha256(b"".join(s.read_bytes() for s in SOURCES) + " ".join((c_compiler(), *FLAGS)).encode())
     return compile_library(SOURCES, out_dir / f"libsimnative-{key.hexdigest()[:16]}.so", FLAGS)
 

@@ -203,6 +203,14 @@ def test_ctrl_c_during_a_campaign_keeps_the_previous_campaign(tmp_path: Path) ->
     assert (out / "campaign.json").read_text() == '{"previous": true}\n'
 
 
+def test_ctrl_c_stops_the_largest_campaign_at_once(tmp_path: Path) -> None:
+    """300000 jobs: the pool keeps only a few in flight, so an interrupt finds little to cancel
+    (with the whole batch queued up front, the workers ran on after the message)."""
+    result = interrupt(["sim", "--campaign", "100000", "--out", str(tmp_path / "big")], after=4.0, timeout=20)
+    assert result.returncode == 130 and result.stderr.strip().splitlines()[-1] == INTERRUPTED, result.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_an_interrupt_wrapped_by_ctypes_or_raised_while_handling_one_counts() -> None:
     import ctypes
 

@@ -387,7 +387,12 @@ def _digest(paths: Sequence[Path], *extra: str) -> str:
 
 
 def _run(cmd: Sequence[str], cwd: Path | None = None, env: dict[str, str] | None = None) -> None:
-    proc = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, check=False)
+    try:
+        proc = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, check=False)
+    except (FileNotFoundError, PermissionError) as e:  # no such tool: a build error, not a write error
+        raise BuildError(
+            f"{cmd[0]}: cannot run it ({e.strerror}) — install it (scripts/setup-system), or set CC to a C compiler"
+        ) from e
     if proc.returncode != 0:
         raise BuildError(f"{' '.join(cmd)} failed:\n{proc.stdout}{proc.stderr}".strip())
 
@@ -418,7 +423,7 @@ def build_tick(build: Path) -> Path:
 
 def compile_library(sources: Sequence[Path], out: Path, flags: Sequence[str]) -> Path:
     """``$CC flags -o out sources -lm`` unless ``out`` exists; written whole, so parallel builds
-    share it. Raises BuildError when the compiler fails, OSError when there is none."""
+    share it. Raises BuildError when the compiler fails or cannot be run."""
     if not out.exists():
         out.parent.mkdir(parents=True, exist_ok=True)
         tmp = out.with_suffix(f".{os.getpid()}.tmp")

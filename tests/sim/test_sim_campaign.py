@@ -81,6 +81,9 @@ def test_unknown_plots_choice_exits_2(tmp_path: Path) -> None:
         (["--world", "corners", "--impl", "c", "--plots", "all"], "--plots all is a campaign option"),
         (["--world", "corners", "--impl", "c", "--executor", "tcp://h:1"], "--executor is a campaign option"),
         (["--world", "corners", "--impl", "c", "--out", "OUT"], "--out is a campaign option"),
+        (["--world", "corners", "--impl", "c", "--out", "reports/campaign"], "--out is a campaign option"),
+        (["--world", "corners", "--impl", "c", "--plots", "none"], "--plots none is a campaign option"),
+        (["--campaign", "0", "--impl", "c"], "--campaign 0: a campaign needs rooms — use a number of rooms >= 1"),
     ],
 )
 def test_options_that_do_not_go_together_are_refused(cli: Any, tmp_path: Path, args: list[str], line: str) -> None:
@@ -153,3 +156,70 @@ def test_an_unreachable_scheduler_is_not_called_a_write_error(
     assert "--executor tcp://h:1: no Dask scheduler answers (refused) — start one\n" in err
     assert "cannot write" not in err
     assert not (tmp_path / "out").exists()
+
+
+def _refusal(out: Path, capsys: pytest.CaptureFixture[str]) -> str:
+    import typer
+
+    from wallspec.commands.campaign import campaign_out_or_exit
+
+    with pytest.raises(typer.Exit) as stop:
+        campaign_out_or_exit(out)
+    assert stop.value.exit_code == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1
+    return lines[0]
+
+
+def test_a_mount_point_or_an_unusable_name_is_refused_before_any_room_runs(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A campaign swaps its whole directory in at the end, which a mount point (a Docker volume)
+    cannot take: that, and a name too long for the file system, are refused up front."""
+    import os
+
+    volume = tmp_path / "volume"
+    volume.mkdir()
+    real_ismount = os.path.ismount
+    monkeypatch.setattr(os.path, "ismount", lambda p: os.fspath(p) == str(volume) or real_ismount(p))
+    assert _refusal(volume, capsys) == (
+        f"--out {volume}: {volume} is a mount point, which cannot be swapped for the new tree — "
+        "give a directory inside it"
+    )
+    long = tmp_path / ("a" * 300)
+    assert _refusal(long, capsys).startswith(f"--out {long}: cannot use this path (File name too long) — ")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["volume"]
+
+
+def test_a_missing_compiler_is_a_build_error_with_its_fix(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    from wallspec.verify.targets import BuildError, compile_library
+
+    monkeypatch.setenv("CC", str(tmp_path / "no-cc"))
+    source = tmp_path / "x.c"
+    source.write_text("int x;\n")
+    with pytest.raises(BuildError) as caught:
+        compile_library([source], tmp_path / "libx.so", ["-shared"])
+    assert str(caught.value) == (
+        f"{tmp_path / 'no-cc'}: cannot run it (No such file or directory) — install it (scripts/setup-system), "
+        "or set CC to a C compiler"
+    )
+    assert not (tmp_path / "libx.so").exists()
+
+
+def test_the_local_pool_keeps_a_few_jobs_in_flight_and_the_order() -> None:
+    """A huge batch is not queued whole: a Ctrl-C then finds only a few jobs to cancel."""
+    from wallspec.sim.executor import LocalExecutor
+
+    taken = 0
+
+    def items() -> Any:
+        nonlocal taken
+        for i in range(1000):
+            taken += 1
+            yield i
+
+    with LocalExecutor(2) as pool:
+        results = pool.map(abs, items())
+        assert next(results) == 0
+        assert taken <= 4 * 2 + 1
+        assert list(results) == list(range(1, 1000))

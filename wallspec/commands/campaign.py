@@ -14,7 +14,7 @@ from rich.table import Table
 from wallspec.console import err, out
 from wallspec.spec import Spec
 
-from .common import refuse
+from .common import refuse, refuse_build
 
 if TYPE_CHECKING:
     from wallspec.sim.campaign import Faults, Plots
@@ -54,9 +54,19 @@ ANOTHER = "choose a new directory, or an earlier campaign's output directory"
 def campaign_out_or_exit(out_dir: Path) -> None:
     """Refuse an output the campaign could not write, or would write over something that is not
     a campaign's, before any room runs."""
+    from wallspec.codegen.writer import Refused, check_replaceable
+
     where = f"--out {out_dir}"
-    if out_dir.is_symlink() and not out_dir.exists():
-        refuse("is a symlink to nothing that exists", "point it at a directory, or remove it", file=where)
+    try:
+        check_replaceable(out_dir)
+        _campaign_out(out_dir, where)
+    except Refused as e:
+        refuse(e.what, e.fix, file=where)
+    except OSError as e:  # e.g. a name too long for the file system
+        refuse(f"cannot use this path ({e.strerror})", "choose a shorter or plainer directory path", file=where)
+
+
+def _campaign_out(out_dir: Path, where: str) -> None:
     if out_dir.exists() and not out_dir.is_dir():
         refuse("exists and is not a directory", ANOTHER, file=where)
     if out_dir.is_dir() and any(out_dir.iterdir()):
@@ -142,7 +152,7 @@ def run_campaign_command(
                     what, _, fix = str(e).partition(" — ")
                     refuse(what, fix or "check the address")
         except BuildError as e:
-            refuse(f"cannot build a generated target: {e}", "see the build output above")
+            refuse_build(e)
     ok = result["identical_actions"] and all(t["collisions"] == 0 for t in result["targets"].values())
     if as_json:
         emit(envelope(model, **{k: v for k, v in finite(result).items() if k not in ("spec", "spec_sha256")}))

@@ -72,6 +72,14 @@ def refuse(
     refuse_problems([(error_json(file, line, col, what, fix), f"{where}{what} — {fix}")])
 
 
+def refuse_build(error: Exception, impl: str | None = None) -> NoReturn:
+    """A generated target that does not build: with the build's own fix when it gives one,
+    else the compiler's output, which the message carries."""
+    what, _, fix = str(error).partition(" — ")
+    target = f"{impl}: cannot build the generated target" if impl else "cannot build a generated target"
+    refuse(f"{target}: {what}", fix or "fix what the build output in this message names")
+
+
 def readable_file_or_exit(path: Path, what: str = "a spec YAML file") -> None:
     """Refuse, at 1:1 as the loader would, a path that is not a regular file: a FIFO would
     block the read, a device never end, a symlink loop raise."""

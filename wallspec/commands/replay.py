@@ -9,7 +9,7 @@ import typer
 
 from wallspec.console import err, out
 
-from .common import DEFAULT_SPEC_PATH, emit, envelope, load_or_exit, refuse, writes_or_exit
+from .common import DEFAULT_SPEC_PATH, emit, envelope, load_or_exit, refuse, refuse_build, writes_or_exit
 from .sim import Impl
 
 if TYPE_CHECKING:
@@ -101,7 +101,7 @@ def replay(
         what, _, fix = str(e).partition(" — ")
         refuse(what.removeprefix(f"{bag}: "), fix or "check the bag with `ros2 bag info`", file=str(bag))
     except BuildError as e:
-        refuse(f"{impl}: cannot build the generated target: {e}", "see the build output above")
+        refuse_build(e, impl)
     meta = {"bag_path": str(bag), "topic": topic, "cmd_topic": cmd_topic}
     meta |= {"spec": model.path, "spec_sha256": model.sha256}
     files = render_files(log, names, meta)

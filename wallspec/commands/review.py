@@ -18,7 +18,7 @@ from wallspec.console import err, out
 from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, MAX_LAP_TIME_S
 
 from .campaign import faults_or_exit
-from .common import emit, envelope, load_or_exit, refuse, wellformed_or_exit, writes_or_exit
+from .common import emit, envelope, load_or_exit, refuse, refuse_build, wellformed_or_exit, writes_or_exit
 from .sim import Impl
 
 
@@ -101,7 +101,7 @@ def review(
                     progress=lambda done, _total: bar.update(task, completed=done),
                 )
             except BuildError as e:
-                refuse(f"{impl}: cannot build the generated target: {e}", "see the build output above")
+                refuse_build(e, impl)
             with writes_or_exit(out_dir):
                 written = write(result, out_dir)
     if as_json:

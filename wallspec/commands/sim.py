@@ -20,14 +20,13 @@ from wallspec.spec import Spec
 from wallspec.verify.targets import IMPLEMENTATIONS
 
 from .campaign import MAX_ROOMS, campaign_out_or_exit, executor_or_exit, faults_or_exit, run_campaign_command
-from .common import DEFAULT_SPEC_PATH, emit, envelope, load_or_exit, readable_file_or_exit, refuse
+from .common import DEFAULT_SPEC_PATH, emit, envelope, load_or_exit, readable_file_or_exit, refuse, refuse_build
 from .record import record_path_or_exit, recording_or_exit
 
 if TYPE_CHECKING:
     from wallspec.sim.laps import LapCriteria
 
 WORLDS = builtin_world_names()
-DEFAULT_OUT = Path("reports/campaign")
 Impl = Literal["reference", "python", "c", "rust"]  # IMPLEMENTATIONS, as choices typer lists and checks
 ImplOpt = Annotated[Impl | None, typer.Option("--impl", help="the implementation to run")]
 WorldOpt = Annotated[str, typer.Option("--world", help=f"a built-in world ({', '.join(WORLDS)}) or a world YAML file")]
@@ -53,6 +52,7 @@ def world_or_exit(name: str) -> Any:
 
 
 def sim(
+    ctx: typer.Context,
     spec: Annotated[Path, typer.Argument(help="the spec file (or --spec)", metavar="SPEC")] = DEFAULT_SPEC_PATH,
     world: WorldOpt = "",
     impl: ImplOpt = None,
@@ -70,7 +70,9 @@ def sim(
     lap_coverage: Annotated[
         float | None, typer.Option("--lap-coverage", help="share of the outer wall a lap must pass [default: 0.9]")
     ] = None,
-    out_dir: Annotated[Path, typer.Option("--out", help="campaign: campaign.json and failing rooms")] = DEFAULT_OUT,
+    out_dir: Annotated[Path, typer.Option("--out", help="campaign: campaign.json and failing rooms")] = Path(
+        "reports/campaign"
+    ),
     plots: Annotated[
         Literal["none", "failed", "all"], typer.Option("--plots", help="campaign: plot none | failed | all rooms")
     ] = "none",
@@ -90,19 +92,26 @@ def sim(
     if spec_opt is not None and spec != DEFAULT_SPEC_PATH and spec_opt != spec:
         refuse(f"two specs given: {spec} and --spec {spec_opt}", "give the spec once, as SPEC")
     model = load_or_exit(spec_opt or spec)
+
+    def given(name: str) -> bool:
+        """Was the option on the command line (not merely at its default)?"""
+        source = ctx.get_parameter_source(name)
+        return source is not None and source.name == "COMMANDLINE"
+
     for bad, message, fix in (
         (not (math.isfinite(max_time) and max_time > 0), f"--max-time {max_time}", "use a positive number of seconds"),
         (seed < 0, f"--seed {seed}", "use a whole number >= 0"),
-        (campaign < 0, f"--campaign {campaign}", "use a number of rooms >= 1"),
+        (campaign < 0 or (given("campaign") and campaign == 0), f"--campaign {campaign}: a campaign needs rooms",
+         "use a number of rooms >= 1"),
         (campaign > MAX_ROOMS, f"--campaign {campaign}: at most {MAX_ROOMS} rooms",
          "run several campaigns, each from its own --seed"),
         (run_all and impl is not None, "--all runs every implementation", "drop --impl, or --all"),
         (bool(campaign) and plot is not None, "--plot does not go with --campaign",
          "use --plots failed or --plots all: a campaign draws into --out"),
-        (not campaign and plots != "none", f"--plots {plots} is a campaign option",
+        (not campaign and given("plots"), f"--plots {plots} is a campaign option",
          "add --campaign N, or give --plot DIR for this run"),
-        (not campaign and executor != "local", "--executor is a campaign option", "add --campaign N, or drop it"),
-        (not campaign and out_dir != DEFAULT_OUT, "--out is a campaign option",
+        (not campaign and given("executor"), "--executor is a campaign option", "add --campaign N, or drop it"),
+        (not campaign and given("out_dir"), "--out is a campaign option",
          "add --campaign N, or give --plot DIR or --record FILE for this run"),
         (bool(campaign) and bool(world), "--world does not go with --campaign", "drop --world: a campaign draws rooms"),
         (
@@ -147,7 +156,7 @@ def sim(
                 try:
                     ctl = controller(name, model)
                 except BuildError as e:
-                    refuse(f"{name}: cannot build the generated target: {e}", "see the build output above")
+                    refuse_build(e, name)
                 config = replace(faults.config(seed), criteria=criteria)
                 with recording_or_exit(record, w, ctl, config.lidar, model) as on_scan:
                     result = simulate(
