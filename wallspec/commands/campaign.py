@@ -76,7 +76,7 @@ def _campaign_out(out_dir: Path, where: str) -> None:
         if strangers:
             shown = ", ".join(strangers[:3]) + (f" and {len(strangers) - 3} more" if len(strangers) > 3 else "")
             refuse(f"holds {shown}, which no campaign writes, and a campaign replaces the whole directory",
-                   f"move {'it' if len(strangers) == 1 else 'them'} out, or {ANOTHER[0].lower()}{ANOTHER[1:]}",
+                   f"move {'it' if len(strangers) == 1 else 'them'} out, or {ANOTHER}",
                    file=where)
     parent = out_dir.absolute().parent
     while not parent.exists() and not parent.is_symlink():
