@@ -36,6 +36,27 @@ from wallspec.verify.targets import Target, load_target
 Plots = Literal["none", "failed", "all"]
 PLOTS: tuple[Plots, ...] = ("none", "failed", "all")
 FILES = "_files"  # a record's files (path in the output -> bytes), taken out before the summary
+# All a campaign writes: SUMMARY, and in FAILURES and LAPS world files and plots (sim.plots.FORMATS).
+SUMMARY, FAILURES, LAPS = "campaign.json", "failures", "laps"
+OUTPUT_SUFFIXES = (".yaml", ".png", ".svg")
+
+
+def not_written_by_a_campaign(out_dir: Path) -> list[str]:
+    """Entries of an earlier campaign's output that no campaign writes (sorted), which writing
+    the next one there would delete."""
+    found = []
+    for entry in sorted(out_dir.iterdir()):
+        if entry.name == SUMMARY and entry.is_file():
+            continue
+        if entry.name in (FAILURES, LAPS) and entry.is_dir() and not entry.is_symlink():
+            found += [
+                str(f.relative_to(out_dir))
+                for f in sorted(entry.rglob("*"))
+                if f.is_symlink() or not (f.is_file() and f.suffix in OUTPUT_SUFFIXES and f.parent == entry)
+            ]
+            continue
+        found.append(entry.name)
+    return found
 
 
 @dataclass(frozen=True)
@@ -127,11 +148,11 @@ def run_job(job: Job) -> dict[str, Any]:
     # Files travel back with the record (FILES), so the parent writes them wherever the worker ran.
     record: dict[str, Any] = {"impl": job.impl, **asdict(row), FILES: {}}
     if result.lap_completed and job.plots == "all" and job.failures_dir is not None:
-        record[FILES] |= _plot(result, world, "laps", spec)
+        record[FILES] |= _plot(result, world, LAPS, spec)
     if not result.lap_completed and job.failures_dir is not None:
-        record[FILES][f"failures/{world.name}.yaml"] = dump_world(world).encode()
+        record[FILES][f"{FAILURES}/{world.name}.yaml"] = dump_world(world).encode()
         if job.plots != "none":
-            record[FILES] |= _plot(result, world, "failures", spec)
+            record[FILES] |= _plot(result, world, FAILURES, spec)
         shown = Path(job.failures_dir) / f"{world.name}.yaml"
         record["world_file"] = str(shown)
         record["replay"] = job.faults.replay_command(job.spec_path, str(shown), job.impl, job.seed, job.max_time_s)
@@ -164,7 +185,7 @@ def run_campaign(
     spec = load(spec_path)
     for impl in impls:  # build the native targets once, before the workers start
         controller(impl, spec, generated, build)
-    failures = str(out_dir / "failures") if out_dir is not None else None
+    failures = str(out_dir / FAILURES) if out_dir is not None else None
     jobs = [
         Job(spec_path, impl, seed + i, faults, max_time_s, failures, str(generated), str(build), plots, caster)
         for i in range(count)
@@ -177,7 +198,7 @@ def run_campaign(
     result = _summary(spec.path, spec.sha256, impls, count, seed, faults, records)
     if out_dir is not None:  # written all at once: an interrupted campaign leaves the last one intact
         text = json.dumps(finite(result), indent=2, default=str, allow_nan=False)
-        files["campaign.json"] = (text + "\n").encode()
+        files[SUMMARY] = (text + "\n").encode()
         write_tree(out_dir, files, keep_foreign=False)
     return result
 

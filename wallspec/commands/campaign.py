@@ -46,8 +46,6 @@ def executor_or_exit(address: str) -> str | None:
 
 
 MAX_ROOMS = 100_000  # a campaign's rows are kept in memory until it ends
-CAMPAIGN_DIRS = ("failures", "laps")  # besides campaign.json, all a campaign writes
-CAMPAIGN_SUFFIXES = (".yaml", ".png", ".svg")
 ANOTHER = "choose a new directory, or an earlier campaign's output directory"
 
 
@@ -67,12 +65,14 @@ def campaign_out_or_exit(out_dir: Path) -> None:
 
 
 def _campaign_out(out_dir: Path, where: str) -> None:
+    from wallspec.sim.campaign import SUMMARY, not_written_by_a_campaign
+
     if out_dir.exists() and not out_dir.is_dir():
         refuse("exists and is not a directory", ANOTHER, file=where)
     if out_dir.is_dir() and any(out_dir.iterdir()):
-        if not (out_dir / "campaign.json").is_file():
+        if not (out_dir / SUMMARY).is_file():
             refuse("holds files but no campaign.json: it is not a campaign's output", ANOTHER, file=where)
-        strangers = _not_a_campaigns(out_dir)
+        strangers = not_written_by_a_campaign(out_dir)
         if strangers:
             shown = ", ".join(strangers[:3]) + (f" and {len(strangers) - 3} more" if len(strangers) > 3 else "")
             refuse(f"holds {shown}, which no campaign writes, and a campaign replaces the whole directory",
@@ -85,23 +85,6 @@ def _campaign_out(out_dir: Path, where: str) -> None:
         refuse(f"{parent} is not a directory", "choose a path whose folders are directories", file=where)
     if not os.access(parent, os.W_OK | os.X_OK):
         refuse(f"cannot write into {parent}", "choose a directory you can write to", file=where)
-
-
-def _not_a_campaigns(out_dir: Path) -> list[str]:
-    """Entries of an earlier campaign's output that a campaign does not write (sorted)."""
-    found = []
-    for entry in sorted(out_dir.iterdir()):
-        if entry.name == "campaign.json" and entry.is_file():
-            continue
-        if entry.name in CAMPAIGN_DIRS and entry.is_dir() and not entry.is_symlink():
-            found += [
-                str(f.relative_to(out_dir))
-                for f in sorted(entry.rglob("*"))
-                if f.is_symlink() or not (f.is_file() and f.suffix in CAMPAIGN_SUFFIXES and f.parent == entry)
-            ]
-            continue
-        found.append(entry.name)
-    return found
 
 
 def run_campaign_command(
