@@ -18,7 +18,7 @@ $(STAMP): pyproject.toml
 	@echo "make: setting up $(VENV) with the pinned dependencies (the first time takes a few minutes)"
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install -qq --upgrade pip
-	$(BIN)/pip install --progress-bar off -e '.[dev]'
+	$(BIN)/pip install --progress-bar off -e '.[dev,ros]'
 	rm -f $(VENV)/.installed-*
 	touch $(STAMP)
 

@@ -186,7 +186,7 @@ def actions_digest(actions: NDArray[np.integer[Any]] | list[int]) -> str:
 def simulate(
     world: World,
     robot: RobotConfig,
-    controller: Controller,
+    controller: Controller | Ticker,
     *,
     impl: str,
     seed: int,
@@ -196,7 +196,8 @@ def simulate(
     on_scan: ScanHook | None = None,
 ) -> RunResult:
     """Run ``controller`` in ``world`` until the strict lap or ``max_time_s``; ``on_scan`` is
-    called once per scan, after the controller stepped."""
+    called once per scan, after the controller stepped. A ``Ticker`` alone (one call a scan)
+    is controller enough."""
     cfg = config or SimConfig()
     segments = world.wall_segments()
     start = (world.start.x, world.start.y, world.start.heading_rad)

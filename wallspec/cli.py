@@ -12,7 +12,7 @@ import typer
 from typer._click.exceptions import ClickException, UsageError  # typer's own click
 
 from wallspec import __version__
-from wallspec.commands import check, diff, generate, replay, report, review, sim, table, tune
+from wallspec.commands import check, diff, generate, replay, report, review, ros, sim, table, tune
 from wallspec.commands.common import emit, error_json
 from wallspec.console import problem
 
@@ -27,6 +27,7 @@ COMMANDS: dict[str, Callable[..., Any]] = {
     "replay": replay.replay,
     "review": review.review,
     "tune": tune.tune,
+    "ros": ros.ros,
 }
 
 app = typer.Typer(
@@ -84,8 +85,11 @@ def _usage_error(e: UsageError, args: list[str]) -> int:
 def main() -> None:
     args = sys.argv[1:]
     command = typer.main.get_command(app)
+    ros_args: list[str] = []  # `wallspec ros ... --ros-args ...`, as a launch file runs it: rclpy's
+    if args[:1] == ["ros"] and "--ros-args" in args:
+        args, ros_args = args[: args.index("--ros-args")], args[args.index("--ros-args") :]
     try:
-        code = command.main(args=args, prog_name="wallspec", standalone_mode=False)
+        code = command.main(args=args, prog_name="wallspec", standalone_mode=False, obj=ros_args)
     except UsageError as e:
         code = _usage_error(e, args)
     except ClickException as e:

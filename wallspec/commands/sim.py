@@ -80,11 +80,18 @@ def sim(
     executor: Annotated[
         str, typer.Option("--executor", help="campaign: 'local' (a process pool) or tcp://SCHEDULER:8786 (Dask)")
     ] = "local",
+    ros: Annotated[bool, typer.Option("--ros", help="be a ROS 2 robot: /scan, /odom, /clock out; /cmd_vel in")] = False,
+    real_time: Annotated[
+        bool, typer.Option("--real-time", help="--ros: keep to the wall clock instead of waiting for each command")
+    ] = False,
+    stamped: Annotated[bool, typer.Option("--stamped", help="--ros: /cmd_vel is TwistStamped, not Twist")] = False,
 ) -> None:
     """Closed loop in pymunk: lidar -> classify -> step -> motion, until a strict lap.
     Exit 0 on a strict lap (all of them with --all), 1 otherwise, 2 on bad input.
     With --campaign N: N random rooms for each target (--impl, or python, c and rust with
-    --all or by default), with the given faults; exit 1 on any collision or disagreement."""
+    --all or by default), with the given faults; exit 1 on any collision or disagreement.
+    With --ros: the robot on a ROS 2 graph, driven by whatever answers on /cmd_vel (e.g.
+    `wallspec ros`); lockstep unless --real-time."""
     from wallspec.sim.controllers import controller, robot_from_spec
     from wallspec.sim.run import simulate
     from wallspec.verify.targets import BuildError
@@ -119,9 +126,18 @@ def sim(
             "--lap-coverage does not go with --campaign",
             "drop --lap-coverage: a campaign uses 0.9",
         ),
+        (ros and (run_all or bool(campaign) or impl is not None or record is not None),
+         "--ros drives the robot from /cmd_vel", "drop --impl, --all, --campaign and --record; start "
+         "`wallspec ros --impl c` beside it"),
+        (not ros and (real_time or stamped), f"--{'real-time' if real_time else 'stamped'} is a --ros option",
+         "add --ros, or drop it"),
     ):
         if bad:
             refuse(message, fix)
+    if ros:
+        from .ros import ros_or_exit
+
+        ros_or_exit("wallspec sim --ros")
     if record is not None:
         if run_all or campaign:
             refuse("--record takes one run", "give --world and --impl, without --all or --campaign")
@@ -134,11 +150,11 @@ def sim(
         run_campaign_command(
             model, campaign, seed, None if run_all else impl, faults, max_time, out_dir, plots, address, as_json
         )
-    if not run_all and not impl:
+    if not run_all and not impl and not ros:
         refuse("--impl is required", f"use one of {', '.join(IMPLEMENTATIONS)} (or --all)")
     if not run_all and not world:
         refuse("--world is required", f"use one of {', '.join(WORLDS)}, a world file, or --all")
-    impls: tuple[str, ...] = IMPLEMENTATIONS if run_all else (str(impl),)
+    impls: tuple[str, ...] = () if ros else IMPLEMENTATIONS if run_all else (str(impl),)  # --ros: the graph's
     worlds = [world_or_exit(name) for name in (WORLDS if run_all else (world,))]
     robot = robot_from_spec(model)
     results = []
@@ -150,6 +166,13 @@ def sim(
         console=err,
         disable=as_json and not sys.stderr.isatty(),
     ) as bar:
+        if ros:
+            from .ros import simulate_over_ros
+
+            task = bar.add_task(f"{worlds[0].name} x ros", total=max_time)
+            config = replace(faults.config(seed), criteria=criteria)
+            results.append(simulate_over_ros(model, worlds[0], config, max_time, seed, lockstep=not real_time,
+                                             stamped=stamped, progress=partial(_advance, bar, task)))
         for w in worlds:
             for name in impls:
                 task = bar.add_task(f"{w.name} x {name}", total=max_time)
