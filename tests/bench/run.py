@@ -18,7 +18,10 @@
 - campaign: rooms x targets per CPU-minute against the campaign as it ran when issue 13 was
   measured (that loop, the spec read for every job, failed rooms plotted; target >= 4x), and
   against the same without its plots;
-- checker CPU time at 3..7 sensors (target < 5 s at 7) and on the paper spec (< 0.5 s).
+- checker CPU time at 3..7 sensors (target < 5 s at 7) and on the paper spec (< 0.5 s);
+- ros (with the ros extra): `wallspec ros` scan-to-command latency over DDS on localhost, p50
+  and p99, against the same decisions in-process; the real-time factor of a lockstep lap
+  (`sim --ros` with `wallspec ros --impl c`) against `wallspec sim` in-process.
 
 Figures are the median of several runs; the machine is noisy, so compare the ratios.
 Results also go to build/bench.json.
@@ -511,8 +514,59 @@ def bench_tune() -> None:
            fast["laps"], target="= local search", met=naive["laps"] == fast["laps"])
 
 
+def bench_ros() -> None:
+    """Scan-to-command latency of `wallspec ros` and a lockstep lap over DDS, each process on
+    a fresh domain on localhost; the baselines in-process, in the same run."""
+    import importlib.util
+
+    if importlib.util.find_spec("rclpy") is None:
+        console.print("ros: skipped — install the extra: pip install 'wallspec[ros]'", markup=False)
+        return
+    import numpy as np
+
+    from tests.ros.test_ros_node import recorded_scans
+    from tests.support.ros_graph import Probe, fresh_domain, wallspec_process
+    from wallspec.sim.controllers import controller
+    from wallspec.sim.replay import SectorStepper
+
+    spec = load(ROOT / "spec" / "wall_following.yaml")
+    scans = recorded_scans()[:60] * 5
+    stepper = SectorStepper(controller("c", spec, GENERATED, BUILD))
+    local = []
+    for s in scans:
+        t0 = time.perf_counter()
+        stepper.step(s.ranges, s.angle_min, s.angle_increment)
+        local.append(time.perf_counter() - t0)
+    latency = []
+    with fresh_domain() as env, wallspec_process(env, "ros", "--impl", "c"):
+        probe = Probe(env)
+        try:
+            probe.wait_for_node()
+            for s in scans:
+                sent = time.monotonic()
+                probe.ask(s)
+                latency.append(probe.commands[-1][0] - sent)
+        finally:
+            probe.close()
+    for q in (50, 99):
+        record("ros", f"wallspec ros scan-to-command latency p{q} over DDS (C, {len(scans)} scans)",
+               float(np.percentile(latency, q)) * 1e3, "ms", float(np.percentile(local, q)) * 1e3)
+    wallspec = str(Path(sys.executable).with_name("wallspec"))
+    in_process = subprocess.run([wallspec, "sim", "--world", "simple_room", "--impl", "c", "--json"], cwd=ROOT,
+                                capture_output=True, text=True, check=True)
+    with fresh_domain() as env, wallspec_process(env, "ros", "--impl", "c", "--ros-args", "-p",
+                                                 "use_sim_time:=true"), \
+            wallspec_process(env, "sim", "--ros", "--world", "simple_room", "--json") as sim:
+        stdout, _ = sim.communicate(timeout=600)
+    over_dds, alone = json.loads(stdout)["runs"][0], json.loads(in_process.stdout)["runs"][0]
+    assert over_dds["actions_sha256"] == alone["actions_sha256"], "the lap over DDS is not the in-process lap"
+    record("ros", "simple_room: real-time factor of a lockstep lap over DDS (C node)", over_dds["real_time_factor"],
+           "x", alone["real_time_factor"])
+
+
 SECTIONS = (
-    bench_checker, bench_loader, bench_firmware, bench_host, bench_sim, bench_campaign, bench_review, bench_tune
+    bench_checker, bench_loader, bench_firmware, bench_host, bench_sim, bench_campaign, bench_review, bench_tune,
+    bench_ros,
 )
 
 

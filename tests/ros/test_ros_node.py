@@ -111,3 +111,16 @@ def test_bad_scans_get_a_zero_twist_and_sigterm_a_last_one(ros_env: dict[str, st
     for problem in bad:
         assert sum(problem in line for line in stderr.splitlines()) == 1, (problem, stderr)
     assert "stopped by SIGTERM" in stderr
+
+
+@pytest.mark.parametrize(("args", "said"), [
+    (["--ros-args", "-p", "impl:=fortran"], "parameter impl 'fortran': no such implementation"),
+    (["--ros-args", "-p", "watchdog_s:=1"], "give it a float, as in -p watchdog_s:=0.5"),
+    (["--ros-args", "-p", "foo"], "cannot join the ROS 2 graph"),
+    (["--scan", "bad%topic"], "give a ROS topic name"),
+])
+def test_bad_settings_are_one_line_and_exit_2(ros_env: dict[str, str], args: list[str], said: str) -> None:
+    with wallspec_process(ros_env, "ros", *args) as node:
+        _, stderr = node.communicate(timeout=60)
+    assert node.returncode == 2
+    assert said in stderr and "Traceback" not in stderr

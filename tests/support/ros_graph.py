@@ -63,6 +63,7 @@ class Probe:
     """The test's node: LaserScans out on /scan, Twists (or TwistStamped) and decisions in."""
 
     def __init__(self, env: dict[str, str], stamped: bool = False) -> None:
+        os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = env["ROS_AUTOMATIC_DISCOVERY_RANGE"]  # rcl reads it at init
         self.context = Context()
         rclpy.init(context=self.context, domain_id=int(env["ROS_DOMAIN_ID"]),
                    signal_handler_options=SignalHandlerOptions.NO)

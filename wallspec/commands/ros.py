@@ -21,6 +21,7 @@ if TYPE_CHECKING:
     from wallspec.sim.replay import ScanStepper
     from wallspec.sim.run import ProgressFn, RunResult, SimConfig
     from wallspec.sim.world import World
+    from wallspec.verify.targets import Target
 
 #: Seconds `sim --ros` waits for a controller to appear on the graph.
 CONTROLLER_WAIT_S = 60.0
@@ -57,6 +58,7 @@ def ros(
         refuse(f"--watchdog {watchdog}", "use a positive number of seconds, e.g. 0.5 (five periods of a 10 Hz lidar)")
     ros_or_exit("wallspec ros")
     model = load_or_exit(spec)
+    from wallspec.ros.graph import GraphError
     from wallspec.ros.node import NodeError, NodeSettings, run_node
 
     defaults = NodeSettings(impl, scan, cmd, decision, stamped, watchdog)
@@ -73,7 +75,7 @@ def ros(
     try:
         run_node(defaults, lambda name: stepper_or_exit(name, model), {a.code: a.name for a in model.actions},
                  ros_args, ready)
-    except NodeError as e:
+    except (NodeError, GraphError) as e:
         what, _, fix = str(e).partition(" — ")
         refuse(what, fix)
 
@@ -104,27 +106,48 @@ def simulate_over_ros(
     progress: ProgressFn,
 ) -> RunResult:
     """One run of ``world`` whose controller is whatever answers on /cmd_vel."""
-    from wallspec.ros.graph import joined
-    from wallspec.ros.robot import NODE_NAME, RosRobot, RosTimeout
+    from wallspec.ros.graph import GraphError, joined
+    from wallspec.ros.robot import RosTimeout
+    from wallspec.verify.targets import BuildError, load_target
+
+    try:
+        judge = load_target("python", model)  # k of each scan, for the run's log: the generated perception
+    except BuildError as e:
+        refuse_build(e, "python")
+    try:
+        with joined():
+            return _lap(model, world, config, max_time_s, seed, judge, lockstep, stamped, progress)
+    except (GraphError, RosTimeout) as e:
+        what, _, fix = str(e).partition(" — ")
+        refuse(what, fix)
+
+
+def _lap(
+    model: Spec,
+    world: World,
+    config: SimConfig,
+    max_time_s: float,
+    seed: int,
+    judge: Target,
+    lockstep: bool,
+    stamped: bool,
+    progress: ProgressFn,
+) -> RunResult:
+    from rclpy.node import Node
+
+    from wallspec.ros.robot import NODE_NAME, RosRobot
     from wallspec.sim.controllers import declared_motions, robot_from_spec
     from wallspec.sim.run import simulate
-    from wallspec.verify.targets import Reference
 
     steered = model.code(model.motion.follow_action) if model.motion is not None else None
-    mode = "lockstep" if lockstep else "real-time"
-    with joined():
-        from rclpy.node import Node
-
-        node = Node(NODE_NAME)
-        try:
-            robot = RosRobot(node, world, config.lidar, Reference(model), declared_motions(model), steered,
-                             lockstep=lockstep, stamped=stamped)
-            with err.status("sim --ros: waiting for a controller on /scan and /cmd_vel"):
-                robot.wait_for_controller(CONTROLLER_WAIT_S)
-            return simulate(world, robot_from_spec(model), robot, impl=f"ros {mode}", seed=seed,
-                            max_time_s=max_time_s, progress=progress, config=config, on_scan=robot)
-        except RosTimeout as e:
-            what, _, fix = str(e).partition(" — ")
-            refuse(what, fix)
-        finally:
-            node.destroy_node()
+    node = Node(NODE_NAME)
+    try:
+        robot = RosRobot(node, world, config.lidar, judge, declared_motions(model), steered, lockstep=lockstep,
+                         stamped=stamped)
+        with err.status("sim --ros: waiting for a controller on /scan and /cmd_vel"):
+            robot.wait_for_controller(CONTROLLER_WAIT_S)
+        mode = "lockstep" if lockstep else "real-time"
+        return simulate(world, robot_from_spec(model), robot, impl=f"ros {mode}", seed=seed, max_time_s=max_time_s,
+                        progress=progress, config=config, on_scan=robot)
+    finally:
+        node.destroy_node()

@@ -18,6 +18,7 @@ from typing import Any
 import rclpy
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Twist, TwistStamped
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rclpy.signals import SignalHandlerOptions
 
@@ -29,10 +30,21 @@ COMMAND_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
+class GraphError(Exception):
+    """rclpy refused to start (bad ``--ros-args``, a bad ROS_DOMAIN_ID); one line, what and fix."""
+
+
 @contextmanager
 def joined(args: Sequence[str] = ()) -> Iterator[None]:
     """rclpy initialised for the block (``args``: a launch file's ``--ros-args ...``)."""
-    rclpy.init(args=["wallspec", *args], signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        rclpy.init(args=["wallspec", *args], signal_handler_options=SignalHandlerOptions.NO)
+    except _rclpy.RCLError as e:
+        detail = str(e).split(", at ")[0]  # rcl appends its source locations
+        raise GraphError(
+            f"cannot join the ROS 2 graph: {detail} — check the arguments after --ros-args (-p name:=value, "
+            "-r from:=to) and ROS_DOMAIN_ID (a number from 0 to 232)"
+        ) from None
     try:
         yield
     finally:

@@ -109,7 +109,7 @@ class RosRobot:
         self.node = node
         self.lockstep = lockstep
         self._lidar = lidar
-        self._judge = judge  # the spec's reference perception, for k
+        self._judge = judge  # a perception of the spec, for the k the run logs
         self._motions = dict(motions)
         self._steered = steered
         self._timeout_s = answer_timeout_s
