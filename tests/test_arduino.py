@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 
 from tests.conftest import PAPER, ROOT
+from wallspec.spec import load
 
 LIBRARY = ROOT / "generated" / "c"
 SKETCH = LIBRARY / "examples" / "WallFollow" / "WallFollow.ino"
@@ -98,3 +99,33 @@ def test_the_example_sketch_builds_for_the_mega_2560(tmp_path: Path) -> None:
     size = subprocess.run(["avr-size", "-A", str(elf)], capture_output=True, text=True, check=True).stdout
     text = int(next(line.split()[1] for line in size.splitlines() if line.startswith(".text")))
     assert 0 < text < 253952  # fits the Mega's flash beside its bootloader (boards.txt maximum_size)
+
+
+# The library's source compiled as C++, as PlatformIO and some Arduino set-ups do, in the
+# dialects a firmware build meets: avr-gcc 5.4's default C++ (gnu++98), the IDE's gnu++11,
+# and a host C++11 build; pedantic, every warning an error.
+CXX_BUILDS = {
+    "avr-gnu++98": ["avr-g++", "-std=gnu++98", "-mmcu=atmega2560", "-Os"],
+    "avr-gnu++11": ["avr-g++", "-std=gnu++11", "-mmcu=atmega2560", "-Os"],
+    "host-c++11": ["g++", "-std=c++11"],
+}
+
+
+@pytest.mark.parametrize("build", CXX_BUILDS, ids=list(CXX_BUILDS))
+def test_the_library_compiles_as_cpp(build: str, tmp_path: Path) -> None:
+    compiler = CXX_BUILDS[build]
+    if shutil.which(compiler[0]) is None:
+        pytest.skip(f"needs {compiler[0]}")
+    counter = load(PAPER).counter
+    # A sketch that includes <stdint.h> itself first (as <Arduino.h> does) still gets the counter's limits.
+    user = tmp_path / "user.cpp"
+    user.write_text(
+        "#include <stdint.h>\n"
+        '#include "wallfollow.h"\n'
+        f"typedef char fx_min_holds[(WF_FX_MIN == {counter.min}) ? 1 : -1];\n"
+        f"typedef char fx_max_holds[(WF_FX_MAX == {counter.max}) ? 1 : -1];\n"
+        "int8_t wf_test_fx_span(void) { return (int8_t)(WF_FX_MAX + WF_FX_MIN); }\n"
+    )
+    strict = [*compiler, "-Wall", "-Wextra", "-Werror", "-pedantic", "-I", str(LIBRARY), "-c"]
+    run([*strict, "-x", "c++", str(LIBRARY / "wallfollow.c"), "-o", str(tmp_path / "wallfollow.o")])
+    run([*strict, str(user), "-o", str(tmp_path / "user.o")])

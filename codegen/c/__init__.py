@@ -32,9 +32,11 @@ def emit(view: View) -> dict[str, str]:
         # The batch loop's fx: a narrow counter is held as an int, which needs no sign extension a step.
         "fx_local": "int" if bits < 32 else fx_type,
         "full_width": full,
-        # INT*_MIN spelled so it is an int-typed constant expression of the right width.
-        "fx_min": f"INT{width}_MIN" if full else str(counter.min),
-        "fx_max": f"INT{width}_MAX" if full else str(counter.max),
+        # Literals, not INT*_MIN/MAX: avr-libc's C++ mode (before C++11) defines those only with
+        # __STDC_LIMIT_MACROS before <stdint.h>, which a sketch may include first. Spelled as
+        # <stdint.h> does, so each has its type: int, or long where int is 16 bits.
+        "fx_min": f"(-{2 ** (width - 1) - 1} - 1)" if full else str(counter.min),
+        "fx_max": str(2 ** (width - 1) - 1) if full else str(counter.max),
         # The flat table index fits a byte up to 16 states: cheaper on an 8-bit MCU.
         "index_type": "uint8_t" if len(view.spec.states) ** 2 <= 256 else "uint16_t",
     }

@@ -64,8 +64,8 @@ extern "C" {
 #define WF_STATE_DEAD_END ((uint8_t)8)
 
 /* The rotation counter fx: 8 bits, saturating; fx >= 0 means clockwise. */
-#define WF_FX_MIN (INT8_MIN)
-#define WF_FX_MAX (INT8_MAX)
+#define WF_FX_MIN ((-127 - 1))
+#define WF_FX_MAX (127)
 
 typedef struct {
     uint8_t k1;  /* previous state */

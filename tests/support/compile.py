@@ -1,5 +1,6 @@
 """The C dialects every generated tree must compile in: C99 and GNU C, as C++ (the header
-invites inclusion from C++ through `extern "C"`), and for the ATmega2560."""
+invites inclusion from C++ through `extern "C"`, and PlatformIO and some Arduino set-ups
+compile the source itself as C++), and for the ATmega2560, as C and as C++."""
 
 from __future__ import annotations
 
@@ -14,7 +15,11 @@ DIALECTS: dict[str, list[str]] = {
     "c99": ["gcc", *C_FLAGS],
     "gnu99": ["gcc", "-std=gnu99", *WARNINGS],
     "c++": ["g++", "-x", "c++", "-std=c++17", *WARNINGS],
+    "c++11": ["g++", "-x", "c++", "-std=c++11", *WARNINGS],
     "avr": ["avr-gcc", *C_FLAGS, "-mmcu=atmega2560", "-Os"],
+    # avr-gcc 5.4's default C++ (gnu++98): avr-libc's <stdint.h> then leaves INT8_MAX and the
+    # other limit macros out unless __STDC_LIMIT_MACROS is defined first.
+    "avr-c++": ["avr-g++", "-x", "c++", "-std=gnu++98", *WARNINGS, "-mmcu=atmega2560", "-Os"],
 }
 
 
