@@ -8,19 +8,27 @@ topic                  schema                      what
 ``/scan``              sensor_msgs/msg/LaserScan   every scan, in frame ``base_link``
 ``/tf``                tf2_msgs/msg/TFMessage      the robot pose, ``map`` -> ``base_link``
 ``/cmd_vel``           geometry_msgs/msg/Twist     the velocity command held until the next scan
+``/odom``              nav_msgs/msg/Odometry       the same pose and command, ``map`` -> ``base_link``
 ``/wallspec/decision`` wallspec.Decision (JSON)    k, k1, f_x and the action of every scan
 ``/walls``             foxglove.SceneUpdate (JSON) the world's walls, once, in frame ``map``
 =====================  ==========================  =========================================
 
-Message times are simulated time from 0. Use :class:`McapRecorder` as ``simulate``'s
-``on_scan`` hook; it reads f_x from the controller (k1 and f_x are the history the scan's
-action was decided with).
+The header's profile is ``ros2``. Message times are simulated time from 0. Use
+:class:`McapRecorder` as ``simulate``'s ``on_scan`` hook; it reads f_x from the controller (k1
+and f_x are the history the scan's action was decided with).
+
+Recording must not slow a run much (``make bench``: at most 3x), and serializing four ROS
+messages a scan with rosbags would cost several times the scan itself. Every scan's messages
+have the same layout, so rosbags serializes each type once, from :func:`ros_messages` of a
+sample of marker values, and each scan writes its own values where the markers are
+(:class:`ScanLayouts`); :func:`ros_messages` stays the reference the recording is tested against.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import struct
 from collections.abc import Mapping
 from pathlib import Path
 from types import TracebackType
@@ -56,6 +64,7 @@ ROS_TYPES = {
     "/scan": "sensor_msgs/msg/LaserScan",
     "/tf": "tf2_msgs/msg/TFMessage",
     "/cmd_vel": "geometry_msgs/msg/Twist",
+    "/odom": "nav_msgs/msg/Odometry",
 }
 _TYPESTORE = get_typestore(Stores.ROS2_HUMBLE)
 
@@ -75,14 +84,18 @@ class McapRecorder:
         lidar: LidarConfig,
         action_names: Mapping[int, str],
     ) -> None:
-        self._writer = Writer(stream)
+        # Unchunked: the chunk builder and compression cost more than the whole simulated scan (the
+        # ranges hardly compress); readers and Foxglove read an unchunked file front to back.
+        self._writer = Writer(stream, use_chunking=False)
         self._controller = controller
         self._fx = controller.fx  # the history the next scan is decided with
         self._lidar = lidar
         self._names = dict(action_names)
         self._world = world
         w = self._writer
-        w.start(profile="", library="wallspec")
+        self._layouts: dict[int, ScanLayouts] = {}  # by beam count
+        self._decisions: dict[int, bytes] = {}  # action code -> the decision's JSON up to its scan values
+        w.start(profile="ros2", library="wallspec")
         self._channels: dict[str, int] = {}
         for topic, msgtype in ROS_TYPES.items():
             msgdef, _ = _TYPESTORE.generate_msgdef(msgtype, ros_version=2)
@@ -109,10 +122,6 @@ class McapRecorder:
 
     def _json(self, topic: str, t_ns: int, body: Any) -> None:
         data = json.dumps(body, separators=(",", ":"), allow_nan=False).encode()
-        self._writer.add_message(self._channels[topic], log_time=t_ns, publish_time=t_ns, data=data)
-
-    def _ros(self, topic: str, t_ns: int, msg: object) -> None:
-        data = bytes(_TYPESTORE.serialize_cdr(msg, ROS_TYPES[topic]))
         self._writer.add_message(self._channels[topic], log_time=t_ns, publish_time=t_ns, data=data)
 
     def _walls(self) -> dict[str, Any]:
@@ -146,24 +155,99 @@ class McapRecorder:
     def __call__(self, sample: ScanSample) -> None:
         """The ``simulate(on_scan=...)`` hook."""
         t_ns = _ns(sample.t_s)
-        for topic, msg in ros_messages(sample, self._lidar).items():
-            self._ros(topic, t_ns, msg)
-        decision = {
-            "scan": sample.index,
-            "k": sample.k,
-            "k1": sample.k1,
-            "fx": self._fx,
-            "action": sample.action,
-            "action_name": self._names.get(sample.action, str(sample.action)),
-        }
-        self._json("/wallspec/decision", t_ns, decision)
+        n = len(sample.ranges)
+        layouts = self._layouts.get(n) or self._layouts.setdefault(n, ScanLayouts(n, self._lidar))
+        add = self._writer.add_message
+        for topic, data in layouts.messages(sample).items():
+            add(self._channels[topic], t_ns, data, t_ns)
+        # json.dumps of {scan, k, k1, fx, action, action_name}, compact, with the name's JSON made once per action.
+        decision = b'{"scan":%d,"k":%d,"k1":%d,"fx":%d,"action":%d,"action_name":%s}' % (
+            sample.index,
+            sample.k,
+            sample.k1,
+            self._fx,
+            sample.action,
+            self._action_name_json(sample.action),
+        )
+        add(self._channels["/wallspec/decision"], t_ns, decision, t_ns)
         self._fx = self._controller.fx
+
+    def _action_name_json(self, code: int) -> bytes:
+        name = self._decisions.get(code)
+        if name is None:
+            name = self._decisions[code] = json.dumps(self._names.get(code, str(code))).encode()
+        return name
+
+
+# Marker values for the layouts: distinct enough that each occurs once in a message's bytes.
+_MARK_T_S = 324_508_639.038_177_486
+_MARK_POSE = (-1234.567_890_123, 9876.543_210_987, 2.345_678_901)  # x, y, heading
+_MARK_V, _MARK_OMEGA = -31.415_926_535, 27.182_818_284
+_VALUES = ("sec", "nanosec", "x", "y", "qz", "qw", "v", "omega")  # what _values returns, in order
+_FORMATS = ("<i", "<I", "<d", "<d", "<d", "<d", "<d", "<d")
+_CARRIED = {  # the values of a scan each message carries, besides the ranges of /scan
+    "/scan": ("sec", "nanosec"),
+    "/tf": ("sec", "nanosec", "x", "y", "qz", "qw"),
+    "/cmd_vel": ("v", "omega"),
+    "/odom": _VALUES,
+}
+Values = tuple[int, int, float, float, float, float, float, float]
+
+
+def _values(t_s: float, pose: tuple[float, float, float], v: float, omega: float) -> Values:
+    """The values a scan's messages carry (see _VALUES), as :func:`ros_messages` computes them."""
+    sec, nanosec = divmod(_ns(t_s), 1_000_000_000)
+    x, y, heading = pose
+    return sec, nanosec, x, y, math.sin(heading / 2), math.cos(heading / 2), v, omega
+
+
+def _offset(data: bytes, packed: bytes, what: str) -> int:
+    at = data.find(packed)
+    if at < 0 or data.find(packed, at + 1) >= 0:
+        raise AssertionError(f"the marker of {what} is not in the serialized message exactly once")
+    return at
+
+
+class ScanLayouts:
+    """Each topic's CDR bytes for an ``n``-beam scan, serialized once by rosbags from marker
+    values, and where each of a scan's values sits in them."""
+
+    def __init__(self, n: int, lidar: LidarConfig) -> None:
+        marks = _values(_MARK_T_S, _MARK_POSE, _MARK_V, _MARK_OMEGA)
+        ranges = np.arange(n, dtype=np.float64) + 0.25  # exact in float32
+        sample = ScanSample(0, _MARK_T_S, _MARK_POSE, ranges, 0, 0, 0, _MARK_V, _MARK_OMEGA)
+        self.plan: list[tuple[str, bytes, list[tuple[Any, int, int]]]] = []  # topic, template, (pack_into, at, value)
+        for topic, msg in ros_messages(sample, lidar).items():
+            data = bytes(_TYPESTORE.serialize_cdr(msg, ROS_TYPES[topic]))
+            places = []
+            for name in _CARRIED[topic]:
+                i = _VALUES.index(name)
+                packer = struct.Struct(_FORMATS[i])
+                places.append((packer.pack_into, _offset(data, packer.pack(marks[i]), f"{topic} {name}"), i))
+            self.plan.append((topic, data, places))
+        packed = ranges.astype("<f4").tobytes()
+        start = _offset(self.plan[0][1], packed, "/scan ranges")
+        self.ranges = slice(start, start + len(packed))
+
+    def messages(self, sample: ScanSample) -> dict[str, bytes]:
+        """The sample's messages by topic, byte for byte what rosbags makes of :func:`ros_messages`."""
+        values = _values(sample.t_s, sample.pose, sample.v_mps, sample.omega_radps)
+        out = {}
+        for topic, template, places in self.plan:
+            data = bytearray(template)
+            for pack_into, at, i in places:
+                pack_into(data, at, values[i])
+            if topic == "/scan":
+                data[self.ranges] = np.asarray(sample.ranges, dtype="<f4").tobytes()
+            out[topic] = bytes(data)
+        return out
 
 
 def ros_messages(sample: ScanSample, lidar: LidarConfig) -> dict[str, object]:
-    """One scan's ROS 2 messages, by topic: the LaserScan, the pose as TF and the Twist."""
+    """One scan's ROS 2 messages, by topic: the LaserScan, the pose as TF, the Twist, and
+    both as Odometry."""
     types = _TYPESTORE.types
-    sec, nanosec = divmod(_ns(sample.t_s), 1_000_000_000)
+    sec, nanosec, x, y, qz, qw, _, _ = _values(sample.t_s, sample.pose, sample.v_mps, sample.omega_radps)
     stamp = types["builtin_interfaces/msg/Time"](sec=sec, nanosec=nanosec)
     header = types["std_msgs/msg/Header"]
     n = len(sample.ranges)
@@ -180,17 +264,29 @@ def ros_messages(sample: ScanSample, lidar: LidarConfig) -> dict[str, object]:
         ranges=np.asarray(sample.ranges, dtype=np.float32),
         intensities=np.zeros(0, dtype=np.float32),
     )
-    x, y, heading = sample.pose
     vector3, quaternion = types["geometry_msgs/msg/Vector3"], types["geometry_msgs/msg/Quaternion"]
+    rotation = quaternion(x=0.0, y=0.0, z=qz, w=qw)
     transform = types["geometry_msgs/msg/TransformStamped"](
         header=header(stamp=stamp, frame_id=MAP_FRAME),
         child_frame_id=ROBOT_FRAME,
         transform=types["geometry_msgs/msg/Transform"](
             translation=vector3(x=x, y=y, z=0.0),
-            rotation=quaternion(x=0.0, y=0.0, z=math.sin(heading / 2), w=math.cos(heading / 2)),
+            rotation=rotation,
         ),
     )
     twist = types["geometry_msgs/msg/Twist"](
         linear=vector3(x=sample.v_mps, y=0.0, z=0.0), angular=vector3(x=0.0, y=0.0, z=sample.omega_radps)
     )
-    return {"/scan": scan, "/tf": types["tf2_msgs/msg/TFMessage"](transforms=[transform]), "/cmd_vel": twist}
+    odometry = types["nav_msgs/msg/Odometry"](
+        header=header(stamp=stamp, frame_id=MAP_FRAME),
+        child_frame_id=ROBOT_FRAME,
+        pose=types["geometry_msgs/msg/PoseWithCovariance"](
+            pose=types["geometry_msgs/msg/Pose"](
+                position=types["geometry_msgs/msg/Point"](x=x, y=y, z=0.0), orientation=rotation
+            ),
+            covariance=np.zeros(36),  # the simulator's own pose: exact
+        ),
+        twist=types["geometry_msgs/msg/TwistWithCovariance"](twist=twist, covariance=np.zeros(36)),
+    )
+    tf = types["tf2_msgs/msg/TFMessage"](transforms=[transform])
+    return {"/scan": scan, "/tf": tf, "/cmd_vel": twist, "/odom": odometry}

@@ -15,6 +15,7 @@
   and Python perceive_ex against coding every reading and perceive_mm;
 - sim: real-time factor of a full lap against the loop before (numpy lidar, the physics hold in
   Python, three controller calls a scan), and `wallspec sim` start-up;
+- record: a lap recorded with `sim --record` (MCAP) against the same lap without (target <= 3x);
 - campaign: rooms x targets per CPU-minute against the campaign as it ran when issue 13 was
   measured (that loop, the spec read for every job, failed rooms plotted; target >= 4x), and
   against the same without its plots;
@@ -368,6 +369,39 @@ def bench_sim() -> None:
     record("sim", "wallspec sim start-up (0.1 s run, C)", startup, "s", imports)
 
 
+def bench_record() -> None:
+    """`wallspec sim --record`: a full lap of simple_room with the C controller, written as MCAP
+    into a file, against the same lap without recording; runs interleaved, medians compared."""
+    from wallspec.sim.controllers import controller, robot_from_spec
+    from wallspec.sim.record import McapRecorder
+    from wallspec.sim.run import SimConfig, simulate
+    from wallspec.sim.world import builtin_world
+
+    spec = load(ROOT / "spec" / "wall_following.yaml")
+    robot, world, config = robot_from_spec(spec), builtin_world("simple_room"), SimConfig()
+    names = {a.code: a.name for a in spec.actions}
+
+    def lap(path: Path | None) -> float:
+        ctl = controller("c", spec, GENERATED, BUILD)
+        start = time.perf_counter()
+        with contextlib.ExitStack() as stack:
+            hook = None
+            if path is not None:  # the recording opened and finished inside the timing, as --record does
+                hook = stack.enter_context(McapRecorder(stack.enter_context(path.open("wb")), world, ctl,
+                                                        config.lidar, names))
+            simulate(world, robot, ctl, impl="c", seed=0, max_time_s=900.0, config=config, on_scan=hook)
+        return time.perf_counter() - start
+
+    times: dict[str, list[float]] = {"plain": [], "recorded": []}
+    with tempfile.TemporaryDirectory() as tmp:
+        for _ in range(9):
+            times["plain"].append(lap(None))
+            times["recorded"].append(lap(Path(tmp) / "run.mcap"))
+    plain, recorded = statistics.median(times["plain"]), statistics.median(times["recorded"])
+    record("record", "a lap with --record (simple_room, C) against the same lap without", recorded, "s", plain,
+           "<= 3x", recorded <= 3 * plain)
+
+
 def _simulate_before(world: Any, robot: Any, ctl: Any, **kwargs: Any) -> Any:
     """simulate() as the loop ran when issue 13 was measured: the physics hold in Python and
     three controller calls a scan (the caster is the job's)."""
@@ -512,7 +546,8 @@ def bench_tune() -> None:
 
 
 SECTIONS = (
-    bench_checker, bench_loader, bench_firmware, bench_host, bench_sim, bench_campaign, bench_review, bench_tune
+    bench_checker, bench_loader, bench_firmware, bench_host, bench_sim, bench_record, bench_campaign, bench_review,
+    bench_tune,
 )
 
 

@@ -10,12 +10,18 @@ from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from mcap.reader import make_reader
 from rosbags.typesys import Stores, get_typestore
 
 from tests.conftest import ROOT
 from tests.support.cli_server import CliServer
+from wallspec.sim.lidar import LidarConfig
+from wallspec.sim.record import ROS_TYPES, ScanLayouts, ros_messages
+from wallspec.sim.run import ScanSample
 from wallspec.sim.world import resolve_world
 
 ROS2 = get_typestore(Stores.ROS2_HUMBLE)
@@ -23,6 +29,7 @@ EXPECTED_CHANNELS = {
     "/scan": ("sensor_msgs/msg/LaserScan", "ros2msg", "cdr"),
     "/tf": ("tf2_msgs/msg/TFMessage", "ros2msg", "cdr"),
     "/cmd_vel": ("geometry_msgs/msg/Twist", "ros2msg", "cdr"),
+    "/odom": ("nav_msgs/msg/Odometry", "ros2msg", "cdr"),
     "/wallspec/decision": ("wallspec.Decision", "jsonschema", "json"),
     "/walls": ("foxglove.SceneUpdate", "jsonschema", "json"),
 }
@@ -90,6 +97,21 @@ def test_messages_decode_to_the_run(recorded: tuple[dict[str, Any], Path]) -> No
     twists = [decode(data, "geometry_msgs/msg/Twist") for _, data in msgs["/cmd_vel"]]
     forward = [d["action_name"] == "forward" for d in decisions]
     assert [t.linear.x > 0 for t in twists] == forward
+    odometry = [decode(data, "nav_msgs/msg/Odometry") for _, data in msgs["/odom"]]
+    assert [t for t, _ in msgs["/odom"]] == [t for t, _ in msgs["/scan"]]
+    first = odometry[0]
+    assert (first.header.frame_id, first.child_frame_id) == ("map", "base_link")
+    assert (first.pose.pose.position.x, first.pose.pose.position.y) == (
+        tf.transform.translation.x,
+        tf.transform.translation.y,
+    )
+    assert (first.pose.pose.orientation.z, first.pose.pose.orientation.w) == (
+        tf.transform.rotation.z,
+        tf.transform.rotation.w,
+    )
+    assert [(o.twist.twist.linear.x, o.twist.twist.angular.z) for o in odometry] == [
+        (t.linear.x, t.angular.z) for t in twists
+    ]
     scene = json.loads(msgs["/walls"][0][1])
     (entity,) = scene["entities"]
     assert entity["frame_id"] == "map" and len(entity["lines"]) == len(world.walls) + len(world.segments)
@@ -134,3 +156,42 @@ def test_a_json_channel_is_the_wrong_type_for_a_scan(
 ) -> None:
     done = cli.run("replay", str(recorded[1]), "--topic", "/walls", "--out", str(tmp_path / "out"), cwd=ROOT)
     assert done.returncode == 2 and "topic /walls is foxglove.SceneUpdate, not sensor_msgs/msg/LaserScan" in done.stderr
+
+
+def test_the_header_profile_is_ros2(recorded: tuple[dict[str, Any], Path]) -> None:
+    with recorded[1].open("rb") as f:
+        header = make_reader(f).get_header()
+    assert (header.profile, header.library) == ("ros2", "wallspec")
+
+
+@pytest.mark.parametrize("name", ["x.json", "run.bag", "run"])
+def test_record_refuses_a_name_that_is_not_mcap(cli: CliServer, tmp_path: Path, name: str) -> None:
+    path = tmp_path / name
+    done = cli.run("sim", "--world", "corners", "--impl", "python", "--max-time", "1", "--record", str(path), cwd=ROOT)
+    assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1, done.stderr
+    assert f"--record {path}: " in done.stderr and ".mcap" in done.stderr and "Traceback" not in done.stderr
+    assert list(tmp_path.iterdir()) == []  # nothing written
+
+
+finite = st.floats(-1e6, 1e6, allow_nan=False)
+reading = st.one_of(st.floats(0.0, 100.0), st.just(math.inf), st.just(math.nan), st.just(0.0))
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    t_s=st.floats(0.0, 1e6),
+    pose=st.tuples(finite, finite, st.floats(-1e3, 1e3)),
+    v=finite,
+    omega=finite,
+    ranges=st.lists(reading, min_size=1, max_size=400),
+    rate_hz=st.sampled_from([5.0, 10.0, 40.0]),
+)
+def test_a_scans_messages_are_byte_for_byte_what_rosbags_serializes(
+    t_s: float, pose: tuple[float, float, float], v: float, omega: float, ranges: list[float], rate_hz: float
+) -> None:
+    lidar = LidarConfig(rate_hz=rate_hz)
+    sample = ScanSample(7, t_s, pose, np.asarray(ranges), 1, 2, 3, v, omega)
+    expected = {
+        topic: bytes(ROS2.serialize_cdr(msg, ROS_TYPES[topic])) for topic, msg in ros_messages(sample, lidar).items()
+    }
+    assert ScanLayouts(len(ranges), lidar).messages(sample) == expected
