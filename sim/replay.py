@@ -6,6 +6,9 @@ the decision. :class:`SectorStepper` runs the chosen implementation's generated 
 simulator does: its perception (``wf_perceive_ex`` in C and Rust, ``perceive_ex`` in Python,
 the spec's sectors and ``sensing.beams`` policy), its step, and its velocity command.
 
+A lidar mounted rotated reports its beams' angles in its own frame; ``mount_yaw_rad`` (see
+:mod:`sim.mount`) turns them into the robot's before the perception sees them.
+
 When the bag holds velocity commands, each scan is paired with the first command recorded
 at or after it and before the next scan (the command that answered it), the command is read
 back as the action whose motion it matches, and every scan where that differs from the rule
@@ -119,11 +122,12 @@ def replay(
     motions: Mapping[int, tuple[float, float]],
     action_names: Mapping[int, str],
     steered: int | None = None,
+    mount_yaw_rad: float = 0.0,
 ) -> ReplayLog:
-    """Run ``stepper`` over every scan; ``motions`` (the spec's action code -> declared (v,
-    omega)) reads the recorded commands back as actions, ``steered`` (the follow action's code)
-    with any omega."""
-    decisions = [stepper.step(s.ranges, s.angle_min, s.angle_increment) for s in recording.scans]
+    """Run ``stepper`` over every scan, its angles turned by ``mount_yaw_rad`` into the base
+    frame; ``motions`` (the spec's action code -> declared (v, omega)) reads the recorded
+    commands back as actions, ``steered`` (the follow action's code) with any omega."""
+    decisions = [stepper.step(s.ranges, s.angle_min + mount_yaw_rad, s.angle_increment) for s in recording.scans]
     t = np.asarray([s.t_s for s in recording.scans])
     recorded = answering_commands(t, recording.commands or [])
     log = ReplayLog(

@@ -1,4 +1,5 @@
-"""Reading recorded robot runs: sensor_msgs/LaserScan and geometry_msgs/Twist from a bag.
+"""Reading recorded robot runs: sensor_msgs/LaserScan and geometry_msgs/Twist from a bag, and
+the static transforms (``/tf_static``) that say how the lidar is mounted.
 
 Any bag ``rosbags`` opens without a ROS installation -- a ROS 2 bag directory (sqlite3 or MCAP
 storage, with its ``metadata.yaml``) or a ROS 1 ``.bag`` file -- and a single ``.mcap`` file
@@ -26,9 +27,15 @@ from rosbags.highlevel import AnyReader, AnyReaderError
 from rosbags.typesys import Stores, get_typestore
 
 from wallspec.sim.geometry import FloatArray
+from wallspec.sim.mount import FrameTransform
 
 SCAN_TYPE = "sensor_msgs/msg/LaserScan"
 COMMAND_TYPES = ("geometry_msgs/msg/Twist", "geometry_msgs/msg/TwistStamped")
+STATIC_TF_TOPIC, STATIC_TF_TYPE = "/tf_static", "tf2_msgs/msg/TFMessage"
+# How each kind of bag file begins; a file that begins otherwise is no bag at all.
+_MAGIC = {".mcap": b"\x89MCAP0\r\n", ".bag": b"#ROSBAG V2.0\n"}
+_KIND = {".mcap": "an MCAP file", ".bag": "a ROS 1 bag"}
+_NOT_A_BAG = "give a ROS 2 bag directory, a .mcap or a ROS 1 .bag file"
 
 # What a damaged bag raises from deep inside the readers: bad structure, short reads, bad CDR.
 _DAMAGE: tuple[type[Exception], ...] = (AnyReaderError, McapError, sqlite3.Error, struct.error, EOFError, OSError)
@@ -60,11 +67,14 @@ class Command:
 
 @dataclass(frozen=True)
 class Recording:
-    """The scans of one topic, and the commands if the command topic is in the bag."""
+    """The scans of one topic, and the commands if the command topic is in the bag; the scans'
+    frame (their first header's ``frame_id``) and the bag's static transforms."""
 
     path: Path
     scans: list[Scan]
     commands: list[Command] | None
+    laser_frame: str = ""
+    static_transforms: tuple[FrameTransform, ...] = ()
 
 
 class _Source(Protocol):
@@ -76,7 +86,9 @@ class _Source(Protocol):
 def read_bag(path: Path, scan_topic: str, command_topic: str | None) -> Recording:
     """All scans on ``scan_topic`` and, when the bag has it, all commands on ``command_topic``."""
     if not path.exists():
-        raise BagError(f"{path}: no such file or directory — give a ROS 2 bag directory, a .mcap or a ROS 1 .bag file")
+        raise BagError(f"{path}: no such file or directory — {_NOT_A_BAG}")
+    if path.is_file():
+        _bag_file_or_raise(path)
     opener = _mcap_file if path.is_file() and path.suffix == ".mcap" else _rosbags
     try:
         with opener(path) as source:
@@ -84,8 +96,11 @@ def read_bag(path: Path, scan_topic: str, command_topic: str | None) -> Recordin
             recorded = command_topic if command_topic in source.topics else None
             if recorded is not None:
                 _require(path, source.topics, recorded, COMMAND_TYPES, "--cmd-topic")
-            scans = [_scan(t, msg) for t, msg in source.messages(scan_topic)]
+            frames: list[str] = []
+            scans = [_scan(t, msg, frames) for t, msg in source.messages(scan_topic)]
             commands = [_command(t, msg) for t, msg in source.messages(recorded)] if recorded is not None else []
+            static = source.topics.get(STATIC_TF_TOPIC) == STATIC_TF_TYPE
+            transforms = [tf for _, m in source.messages(STATIC_TF_TOPIC) for tf in _transforms(m)] if static else []
     except BagError:
         raise
     except _DAMAGE as e:
@@ -98,7 +113,24 @@ def read_bag(path: Path, scan_topic: str, command_topic: str | None) -> Recordin
         path,
         [Scan(s.t_s - t0, s.ranges, s.angle_min, s.angle_increment) for s in scans],
         [Command(c.t_s - t0, c.v_mps, c.omega_radps) for c in commands] if recorded is not None else None,
+        frames[0],
+        tuple(transforms),
     )
+
+
+def _bag_file_or_raise(path: Path) -> None:
+    """A file that begins as no bag does (a README, a CSV) is named as such, not as a damaged bag."""
+    try:
+        with path.open("rb") as f:
+            head = f.read(max(len(m) for m in _MAGIC.values()))
+    except OSError as e:
+        raise BagError(f"{path}: cannot read the file ({e.strerror}) — check the path and its permissions") from None
+    kinds = [suffix for suffix, magic in _MAGIC.items() if head.startswith(magic)]
+    if not kinds:
+        raise BagError(f"{path}: not a bag (neither an MCAP nor a ROS 1 bag file) — {_NOT_A_BAG}")
+    (kind,) = kinds
+    if path.suffix != kind:  # each kind is opened by its suffix
+        raise BagError(f"{path}: {_KIND[kind]} whose name does not end in {kind} — rename it {path.stem}{kind}")
 
 
 @dataclass
@@ -152,7 +184,9 @@ def _require(path: Path, topics: dict[str, str], topic: str, types: tuple[str, .
         raise BagError(f"{path}: topic {topic} is {topics[topic]}, not {wanted} — pick another with {option}")
 
 
-def _scan(t_s: float, msg: Any) -> Scan:
+def _scan(t_s: float, msg: Any, frames: list[str]) -> Scan:
+    if not frames:
+        frames.append(str(msg.header.frame_id))
     ranges = np.asarray(msg.ranges, dtype=np.float64)
     return Scan(t_s, ranges, float(msg.angle_min), float(msg.angle_increment))
 
@@ -160,3 +194,15 @@ def _scan(t_s: float, msg: Any) -> Scan:
 def _command(t_s: float, msg: Any) -> Command:
     twist = msg.twist if hasattr(msg, "twist") else msg  # TwistStamped carries a Twist
     return Command(t_s, float(twist.linear.x), float(twist.angular.z))
+
+
+def _transforms(msg: Any) -> list[FrameTransform]:
+    return [
+        FrameTransform(
+            str(tf.header.frame_id),
+            str(tf.child_frame_id),
+            (float(tf.transform.rotation.x), float(tf.transform.rotation.y), float(tf.transform.rotation.z),
+             float(tf.transform.rotation.w)),
+        )
+        for tf in msg.transforms
+    ]

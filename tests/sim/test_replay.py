@@ -9,15 +9,19 @@ import math
 import shutil
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from tests.conftest import ROOT
 from tests.sim.conftest import paper_robot, paper_spec
-from tests.support.bags import write_ros1_bag, write_ros2_bag
+from tests.support.bags import Laser, write_ros1_bag, write_ros2_bag
 from tests.support.cli_server import CliServer
 from wallspec.sim.controllers import controller, declared_motions
+from wallspec.sim.mount import FrameTransform, MountError, mount_from_tf
 from wallspec.sim.replay import ReplayError, SectorStepper, action_of, answering_commands
 from wallspec.sim.rosbag_io import Command
 from wallspec.sim.run import RunResult, ScanSample, SimConfig, simulate
@@ -53,13 +57,15 @@ def run() -> Run:
     return Run(result, samples)
 
 
-def bag_of(kind: str, path: Path, samples: list[ScanSample], topics: tuple[str, ...] = ALL_TOPICS) -> Path:
+def bag_of(
+    kind: str, path: Path, samples: list[ScanSample], topics: tuple[str, ...] = ALL_TOPICS, laser: Laser | None = None
+) -> Path:
     if kind == "ros1":
-        return write_ros1_bag(path.with_suffix(".bag"), samples, CONFIG.lidar, topics)
-    return write_ros2_bag(path, samples, CONFIG.lidar, kind, topics)
+        return write_ros1_bag(path.with_suffix(".bag"), samples, CONFIG.lidar, topics, laser)
+    return write_ros2_bag(path, samples, CONFIG.lidar, kind, topics, laser)
 
 
-def replay_json(cli: CliServer, bag: Path, out: Path, *extra: str) -> tuple[int, dict[str, object]]:
+def replay_json(cli: CliServer, bag: Path, out: Path, *extra: str) -> tuple[int, dict[str, Any]]:
     done = cli.run("replay", str(bag), "--out", str(out), "--json", *extra, cwd=ROOT, timeout=300)
     assert done.stderr == "" or done.returncode != 2, done.stderr
     return done.returncode, json.loads(done.stdout)
@@ -177,6 +183,9 @@ def test_not_a_bag_exits_2(cli: CliServer, tmp_path: Path) -> None:
     junk = tmp_path / "run.bag"
     junk.write_bytes(b"#ROSBAG V2.0\n" + bytes(range(256)) * 4)
     assert "damaged or truncated" in one_line_exit_2(cli, junk, tmp_path / "out")
+    readme = one_line_exit_2(cli, ROOT / "README.md", tmp_path / "out")  # a file that is no bag at all
+    assert readme.startswith(f"{ROOT / 'README.md'}: not a bag") and "damaged" not in readme
+    assert ".mcap" in readme and "bag directory" in readme
     directory = tmp_path / "empty_dir"
     directory.mkdir()
     assert one_line_exit_2(cli, directory, tmp_path / "out").startswith(f"{directory}: ")
@@ -222,3 +231,88 @@ def test_a_scan_longer_than_the_c_abi_takes_is_a_replay_error() -> None:
         stepper.step(np.full(70_000, 5.0), 0.0, 2 * math.pi / 70_000)
     python = SectorStepper(controller("python", paper_spec()))
     assert python.step(np.full(70_000, 5.0), 0.0, 2 * math.pi / 70_000).k == 1  # nothing near: clear
+
+
+BACKWARDS = Laser(180.0, tf_static=(("base_link", "laser", 180.0),))
+
+
+def test_a_lidar_mounted_backwards_replays_with_mount_yaw(cli: CliServer, run: Run, tmp_path: Path) -> None:
+    bag = bag_of("sqlite3", tmp_path / "bag", run.samples, laser=replace(BACKWARDS, tf_static=()))
+    code, blind = replay_json(cli, bag, tmp_path / "out0")
+    assert code == 1 and blind["actions_sha256"] != run.result.actions_sha256  # beam 0 taken as ahead: wrong
+    assert blind["mount"]["from"] == "none"
+    code, summary = replay_json(cli, bag, tmp_path / "out", "--mount-yaw", "180")
+    assert code == 0 and summary["actions_sha256"] == run.result.actions_sha256
+    assert summary["commands"] == {"compared": 300, "agree": 300, "disagree": 0}
+    assert summary["mount"] == {
+        "yaw_deg": 180.0,
+        "from": "--mount-yaw",
+        "laser_frame": "laser",
+        "base_frame": "base_link",
+    }
+    human = cli.run("replay", str(bag), "--out", str(tmp_path / "out2"), "--mount-yaw", "-180", cwd=ROOT)
+    assert human.returncode == 0 and "lidar mounted at yaw -180° (from --mount-yaw)" in human.stdout
+
+
+@pytest.mark.parametrize("kind", ["sqlite3", "mcap", "ros1"])
+@pytest.mark.parametrize(
+    "laser",
+    [BACKWARDS, Laser(90.0, "/laser", (("base_link", "mast", 120.0), ("mast", "/laser", -30.0)))],
+    ids=["backwards", "chain-90"],
+)
+def test_tf_static_gives_the_mounting(cli: CliServer, run: Run, tmp_path: Path, kind: str, laser: Laser) -> None:
+    bag = bag_of(kind, tmp_path / "bag", run.samples, (*ALL_TOPICS, "/tf_static"), laser)
+    code, summary = replay_json(cli, bag, tmp_path / "out")
+    assert code == 0 and summary["actions_sha256"] == run.result.actions_sha256
+    assert summary["mount"]["from"] == "/tf_static"
+    assert math.isclose(summary["mount"]["yaw_deg"] % 360, laser.yaw_deg, abs_tol=1e-6)
+    # --mount-yaw overrides the bag: 0 takes beam 0 as ahead again.
+    code, forced = replay_json(cli, bag, tmp_path / "out2", "--mount-yaw", "0")
+    assert code == 1 and forced["mount"]["from"] == "--mount-yaw"
+
+
+def test_a_tf_static_without_the_laser_frame_leaves_the_scan_as_it_is(cli: CliServer, run: Run, tmp_path: Path) -> None:
+    unrotated = Laser(0.0, "laser", (("base_link", "camera", 90.0),))
+    bag = bag_of("mcap", tmp_path / "bag", run.samples[:60], (*ALL_TOPICS, "/tf_static"), unrotated)
+    code, summary = replay_json(cli, bag, tmp_path / "out")
+    assert code == 0 and summary["mount"]["from"] == "none"
+
+
+def test_a_tf_static_chain_that_misses_the_base_frame_exits_2(cli: CliServer, run: Run, tmp_path: Path) -> None:
+    laser = Laser(180.0, tf_static=(("base_footprint", "laser", 180.0),))
+    bag = bag_of("sqlite3", tmp_path / "bag", run.samples[:20], (*ALL_TOPICS, "/tf_static"), laser)
+    line = one_line_exit_2(cli, bag, tmp_path / "out")
+    assert "no chain of transforms to base_link" in line and "--base-frame" in line and "--mount-yaw" in line
+    code, summary = replay_json(cli, bag, tmp_path / "out2", "--base-frame", "base_footprint")
+    assert code == 0 and summary["mount"]["from"] == "/tf_static"
+
+
+def test_a_non_finite_mount_yaw_exits_2(cli: CliServer, run: Run, tmp_path: Path) -> None:
+    bag = bag_of("mcap", tmp_path / "bag", run.samples[:20])
+    assert "--mount-yaw nan is not a finite angle" in one_line_exit_2(cli, bag, tmp_path / "out", "--mount-yaw", "nan")
+
+
+def _yaw_quaternion(deg: float) -> tuple[float, float, float, float]:
+    return (0.0, 0.0, math.sin(math.radians(deg) / 2), math.cos(math.radians(deg) / 2))
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.floats(-720.0, 720.0), min_size=1, max_size=5))
+def test_a_chain_of_yaws_composes_to_their_sum(yaws: list[float]) -> None:
+    frames = ["base_link", *(f"link{i}" for i in range(len(yaws) - 1)), "laser"]
+    chain = [FrameTransform(frames[i], frames[i + 1], _yaw_quaternion(y)) for i, y in enumerate(yaws)]
+    mount = mount_from_tf(reversed(chain), "base_link", "laser")
+    difference = (mount.yaw_deg - sum(yaws) + 180.0) % 360.0 - 180.0
+    assert mount.source == "/tf_static" and abs(difference) < 1e-6
+
+
+@pytest.mark.parametrize("roll_deg", [180.0, 90.0, 11.0])
+def test_a_tilted_laser_frame_is_refused(roll_deg: float) -> None:
+    half = math.radians(roll_deg) / 2
+    upside_down = FrameTransform("base_link", "laser", (math.sin(half), 0.0, 0.0, math.cos(half)))
+    with pytest.raises(MountError, match=rf"tilted {roll_deg:.0f}° out of base_link's plane.* — .*--mount-yaw"):
+        mount_from_tf([upside_down], "base_link", "laser")
+    slight = FrameTransform(
+        "base_link", "laser", (math.sin(math.radians(5.0) / 2), 0.0, 0.0, math.cos(math.radians(5.0) / 2))
+    )
+    assert mount_from_tf([slight], "base_link", "laser").source == "/tf_static"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
@@ -34,11 +35,14 @@ def spans(disagreements: list[Disagreement]) -> list[tuple[Disagreement, Disagre
 
 def report_lines(log: ReplayLog, result: dict[str, Any], topic: str, cmd_topic: str, impl: str) -> list[str]:
     counts = ", ".join(f"{name} {n}" for name, n in result["actions"].items())
+    mount = result["mount"]
     lines = [
         f"replay {result['bag_path']}: {result['scans']} scans on {topic} over {result['duration_s']:.1f} s "
         f"through {impl} (spec sha256 {result['spec_sha256'][:12]})",
         f"actions: {counts}; actions sha256 {result['actions_sha256'][:12]}",
     ]
+    if mount["from"] != "none":
+        lines.insert(1, f"lidar mounted at yaw {mount['yaw_deg']:g}° (from {mount['from']})")
     cmds = result["commands"]
     if cmds is None:
         lines.append(f"commands: no {cmd_topic} in the bag, nothing to compare")
@@ -75,34 +79,54 @@ def replay(
     out_dir: Annotated[Path, typer.Option("--out", help="where replay.csv, replay.json and the plots go")] = Path(
         "reports/replay"
     ),
+    mount_yaw: Annotated[
+        float | None,
+        typer.Option("--mount-yaw", metavar="DEG",
+                     help="the lidar's yaw on the robot, degrees counter-clockwise (overrides /tf_static)"),
+    ] = None,
+    base_frame: Annotated[
+        str, typer.Option("--base-frame", help="the robot's frame, where /tf_static's chain to the lidar starts")
+    ] = "base_link",
     as_json: Annotated[bool, typer.Option("--json", help="the summary as JSON on stdout")] = False,
 ) -> None:
     """Replay a bag's lidar scans through the rule base: per-scan k, k1, f_x and action as CSV
     and JSON, the k(t) and decision plots, and where the recorded commands disagree.
+    A lidar mounted rotated: its yaw from --mount-yaw, else from the bag's /tf_static (the
+    chain from --base-frame to the scans' frame), else 0 (beam angles are the robot's).
     Exit 0 when every recorded command agrees (or none is recorded), 1 when some disagree,
     2 on bad input (no bag, a damaged bag, a missing topic, a topic of the wrong type)."""
+
     from wallspec.codegen.writer import write_tree
     from wallspec.sim.controllers import controller, declared_motions
+    from wallspec.sim.mount import Mount, MountError, mount_from_tf
     from wallspec.sim.replay import ReplayError, SectorStepper, render_files, summary
     from wallspec.sim.replay import replay as run_replay
     from wallspec.sim.rosbag_io import BagError, read_bag
     from wallspec.verify.targets import BuildError
 
+    if mount_yaw is not None and not math.isfinite(mount_yaw):
+        refuse(f"--mount-yaw {mount_yaw} is not a finite angle", "give the lidar's yaw in degrees, e.g. 180")
     model = load_or_exit(spec_path)
     names = {a.code: a.name for a in model.actions}
     steered = model.code(model.motion.follow_action) if model.motion is not None else None
     try:
         with err.status(f"replay: reading {bag}"):
             recording = read_bag(bag, topic, cmd_topic)
+        if mount_yaw is not None:
+            mount = Mount(math.radians(mount_yaw), "--mount-yaw")
+        else:
+            mount = mount_from_tf(recording.static_transforms, base_frame, recording.laser_frame)
         stepper = SectorStepper(controller(impl, model))  # the generated perception, step and command
         with err.status(f"replay: {len(recording.scans)} scans through {impl}"):
-            log = run_replay(recording, stepper, impl, declared_motions(model), names, steered)
-    except (BagError, ReplayError) as e:
+            log = run_replay(recording, stepper, impl, declared_motions(model), names, steered, mount.yaw_rad)
+    except (BagError, ReplayError, MountError) as e:
         what, _, fix = str(e).partition(" — ")
         refuse(what.removeprefix(f"{bag}: "), fix or "check the bag with `ros2 bag info`", file=str(bag))
     except BuildError as e:
         refuse_build(e, impl)
-    meta = {"bag_path": str(bag), "topic": topic, "cmd_topic": cmd_topic}
+    meta: dict[str, Any] = {"bag_path": str(bag), "topic": topic, "cmd_topic": cmd_topic}
+    meta["mount"] = {"yaw_deg": round(mount.yaw_deg, 9), "from": mount.source, "laser_frame": recording.laser_frame,
+                     "base_frame": base_frame}
     meta |= {"spec": model.path, "spec_sha256": model.sha256}
     files = render_files(log, names, meta)
     with writes_or_exit(out_dir):
