@@ -84,7 +84,7 @@ class McapRecorder:
         lidar: LidarConfig,
         action_names: Mapping[int, str],
     ) -> None:
-        # Unchunked: the chunk builder and compression cost more than the whole simulated scan (the
+        # Unchunked: chunking and compressing cost over half of what the simulated scan costs (the
         # ranges hardly compress); readers and Foxglove read an unchunked file front to back.
         self._writer = Writer(stream, use_chunking=False)
         self._controller = controller
@@ -94,7 +94,7 @@ class McapRecorder:
         self._world = world
         w = self._writer
         self._layouts: dict[int, ScanLayouts] = {}  # by beam count
-        self._decisions: dict[int, bytes] = {}  # action code -> the decision's JSON up to its scan values
+        self._name_json: dict[int, bytes] = {}  # action code -> its name as a JSON string
         w.start(profile="ros2", library="wallspec")
         self._channels: dict[str, int] = {}
         for topic, msgtype in ROS_TYPES.items():
@@ -173,9 +173,9 @@ class McapRecorder:
         self._fx = self._controller.fx
 
     def _action_name_json(self, code: int) -> bytes:
-        name = self._decisions.get(code)
+        name = self._name_json.get(code)
         if name is None:
-            name = self._decisions[code] = json.dumps(self._names.get(code, str(code))).encode()
+            name = self._name_json[code] = json.dumps(self._names.get(code, str(code))).encode()
         return name
 
 

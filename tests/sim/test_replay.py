@@ -250,7 +250,8 @@ def test_a_lidar_mounted_backwards_replays_with_mount_yaw(cli: CliServer, run: R
         "laser_frame": "laser",
         "base_frame": "base_link",
     }
-    human = cli.run("replay", str(bag), "--out", str(tmp_path / "out2"), "--mount-yaw", "-180", cwd=ROOT)
+    # 540° is the same mount, reported in [-180, 180].
+    human = cli.run("replay", str(bag), "--out", str(tmp_path / "out2"), "--mount-yaw", "540", cwd=ROOT)
     assert human.returncode == 0 and "lidar mounted at yaw -180° (from --mount-yaw)" in human.stdout
 
 

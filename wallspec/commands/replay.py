@@ -94,8 +94,8 @@ def replay(
     A lidar mounted rotated: its yaw from --mount-yaw, else from the bag's /tf_static (the
     chain from --base-frame to the scans' frame), else 0 (beam angles are the robot's).
     Exit 0 when every recorded command agrees (or none is recorded), 1 when some disagree,
-    2 on bad input (no bag, a damaged bag, a missing topic, a topic of the wrong type)."""
-
+    2 on bad input (no bag, a file that is no bag, a damaged bag, a missing topic, a topic of
+    the wrong type, a /tf_static with no chain to the lidar or a tilted one)."""
     from wallspec.codegen.writer import write_tree
     from wallspec.sim.controllers import controller, declared_motions
     from wallspec.sim.mount import Mount, MountError, mount_from_tf
@@ -113,7 +113,7 @@ def replay(
         with err.status(f"replay: reading {bag}"):
             recording = read_bag(bag, topic, cmd_topic)
         if mount_yaw is not None:
-            mount = Mount(math.radians(mount_yaw), "--mount-yaw")
+            mount = Mount(math.radians(math.remainder(mount_yaw, 360.0)), "--mount-yaw")  # in [-180, 180]
         else:
             mount = mount_from_tf(recording.static_transforms, base_frame, recording.laser_frame)
         stepper = SectorStepper(controller(impl, model))  # the generated perception, step and command
