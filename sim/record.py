@@ -30,6 +30,7 @@ import json
 import math
 import struct
 from collections.abc import Mapping
+from operator import itemgetter
 from pathlib import Path
 from types import TracebackType
 from typing import IO, Any
@@ -210,37 +211,45 @@ def _offset(data: bytes, packed: bytes, what: str) -> int:
 
 class ScanLayouts:
     """Each topic's CDR bytes for an ``n``-beam scan, serialized once by rosbags from marker
-    values, and where each of a scan's values sits in them."""
+    values and cut where a scan's values go; a message is then one ``struct`` pack of the
+    scan's values and the constant pieces between them."""
 
     def __init__(self, n: int, lidar: LidarConfig) -> None:
         marks = _values(_MARK_T_S, _MARK_POSE, _MARK_V, _MARK_OMEGA)
         ranges = np.arange(n, dtype=np.float64) + 0.25  # exact in float32
         sample = ScanSample(0, _MARK_T_S, _MARK_POSE, ranges, 0, 0, 0, _MARK_V, _MARK_OMEGA)
-        self.plan: list[tuple[str, bytes, list[tuple[Any, int, int]]]] = []  # topic, template, (pack_into, at, value)
+        packed_ranges = ranges.astype("<f4").tobytes()
+        ranges_at = len(_VALUES)
+        # A scan's row: its values (in _VALUES order), its ranges' bytes, then every constant piece.
+        pieces: list[bytes] = []
+        self._plan: list[tuple[str, struct.Struct, Any]] = []  # topic, packer, what it picks from a row
         for topic, msg in ros_messages(sample, lidar).items():
             data = bytes(_TYPESTORE.serialize_cdr(msg, ROS_TYPES[topic]))
-            places = []
+            slots = []  # (offset, packed size, struct code, row index)
             for name in _CARRIED[topic]:
                 i = _VALUES.index(name)
-                packer = struct.Struct(_FORMATS[i])
-                places.append((packer.pack_into, _offset(data, packer.pack(marks[i]), f"{topic} {name}"), i))
-            self.plan.append((topic, data, places))
-        packed = ranges.astype("<f4").tobytes()
-        start = _offset(self.plan[0][1], packed, "/scan ranges")
-        self.ranges = slice(start, start + len(packed))
+                mark = struct.pack(_FORMATS[i], marks[i])
+                slots.append((_offset(data, mark, f"{topic} {name}"), len(mark), _FORMATS[i][1:], i))
+            if topic == "/scan":
+                at = _offset(data, packed_ranges, "/scan ranges")
+                slots.append((at, len(packed_ranges), f"{len(packed_ranges)}s", ranges_at))
+            fmt, picks, at = "<", [], 0
+            for offset, size, code, index in [*sorted(slots), (len(data), 0, "", -1)]:
+                fmt += f"{offset - at}s"
+                picks.append(ranges_at + 1 + len(pieces))
+                pieces.append(data[at:offset])
+                if index >= 0:
+                    fmt += code
+                    picks.append(index)
+                at = offset + size
+            self._plan.append((topic, struct.Struct(fmt), itemgetter(*picks)))
+        self._pieces = tuple(pieces)
 
     def messages(self, sample: ScanSample) -> dict[str, bytes]:
         """The sample's messages by topic, byte for byte what rosbags makes of :func:`ros_messages`."""
         values = _values(sample.t_s, sample.pose, sample.v_mps, sample.omega_radps)
-        out = {}
-        for topic, template, places in self.plan:
-            data = bytearray(template)
-            for pack_into, at, i in places:
-                pack_into(data, at, values[i])
-            if topic == "/scan":
-                data[self.ranges] = np.asarray(sample.ranges, dtype="<f4").tobytes()
-            out[topic] = bytes(data)
-        return out
+        row = (*values, np.asarray(sample.ranges, dtype="<f4").tobytes(), *self._pieces)
+        return {topic: packer.pack(*pick(row)) for topic, packer, pick in self._plan}
 
 
 def ros_messages(sample: ScanSample, lidar: LidarConfig) -> dict[str, object]:

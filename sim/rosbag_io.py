@@ -73,8 +73,8 @@ class Recording:
     path: Path
     scans: list[Scan]
     commands: list[Command] | None
-    laser_frame: str = ""
-    static_transforms: tuple[FrameTransform, ...] = ()
+    laser_frame: str
+    static_transforms: tuple[FrameTransform, ...]
 
 
 class _Source(Protocol):
