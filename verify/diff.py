@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
-from wallspec.spec.model import DIRECTIONS, Direction, Spec
+from wallspec.spec.model import DIRECTIONS, FX, Direction, Motion, Spec
 from wallspec.spec.semantics import IncompleteSpec, resolve
 
 from .checks import run_checks
 
 NONE = "(none)"
+# The motion block's plain values; its sides are listed field by field below.
+MOTION_VALUES = tuple(f.name for f in fields(Motion) if f.name not in ("sides", "location"))
 
 
 @dataclass(frozen=True)
@@ -20,9 +22,13 @@ class CellChange:
     direction: Direction
     old: str
     new: str
+    field: str  # the block that decides NEW's action: "table", "tiebreak.cw" or "tiebreak.ccw"
 
     def as_json(self) -> dict[str, Any]:
-        return {"k": self.k, "k1": self.k1, "direction": self.direction, "old": self.old, "new": self.new}
+        return {
+            "k": self.k, "k1": self.k1, "direction": self.direction, "old": self.old, "new": self.new,
+            "field": self.field,
+        }  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -62,11 +68,20 @@ def _action(spec: Spec, k: int, k1: int, way: Direction) -> str:
         return NONE
 
 
+def _deciding_block(spec: Spec, k: int, k1: int, way: Direction) -> str:
+    """Where the spec writes the action of (k, k1, way): Table 1, or the tie-break it defers to."""
+    cell = spec.table.get((k, k1))
+    return f"tiebreak.{way}" if cell is not None and cell.value == FX else "table"
+
+
 def parameters(spec: Spec) -> dict[str, Any]:
-    """Every behaviour-relevant value outside the tables, by a dotted name."""
+    """Every behaviour-relevant value outside the tables, by its dotted path in the spec file
+    (a list or mapping entry by its name or number). tests/test_diff.py holds this to the
+    document model: each of its fields is here, in the tables, or named as not behaviour."""
     c = spec.counter
     values: dict[str, Any] = {
         "sensing.threshold_m": spec.threshold_m,
+        "sensing.beams.empty_sector": "blocked" if spec.beams.empty_sector_blocked else "clear",
         "counter.width_bits": c.width_bits,
         "counter.saturate": c.saturate,
         "counter.increment_when_k1": sorted(c.increment_when_k1),
@@ -79,19 +94,31 @@ def parameters(spec: Spec) -> dict[str, Any]:
         "states.count": len(spec.states),
     }
     for s in spec.sensors:
-        values[f"sensing.sensors.{s.name}"] = [s.from_deg, s.to_deg]
+        values[f"sensing.sensors.{s.name}.from_deg"] = s.from_deg
+        values[f"sensing.sensors.{s.name}.to_deg"] = s.to_deg
     for st in spec.states:
         values[f"states.{st.id}.when"] = [dict(cube) for cube in st.cubes]
     for a in spec.actions:
-        values[f"actions.{a.name}"] = {"code": a.code, "v_mps": a.v_mps, "omega_radps": a.omega_radps}
+        values[f"actions.{a.name}.code"] = a.code
+        values[f"actions.{a.name}.v_mps"] = a.v_mps
+        values[f"actions.{a.name}.omega_radps"] = a.omega_radps
+    if spec.motion is not None:
+        m = spec.motion
+        for name in MOTION_VALUES:
+            values[f"motion.{name}"] = getattr(m, name)
+        for way, side in m.sides.items():
+            values[f"motion.sides.{way}.sensor"] = side.sensor
+            values[f"motion.sides.{way}.also"] = list(side.also)
+            values[f"motion.sides.{way}.bearing_deg"] = side.bearing_deg
     return values
 
 
 def changed_cells(old: Spec, new: Spec) -> list[CellChange]:
-    """Every (k, k1, direction) whose resolved action differs."""
+    """Every (k, k1, direction) whose resolved action differs, with the block that decides it
+    in NEW (in OLD for a state NEW no longer has)."""
     ids = sorted(set(old.state_ids) | set(new.state_ids))
     return [
-        CellChange(k, k1, way, a, b)
+        CellChange(k, k1, way, a, b, _deciding_block(new if k in new.state_ids else old, k, k1, way))
         for k in ids
         for k1 in ids
         for way in DIRECTIONS
