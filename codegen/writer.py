@@ -164,10 +164,11 @@ def _target(out: Path) -> Path:
     return out
 
 
-def check_replaceable(out: Path) -> None:
+def check_replaceable(out: Path) -> Path:
     """Raise Refused, as write_tree would at the end, for an ``out`` it can never replace (a
-    dangling symlink, a file system root, a mount point): a long job checks this first."""
-    _target(out)
+    dangling symlink, a file system root, a mount point): a long job checks this first.
+    Returns the directory write_tree would replace (a symlink's target)."""
+    return _target(out)
 
 
 def _remove(entry: Path) -> None:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, cast
@@ -14,7 +13,7 @@ from rich.table import Table
 from wallspec.console import err, out
 from wallspec.spec import Spec
 
-from .common import refuse, refuse_build
+from .common import out_dir_or_exit, refuse, refuse_build
 
 if TYPE_CHECKING:
     from wallspec.sim.campaign import Faults, Plots
@@ -52,23 +51,10 @@ ANOTHER = "choose a new directory, or an earlier campaign's output directory"
 def campaign_out_or_exit(out_dir: Path) -> None:
     """Refuse an output the campaign could not write, or would write over something that is not
     a campaign's, before any room runs."""
-    from wallspec.codegen.writer import Refused, check_replaceable
-
-    where = f"--out {out_dir}"
-    try:
-        check_replaceable(out_dir)
-        _campaign_out(out_dir, where)
-    except Refused as e:
-        refuse(e.what, e.fix, file=where)
-    except OSError as e:  # e.g. a name too long for the file system
-        refuse(f"cannot use this path ({e.strerror})", "choose a shorter or plainer directory path", file=where)
-
-
-def _campaign_out(out_dir: Path, where: str) -> None:
     from wallspec.sim.campaign import SUMMARY, not_written_by_a_campaign
 
-    if out_dir.exists() and not out_dir.is_dir():
-        refuse("exists and is not a directory", ANOTHER, file=where)
+    out_dir_or_exit(out_dir)
+    where = f"--out {out_dir}"
     if out_dir.is_dir() and any(out_dir.iterdir()):
         if not (out_dir / SUMMARY).is_file():
             refuse("holds files but no campaign.json: it is not a campaign's output", ANOTHER, file=where)
@@ -78,13 +64,6 @@ def _campaign_out(out_dir: Path, where: str) -> None:
             refuse(f"holds {shown}, which no campaign writes, and a campaign replaces the whole directory",
                    f"move {'it' if len(strangers) == 1 else 'them'} out, or {ANOTHER}",
                    file=where)
-    parent = out_dir.absolute().parent
-    while not parent.exists() and not parent.is_symlink():
-        parent = parent.parent
-    if not parent.is_dir():
-        refuse(f"{parent} is not a directory", "choose a path whose folders are directories", file=where)
-    if not os.access(parent, os.W_OK | os.X_OK):
-        refuse(f"cannot write into {parent}", "choose a directory you can write to", file=where)
 
 
 def run_campaign_command(

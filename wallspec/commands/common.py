@@ -172,6 +172,34 @@ def emit(data: dict[str, Any]) -> None:
     sys.stdout.flush()
 
 
+def out_dir_or_exit(out_dir: Path, *, swapped: bool = True) -> None:
+    """Refuse, before any work, an ``--out`` the command could not write: one line, exit 2.
+    ``swapped``: the command stages the whole tree beside the directory and swaps it in
+    (write_tree), so the folder holding it must be writable; else it writes into the
+    directory itself, which must then be writable when it exists."""
+    from wallspec.codegen.writer import Refused, check_replaceable
+
+    where = f"--out {out_dir}"
+    try:
+        target = check_replaceable(out_dir) if swapped else out_dir.absolute()
+        if target.exists() and not target.is_dir():
+            refuse("exists and is not a directory", "choose a directory", file=where)
+        folder = target if not swapped and target.is_dir() else target.parent
+        while not folder.exists() and not folder.is_symlink():
+            folder = folder.parent
+        if not folder.is_dir():
+            refuse(f"{folder} is not a directory", "choose a path whose folders are directories", file=where)
+        if os.statvfs(folder).f_flag & os.ST_RDONLY:
+            refuse(f"cannot write into {folder}: a read-only file system", "choose a directory on a writable one",
+                   file=where)
+        if not os.access(folder, os.W_OK | os.X_OK):
+            refuse(f"cannot write into {folder}", "choose a directory you can write to", file=where)
+    except Refused as e:
+        refuse(e.what, e.fix, file=where)
+    except OSError as e:  # e.g. a name too long for the file system
+        refuse(f"cannot use this path ({e.strerror})", "choose a shorter or plainer directory path", file=where)
+
+
 @contextmanager
 def writes_or_exit(out_dir: Path) -> Iterator[None]:
     """Writing an output tree: a refused or failed write is one line and exit 2."""

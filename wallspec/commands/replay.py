@@ -9,7 +9,16 @@ import typer
 
 from wallspec.console import err, out
 
-from .common import DEFAULT_SPEC_PATH, emit, envelope, load_or_exit, refuse, refuse_build, writes_or_exit
+from .common import (
+    DEFAULT_SPEC_PATH,
+    emit,
+    envelope,
+    load_or_exit,
+    out_dir_or_exit,
+    refuse,
+    refuse_build,
+    writes_or_exit,
+)
 from .sim import Impl
 
 if TYPE_CHECKING:
@@ -89,6 +98,7 @@ def replay(
     from wallspec.verify.targets import BuildError
 
     model = load_or_exit(spec_path)
+    out_dir_or_exit(out_dir)
     names = {a.code: a.name for a in model.actions}
     steered = model.code(model.motion.follow_action) if model.motion is not None else None
     try:

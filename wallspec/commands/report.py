@@ -11,7 +11,7 @@ import typer
 from wallspec.console import err, out, problem
 from wallspec.sim.robot import MAX_LAP_TIME_S
 
-from .common import DEFAULT_SPEC_PATH, SpecArg, load_or_exit, refuse, writes_or_exit
+from .common import DEFAULT_SPEC_PATH, SpecArg, load_or_exit, out_dir_or_exit, refuse, writes_or_exit
 
 
 def report(
@@ -40,6 +40,7 @@ def report(
         refuse(f"--worlds: unknown world {', '.join(unknown)}", f"use {', '.join(known)}")
     if not (math.isfinite(max_time) and max_time > 0):
         refuse(f"--max-time: {max_time} is not a positive number of seconds", "e.g. --max-time 900")
+    out_dir_or_exit(out_dir)
     import z3
 
     z3.set_param("ctrl_c", False)  # Ctrl-C is the user's: exit 130, never a failed proof

@@ -9,7 +9,7 @@ import typer
 
 from wallspec.console import err, out
 
-from .common import SpecArg, load_or_exit, refuse
+from .common import SpecArg, load_or_exit, out_dir_or_exit, refuse
 
 
 def tune(
@@ -32,7 +32,7 @@ def tune(
 ) -> None:
     """Search Table 1, the tie-breaks and the spec's `tunable:` parameters for a better lap
     rate on seeded rooms; every simulated candidate passed every proof. Exit 0 when done."""
-    from wallspec.sim.executor import open_executor
+    from wallspec.sim.executor import ExecutorUnreachable, open_executor
     from wallspec.tune.run import Settings, TuneError
     from wallspec.tune.run import tune as run_tune
 
@@ -50,8 +50,7 @@ def tune(
     for bad, what, fix in problems:
         if bad:
             refuse(what, fix)
-    if out_dir.exists() and not out_dir.is_dir():
-        refuse(f"--out {out_dir} exists and is not a directory", "choose a directory; nothing was written")
+    out_dir_or_exit(out_dir, swapped=False)  # history.jsonl and the rest are written into it as the tune goes
     model = load_or_exit(spec)
     settings = Settings(
         spec=model.path,
@@ -78,9 +77,12 @@ def tune(
                 resume=resume,
                 log=lambda line: err.print(line, markup=False),
             )
-    except (TuneError, ValueError, OSError) as e:
+    except (TuneError, ValueError, ExecutorUnreachable) as e:
         what, _, fix = str(e).partition(" — ")
         refuse(what, fix or "see `wallspec tune --help`")
+    except OSError as e:  # e.g. the disk filled up: the history written so far stays resumable
+        refuse(f"cannot write {e.filename or out_dir} ({e.strerror or e})",
+               "free space or fix the permissions, then add --resume", file=f"--out {out_dir}")
     c = result["candidates"]
     out.print(
         f"tune: {c['evaluated']} candidates evaluated, {c['rejected']} rejected by a proof, "
