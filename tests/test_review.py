@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from tests.conftest import PAPER, ROOT, run_cli
+from wallspec.sim.world import builtin_world_names
 
 FEW = ("--rooms", "2", "--max-time", "200")
 ROW_2 = "    2: [forward, forward, forward, right, forward, right, fx, fx]"
@@ -63,13 +64,17 @@ def test_a_lap_breaking_edit_is_worse_and_lists_the_broken_rooms(
     }
 
 
-def test_an_edit_that_never_fires_gets_the_warning(tmp_path: Path, edited_spec: Callable[..., Path]) -> None:
+def test_an_edit_that_never_fires_cannot_be_judged(tmp_path: Path, edited_spec: Callable[..., Path]) -> None:
     # k = 8 (dead end) after k1 = 2 and k1 = 4: the robot never meets a dead end right after a wall
     edit = edited_spec(
         ("    8: [fx, right, fx, left, right, left, fx, fx]", "    8: [fx, left, fx, right, right, left, fx, fx]")
     )
     proc, data = _review(str(PAPER), str(edit), tmp_path / "r", "--rooms", "0", "--worlds", "corners")
-    assert proc.returncode in (0, 1), proc.stderr
+    assert proc.returncode == 3, proc.stderr
+    assert data["verdict"] == "not exercised" and proc.stdout.startswith("not exercised: ")
+    assert data["reasons"][0].startswith("cannot judge: ")
+    html = (tmp_path / "r" / "review.html").read_text(encoding="utf-8")
+    assert 'class="v-unjudged">not exercised:' in html and "The review cannot judge these entries" in html
     silent = {(c["k"], c["k1"], c["direction"]) for c in data["not_exercised"]}
     changed = {(c["k"], c["k1"], c["direction"]) for c in data["diff"]["changes"]}
     assert silent and silent <= changed
@@ -81,7 +86,23 @@ def test_an_edit_that_never_fires_gets_the_warning(tmp_path: Path, edited_spec: 
     }
     assert all(counts[cell] == 0 for cell in silent)
     md = (tmp_path / "r" / "review.md").read_text(encoding="utf-8")
-    assert "this edit is not exercised by any simulated room" in md
+    assert md.startswith("# not exercised: ") and "this edit is not exercised by any simulated room" in md
+
+
+def test_an_invalid_input_edit_is_never_exercised(tmp_path: Path, edited_spec: Callable[..., Path]) -> None:
+    edit = edited_spec(("  history: keep", "  history: reset"))
+    proc, data = _review(str(PAPER), str(edit), tmp_path / "r", "--rooms", "0", "--worlds", "corners")
+    assert proc.returncode == 3, proc.stderr
+    assert [p["name"] for p in data["not_exercised_parameters"]] == ["invalid_input.history"]
+    assert "`invalid_input.history` took effect in no run" in (tmp_path / "r" / "review.md").read_text(encoding="utf-8")
+
+
+def test_a_motion_edit_is_in_the_semantic_diff_and_exercised(tmp_path: Path, edited_spec: Callable[..., Path]) -> None:
+    edit = edited_spec(("  follow_distance_m: 0.7", "  follow_distance_m: 0.5"))
+    proc, data = _review(str(PAPER), str(edit), tmp_path / "r", "--rooms", "0", "--worlds", "corners")
+    assert proc.returncode in (0, 1), proc.stderr
+    assert "  motion.follow_distance_m: 0.7 -> 0.5" in data["diff_text"]
+    assert data["not_exercised_parameters"] == [] and data["verdict"] != "not exercised"
 
 
 def test_lcov_counts_the_table_rows_of_the_spec(tmp_path: Path) -> None:
@@ -126,6 +147,7 @@ def test_rev_path_from_a_real_git_repository(tmp_path: Path, edited_spec: Callab
     [
         ("nosuchrev:spec/rules.yaml", "nosuchrev:spec/rules.yaml: "),
         ("main:spec/nothere.yaml", "main:spec/nothere.yaml: "),
+        ("HEAD~99:spec/rules.yaml", "HEAD~99:spec/rules.yaml: invalid object name 'HEAD~99' — "),
     ],
 )
 def test_a_bad_revision_or_path_is_one_line_and_exit_2(tmp_path: Path, old: str, needle: str) -> None:
@@ -139,6 +161,7 @@ def test_a_bad_revision_or_path_is_one_line_and_exit_2(tmp_path: Path, old: str,
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(needle) and " — " in lines[0]
+    assert ". — " not in lines[0]  # git's own full stop is not kept before the fix
     assert not (tmp_path / "r").exists()
 
 
@@ -146,4 +169,6 @@ def test_an_unknown_world_is_one_line_and_exit_2(tmp_path: Path) -> None:
     proc = run_cli("review", str(PAPER), str(PAPER), "--worlds", "nowhere", "--out", str(tmp_path / "r"))
     assert proc.returncode == 2
     assert len(proc.stderr.strip().splitlines()) == 1 and "nowhere" in proc.stderr
+    assert proc.stderr.startswith("--worlds nowhere: ")
+    assert all(name in proc.stderr for name in builtin_world_names())  # as `sim --world` lists them
     assert not (tmp_path / "r").exists()

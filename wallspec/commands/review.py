@@ -1,6 +1,6 @@
 """`wallspec review OLD NEW`: run both specs on the same worlds and say whether the edit made
 the robot better or worse, where, and how sure that is. Exit 0 no regression, 1 a regression,
-2 bad input."""
+2 bad input, 3 not exercised: some changed entry took effect in no run, so the review cannot judge it."""
 
 from __future__ import annotations
 
@@ -18,8 +18,19 @@ from wallspec.console import err, out
 from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, MAX_LAP_TIME_S
 
 from .campaign import faults_or_exit
-from .common import emit, envelope, load_or_exit, refuse, refuse_build, wellformed_or_exit, writes_or_exit
-from .sim import Impl
+from .common import (
+    emit,
+    envelope,
+    load_or_exit,
+    out_dir_or_exit,
+    refuse,
+    refuse_build,
+    wellformed_or_exit,
+    writes_or_exit,
+)
+from .sim import Impl, world_or_exit
+
+EXIT_STATUS = {"worse": 1, "not exercised": 3}  # any other verdict exits 0; 2 is bad input
 
 
 def review(
@@ -38,12 +49,14 @@ def review(
     as_json: Annotated[bool, typer.Option("--json", help="print review.json on stdout")] = False,
 ) -> None:
     """Review a rule edit by what it does: semantic diff, rule grid with firing counts, paired
-    lap outcome with McNemar's test, why each failed run failed, the flipped worlds."""
+    lap outcome with McNemar's test, why each failed run failed, the flipped worlds.
+    Exit 0 no regression, 1 a regression, 2 bad input, 3 a changed entry that no run
+    exercised (the review cannot judge the edit)."""
     from wallspec.review.collect import collect
     from wallspec.review.render import verdict_line, write
     from wallspec.review.runs import Place
     from wallspec.review.source import SourceError, spec_file
-    from wallspec.sim.world import WorldError, builtin_world_names, resolve_world
+    from wallspec.sim.world import builtin_world_names
     from wallspec.verify.targets import BuildError
 
     for bad, what, fix in (
@@ -53,6 +66,7 @@ def review(
     ):
         if bad:
             refuse(what, fix)
+    out_dir_or_exit(out_dir)
     with tempfile.TemporaryDirectory(prefix="wallspec-review-") as scratch:
         try:
             paths = [spec_file(arg, Path(scratch) / side) for arg, side in ((old, "old"), (new, "new"))]
@@ -67,12 +81,8 @@ def review(
             if worlds.strip() == "all"
             else tuple(w.strip() for w in worlds.split(",") if w.strip())
         )
-        try:
-            for name in names:
-                resolve_world(name)
-        except WorldError as e:
-            what, _, fix = str(e).partition(" — ")
-            refuse(what, fix or f"use all, or built-in worlds: {', '.join(builtin_world_names())}")
+        for name in names:
+            world_or_exit(name, "--worlds")
         places = [Place(world=n) for n in names] + [Place(room=seed + i) for i in range(rooms)]
         seeds = [seed] * len(names) + [seed + i for i in range(rooms)]
         if not places:
@@ -110,4 +120,4 @@ def review(
     else:
         out.print(verdict_line(result), markup=False, soft_wrap=True)
         out.print(f"wrote {', '.join(str(p) for p in written)}", markup=False, soft_wrap=True)
-    raise typer.Exit(1 if result.data["verdict"] == "worse" else 0)
+    raise typer.Exit(EXIT_STATUS.get(result.data["verdict"], 0))

@@ -36,13 +36,13 @@ def _advance(bar: Progress, task: TaskID, sim_time_s: float, max_time_s: float) 
     bar.update(task, completed=min(sim_time_s, max_time_s))
 
 
-def world_or_exit(name: str) -> Any:
+def world_or_exit(name: str, option: str = "--world") -> Any:
     """A built-in world by name, or a world file; anything else lists the built-in worlds."""
     from wallspec.sim.world import WorldError, resolve_world
 
     if name not in WORLDS:
         if not Path(name).exists():
-            refuse(f"--world {name}: no built-in world or world file of that name",
+            refuse(f"{option} {name}: no built-in world or world file of that name",
                    f"use one of {', '.join(WORLDS)}, or the path of a world YAML file")
         readable_file_or_exit(Path(name), "a world YAML file")
     try:

@@ -18,7 +18,7 @@ from wallspec.verify.diff import diff, render
 
 from . import figures
 from .cells import Cell, from_rows, grid
-from .outcome import not_exercised, paired, verdict
+from .outcome import judged, not_exercised, paired, parameters_not_exercised, verdict
 from .runs import Place, run_pairs
 
 MAX_FLIPS_SHOWN = 12
@@ -68,7 +68,9 @@ def collect(
         counts[0].update(from_rows(r["old"]["cells"]))
         counts[1].update(from_rows(r["new"]["cells"]))
     outcome = paired(records)
-    word, reasons = verdict(outcome, d)
+    silent_cells = not_exercised(records, changed)
+    silent_parameters = parameters_not_exercised(records, specs, d)
+    word, reasons = judged(*verdict(outcome, d), d, silent_cells, silent_parameters)
     names = {a.code: a.name for a in new.actions} | {a.code: a.name for a in old.actions}
     review = Review({}, specs, labels, counts)
     flips: list[dict[str, Any]] = []
@@ -118,7 +120,8 @@ def collect(
         "diff": d.as_json(),
         "diff_text": render(d, old, new),
         "outcome": outcome,
-        "not_exercised": not_exercised(records, changed),
+        "not_exercised": silent_cells,
+        "not_exercised_parameters": silent_parameters,
         "grid": grid(old, new, counts[0], counts[1], changed),
         "flips": flips,
         "runs": [

@@ -3,7 +3,8 @@
 Over the same worlds: OLD's and NEW's strict lap rate, each with a 95 % Wilson interval;
 McNemar's exact test on the paired pass/fail; the worlds NEW fixed and broke. The verdict is
 ``worse`` on a significant regression at 5 %, any new collision, or a proof that held before and
-fails now; ``better`` on a significant improvement with none of those; else
+fails now; else ``not exercised`` when some changed entry never took effect in any run (the
+review cannot judge it); else ``better`` on a significant improvement, or
 ``no significant change``.
 """
 
@@ -12,13 +13,17 @@ from __future__ import annotations
 from collections import Counter, defaultdict
 from typing import Any
 
+from wallspec.spec import Spec
+from wallspec.spec.semantics import resolve
 from wallspec.verify.diff import SpecDiff
 
 from .cells import Cell, from_rows
 from .stats import mcnemar_exact, wilson
 
 ALPHA = 0.05
-VERDICTS = ("better", "worse", "no significant change")
+NOT_EXERCISED = "not exercised"
+VERDICTS = ("better", "worse", "no significant change", NOT_EXERCISED)
+NEVER_SIMULATED = "the simulator feeds only valid states, so no run reaches it"
 
 
 def paired(records: list[dict[str, Any]]) -> dict[str, Any]:
@@ -68,4 +73,53 @@ def not_exercised(records: list[dict[str, Any]], changed: set[Cell]) -> list[dic
         {"k": k, "k1": k1, "direction": way, "would_fire_in": sorted(pairs.get((k, k1), set()))}
         for (k, k1, way) in sorted(changed)
         if total[(k, k1, way)] == 0
+    ]
+
+
+def _decided(records: list[dict[str, Any]], specs: tuple[Spec, Spec]) -> set[str]:
+    """The actions that decided some scan, in OLD's or NEW's runs."""
+    names: set[str] = set()
+    for r in records:
+        for side, spec in zip(("old", "new"), specs, strict=True):
+            names |= {resolve(spec, k, k1, way) for k, k1, way in from_rows(r[side]["cells"])}
+    return names
+
+
+def _follow_actions(specs: tuple[Spec, Spec]) -> set[str]:
+    return {s.motion.follow_action for s in specs if s.motion is not None}
+
+
+def parameters_not_exercised(
+    records: list[dict[str, Any]], specs: tuple[Spec, Spec], diff: SpecDiff
+) -> list[dict[str, str]]:
+    """Changed parameters that took effect in no run, each with why: an action's values take
+    effect when that action decides a scan, the motion block's when its follow action does,
+    invalid_input's never in simulation; the rest (sensing, states, counter, initial) at
+    every scan, so any run exercises them."""
+    decided = _decided(records, specs)
+    follow = _follow_actions(specs)
+    silent = []
+    for change in diff.parameters:
+        block, _, rest = change.name.partition(".")
+        if block == "invalid_input":
+            silent.append({"name": change.name, "reason": NEVER_SIMULATED})
+        elif block == "actions" and (action := rest.partition(".")[0]) not in decided:
+            silent.append({"name": change.name, "reason": f"no run decided '{action}'"})
+        elif block == "motion" and not follow & decided:
+            why = f"no run decided the follow action {', '.join(sorted(follow))}"
+            silent.append({"name": change.name, "reason": why})
+    return silent
+
+
+def judged(
+    word: str, reasons: list[str], diff: SpecDiff, silent_cells: list[dict[str, Any]], silent: list[dict[str, str]]
+) -> tuple[str, list[str]]:
+    """The verdict once it is known what the runs exercised: a regression stays ``worse``; any
+    other verdict on an edit with a changed entry that fired in no run becomes ``not exercised``."""
+    missing = len(silent_cells) + len(silent)
+    if word == "worse" or not missing:
+        return word, reasons
+    total = len(diff.changes) + len(diff.parameters)
+    return NOT_EXERCISED, [
+        f"cannot judge: {missing} of {total} changed entries took effect in no run", *reasons
     ]
