@@ -22,9 +22,6 @@ if TYPE_CHECKING:
 def record_path_or_exit(path: Path) -> None:
     """Refuse, before the run, a recording that could not be written."""
     parent = path.absolute().parent
-    if path.suffix.lower() != ".mcap":  # the file is MCAP whatever its name; a .json or .bag name would lie
-        name = f"{path.stem if path.suffix else path.name}.mcap"
-        refuse("--record writes MCAP, and the name does not end in .mcap", f"name it {name}", file=f"--record {path}")
     if path.is_dir():
         refuse("is a directory", "give a file name, e.g. run.mcap", file=f"--record {path}")
     if not (parent.is_dir() and os.access(parent, os.W_OK | os.X_OK)):

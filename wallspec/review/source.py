@@ -27,7 +27,7 @@ def spec_file(arg: str, scratch: Path) -> Path:
         raise SourceError(f"{arg}: cannot run git ({e.strerror}) — install git or give a spec file") from None
     if proc.returncode != 0:
         why = (proc.stderr.decode(errors="replace").strip().splitlines() or ["git show failed"])[-1]
-        raise SourceError(f"{arg}: {why.removeprefix('fatal: ')} — check the revision and the path in it")
+        raise SourceError(f"{arg}: {why.removeprefix('fatal: ').rstrip('.')} — check the revision and the path in it")
     out = scratch / re.sub(r"[^A-Za-z0-9._-]", "_", rev) / Path(path).name
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_bytes(proc.stdout)
