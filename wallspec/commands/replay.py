@@ -9,16 +9,7 @@ import typer
 
 from wallspec.console import err, out
 
-from .common import (
-    DEFAULT_SPEC_PATH,
-    emit,
-    envelope,
-    load_or_exit,
-    out_dir_or_exit,
-    refuse,
-    refuse_build,
-    writes_or_exit,
-)
+from .common import DEFAULT_SPEC_PATH, emit, envelope, load_or_exit, refuse, refuse_build, writes_or_exit
 from .sim import Impl
 
 if TYPE_CHECKING:
@@ -96,6 +87,8 @@ def replay(
     from wallspec.sim.replay import replay as run_replay
     from wallspec.sim.rosbag_io import BagError, read_bag
     from wallspec.verify.targets import BuildError
+
+    from .common import out_dir_or_exit
 
     model = load_or_exit(spec_path)
     out_dir_or_exit(out_dir)

@@ -18,16 +18,7 @@ from wallspec.console import err, out
 from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, MAX_LAP_TIME_S
 
 from .campaign import faults_or_exit
-from .common import (
-    emit,
-    envelope,
-    load_or_exit,
-    out_dir_or_exit,
-    refuse,
-    refuse_build,
-    wellformed_or_exit,
-    writes_or_exit,
-)
+from .common import emit, envelope, load_or_exit, refuse, refuse_build, wellformed_or_exit, writes_or_exit
 from .sim import Impl, world_or_exit
 
 EXIT_STATUS = {"worse": 1, "not exercised": 3}  # any other verdict exits 0; 2 is bad input
@@ -58,6 +49,8 @@ def review(
     from wallspec.review.source import SourceError, spec_file
     from wallspec.sim.world import builtin_world_names
     from wallspec.verify.targets import BuildError
+
+    from .common import out_dir_or_exit
 
     for bad, what, fix in (
         (rooms < 0, f"--rooms {rooms}", "use a number of rooms >= 0"),
