@@ -135,7 +135,7 @@ def test_rev_path_from_a_real_git_repository(tmp_path: Path, edited_spec: Callab
         "review", "main:spec/rules.yaml", "spec/rules.yaml", "--rooms", "0", "--worlds", "corners",
         "--max-time", "200", "--out", str(out), cwd=repo,
     )  # fmt: skip
-    assert proc.returncode in (0, 1), proc.stderr
+    assert proc.returncode in (0, 1, 3), proc.stderr  # 3: not every changed cell fires in corners
     data = json.loads((out / "review.json").read_text(encoding="utf-8"))
     assert data["old"]["spec"] == "main:spec/rules.yaml"
     assert len(data["diff"]["changes"]) == 4

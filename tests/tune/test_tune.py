@@ -259,7 +259,7 @@ def test_bad_options_exit_2(tmp_path: Path) -> None:
     a_file.write_text("kept\n")
     r = run_cli("tune", str(PAPER), "--out", str(a_file), "--budget", "2")
     assert r.returncode == 2 and r.stderr.strip().splitlines() == [
-        f"--out {a_file} exists and is not a directory — choose a directory; nothing was written"
+        f"--out {a_file}: exists and is not a directory — choose a directory"
     ]
     assert a_file.read_text() == "kept\n"
     for option, value, fix in (("--noise", "0.2", "0.05 m"), ("--dropout", "0.9", "0.5")):
