@@ -104,9 +104,12 @@ def replay(
     from wallspec.sim.rosbag_io import BagError, read_bag
     from wallspec.verify.targets import BuildError
 
+    from .common import out_dir_or_exit
+
     if mount_yaw is not None and not math.isfinite(mount_yaw):
         refuse(f"--mount-yaw {mount_yaw} is not a finite angle", "give the lidar's yaw in degrees, e.g. 180")
     model = load_or_exit(spec_path)
+    out_dir_or_exit(out_dir)
     names = {a.code: a.name for a in model.actions}
     steered = model.code(model.motion.follow_action) if model.motion is not None else None
     try:
