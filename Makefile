@@ -18,7 +18,9 @@ $(STAMP): pyproject.toml
 	@echo "make: setting up $(VENV) with the pinned dependencies (the first time takes a few minutes)"
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install -qq --upgrade pip
-	$(BIN)/pip install --progress-bar off -e '.[dev]'
+	@# lenient: the install's import hook maps spec/ to wallspec.spec at the real files (tracebacks name
+	@# spec/model.py), and also from the repo root; strict mode's link tree loses wallspec.spec there.
+	$(BIN)/pip install --progress-bar off -e '.[dev]' --config-settings editable_mode=lenient
 	rm -f $(VENV)/.installed-*
 	touch $(STAMP)
 
@@ -41,7 +43,7 @@ test-slow: $(STAMP)
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
-	$(BIN)/mypy
+	$(BIN)/python scripts/typecheck.py
 
 bench: $(STAMP)
 	$(BIN)/python tests/bench/run.py $(ONLY)

@@ -1,5 +1,9 @@
 """wallspec's code generator: spec model -> view -> one Jinja2 emitter per target."""
 
+from wallspec import refuse_second_name
+
+refuse_second_name(__name__, "wallspec.codegen")
+
 __version__ = "0.1.0"
 GENERATOR = f"wallspec {__version__}"
 

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from wallspec.spec.model import Spec
+from wallspec.spec.project import name_in_project
 
 from . import GENERATOR, c, python, rust
 from .vectors import render as render_vectors
@@ -11,6 +14,7 @@ from .writer import MANIFEST, manifest
 
 
 def render_all(spec: Spec) -> dict[str, bytes]:
+    spec = replace(spec, path=name_in_project(spec.path))  # the same bytes from any current directory
     view = build(spec)
     texts: dict[str, str] = {}
     for emitter in (c, python, rust):

@@ -14,3 +14,7 @@ Modules, one job each:
 * :mod:`sim.rooms` -- seeded random rooms; :mod:`sim.survey` -- lap statistics over them;
 * :mod:`sim.plots` -- the paper-style figures.
 """
+
+from wallspec import refuse_second_name
+
+refuse_second_name(__name__, "wallspec.sim")

@@ -31,6 +31,7 @@ from wallspec.sim.survey import RoomRun, room_run, summarize
 from wallspec.sim.world import World, dump_world
 from wallspec.spec import Spec, load
 from wallspec.spec.jsonable import finite
+from wallspec.spec.project import build_dir, generated_dir
 from wallspec.verify.targets import Target, load_target
 
 Plots = Literal["none", "failed", "all"]
@@ -170,8 +171,8 @@ def run_campaign(
     out_dir: Path | None = None,
     workers: int | None = None,
     executor: str | None = None,
-    generated: Path = Path("generated"),
-    build: Path = Path("build"),
+    generated: Path | None = None,
+    build: Path | None = None,
     progress: Callable[[int, int], None] | None = None,
     plots: Plots = "none",
     caster: Literal["compiled", "numpy"] = "compiled",
@@ -183,6 +184,8 @@ def run_campaign(
     if plots not in PLOTS:
         raise ValueError(f"plots {plots!r}: use one of {', '.join(PLOTS)}")
     spec = load(spec_path)
+    generated = generated_dir(spec_path) if generated is None else generated  # the spec's project's
+    build = build_dir(spec_path) if build is None else build
     for impl in impls:  # build the native targets once, before the workers start
         controller(impl, spec, generated, build)
     failures = str(out_dir / FAILURES) if out_dir is not None else None

@@ -69,7 +69,7 @@ class TargetController:
 
 
 def controller(
-    impl: str, spec: Spec, generated: Path = Path("generated"), build: Path = Path("build")
+    impl: str, spec: Spec, generated: Path | None = None, build: Path | None = None
 ) -> TargetController:
     """A fresh controller (initial history) of implementation ``impl`` for ``spec``."""
     target = load_target(impl, spec, generated, build)

@@ -24,6 +24,7 @@ import numpy.typing as npt
 
 from wallspec.spec import semantics
 from wallspec.spec.model import Spec
+from wallspec.spec.project import build_dir, generated_dir
 
 IMPLEMENTATIONS = ("reference", "python", "c", "rust")
 SANITIZE = ("-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer")
@@ -502,11 +503,14 @@ def transient_c_target(spec: Spec) -> NativeLibrary:
 
 
 def load_target(
-    impl: str, spec: Spec, generated: Path = Path("generated"), build: Path = Path("build"), sanitize: bool = False
+    impl: str, spec: Spec, generated: Path | None = None, build: Path | None = None, sanitize: bool = False
 ) -> Target:
-    """One implementation of the spec by name: reference, python, c or rust."""
+    """One implementation of the spec by name: reference, python, c or rust. ``generated`` and
+    ``build`` default to the spec's project's (see wallspec.spec.project)."""
     if impl == "reference":
         return Reference(spec)
+    generated = generated_dir(spec.path) if generated is None else generated
+    build = build_dir(spec.path) if build is None else build
     tree = generated_for(spec, generated, build)
     if impl == "python":
         return PythonModule(load_python(spec, tree))

@@ -8,13 +8,17 @@ from typing import Annotated
 import typer
 
 from wallspec.console import out, problem
+from wallspec.spec.loader import display_path
+from wallspec.spec.project import generated_dir
 
 from .common import DEFAULT_SPEC_PATH, SpecArg, check_problems, load_or_exit, run_checks, writes_or_exit
 
 
 def generate(
     spec: SpecArg = DEFAULT_SPEC_PATH,
-    out_dir: Annotated[Path, typer.Option("--out", help="output directory")] = Path("generated"),
+    out_dir: Annotated[
+        Path | None, typer.Option("--out", help="output directory [default: generated/ in the spec's project]")
+    ] = None,
     check_only: Annotated[bool, typer.Option("--check", help="write nothing; exit 1 if DIR is stale")] = False,
     allow_failed_proofs: Annotated[
         bool, typer.Option("--allow-failed-proofs", help="generate even when a property fails")
@@ -26,6 +30,8 @@ def generate(
     from wallspec.verify.verdict import exit_code
 
     model = load_or_exit(spec)
+    if out_dir is None:
+        out_dir = Path(display_path(generated_dir(model.path)))
     results = run_checks(model)
     verdict = exit_code(results)
     refused = verdict == 2 or (verdict == 1 and not allow_failed_proofs)

@@ -10,6 +10,8 @@ import typer
 
 from wallspec.console import err, out, problem
 from wallspec.sim.robot import MAX_LAP_TIME_S
+from wallspec.spec.loader import display_path
+from wallspec.spec.project import build_dir, generated_dir
 
 from .common import DEFAULT_SPEC_PATH, SpecArg, load_or_exit, refuse, writes_or_exit
 
@@ -43,7 +45,8 @@ def report(
     import z3
 
     z3.set_param("ctrl_c", False)  # Ctrl-C is the user's: exit 130, never a failed proof
-    options = Options(generated=Path("generated"), build=Path("build"), worlds=chosen, max_time_s=max_time)
+    generated = Path(display_path(generated_dir(model.path)))  # the spec's project's, shown as before
+    options = Options(generated=generated, build=build_dir(model.path), worlds=chosen, max_time_s=max_time)
     with Progress(
         SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(), console=err, transient=False
     ) as bar:

@@ -16,6 +16,7 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from wallspec.console import err, out
 from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, MAX_LAP_TIME_S
+from wallspec.spec.project import build_dir, generated_dir
 
 from .campaign import faults_or_exit
 from .common import emit, envelope, load_or_exit, refuse, refuse_build, wellformed_or_exit, writes_or_exit
@@ -96,8 +97,8 @@ def review(
                     faults=faults,
                     max_time_s=max_time,
                     out_dir=out_dir,
-                    generated=Path("generated"),
-                    build=Path("build"),
+                    generated=generated_dir(specs[1].path),  # NEW's project's
+                    build=build_dir(specs[1].path),
                     progress=lambda done, _total: bar.update(task, completed=done),
                 )
             except BuildError as e:

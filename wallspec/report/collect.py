@@ -28,6 +28,8 @@ from wallspec.review.stats import mcnemar_exact
 from wallspec.sim.robot import MAX_LAP_TIME_S
 from wallspec.spec import Spec, load
 from wallspec.spec.jsonable import finite
+from wallspec.spec.loader import display_path
+from wallspec.spec.project import DEFAULT_SPEC, name_in_project
 from wallspec.verify.checks import run_checks
 from wallspec.verify.conformance import run_vectors
 from wallspec.verify.targets import BuildError, generated_for, load_target
@@ -35,7 +37,7 @@ from wallspec.verify.targets import BuildError, generated_for, load_target
 LAP_IMPLS = ("python", "c", "rust")
 CONFORMANCE_IMPLS = ("reference", "python", "c", "rust")
 FIRMWARE_TARGETS = {"cycles_mean": 60.0, "flash_bytes": 320, "ram_bytes": 5}
-BASELINE_SPEC = Path("spec/current_only.yaml")
+BASELINE_SPEC = DEFAULT_SPEC.with_name("current_only.yaml")  # the installed one: from any directory
 # The packages that bring avr-gcc, avr-size and simavr (scripts/setup-system installs them all).
 FIRMWARE_INSTALL = "sudo apt-get install gcc-avr binutils-avr avr-libc simavr (or run scripts/setup-system as root)"
 
@@ -147,7 +149,7 @@ def drift_stage(spec: Spec, generated: Path) -> dict[str, Any]:
     such and its targets are built under build/; the spec generated/ names must match it."""
     files = render_all(spec)
     origin = generated_from(generated)
-    same_file = origin is not None and Path(origin[0]).resolve() == Path(spec.path).resolve()
+    same_file = origin is not None and origin[0] == name_in_project(spec.path)  # as render_all names it
     wrong = stale(generated, files) if same_file or origin is None else []
     return {
         "verdict": "pass" if not wrong else "fail",
@@ -321,7 +323,7 @@ def baseline_stage(spec: Spec, options: Options, progress: Progress) -> dict[str
     return {
         "verdict": "fail" if errors else "pass",
         "items": items,
-        "baseline_spec": str(BASELINE_SPEC),
+        "baseline_spec": display_path(BASELINE_SPEC),
         "statement": history_statement(items),
     }
 

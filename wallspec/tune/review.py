@@ -12,6 +12,7 @@ from wallspec.review.runs import Place
 from wallspec.sim.campaign import Faults
 from wallspec.sim.executor import Executor
 from wallspec.spec import load
+from wallspec.spec.project import build_dir, generated_dir
 
 
 def review(
@@ -34,8 +35,8 @@ def review(
         faults=faults,
         max_time_s=max_time_s,
         out_dir=out / "review",
-        generated=Path("generated"),
-        build=Path("build"),
+        generated=generated_dir(spec_path),
+        build=build_dir(spec_path),
         executor=executor,
     )
     return write(result, out / "review")[0]

@@ -1,0 +1,33 @@
+"""Where a spec's defaults live, so that no result depends on the current directory.
+
+A spec belongs to a project: the folder above its ``spec/`` folder (as in this repository:
+spec/, generated/ and build/ side by side), else the spec's own folder. The default generated
+tree and build folder are the project's, and generated files name the spec relative to it."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+#: The paper's rule base, as the installed package holds it.
+DEFAULT_SPEC = Path(__file__).resolve().with_name("wall_following.yaml")
+
+
+def project_dir(spec_path: str | Path) -> Path:
+    folder = Path(spec_path).resolve().parent
+    return folder.parent if folder.name == "spec" else folder
+
+
+def generated_dir(spec_path: str | Path) -> Path:
+    """The default generated tree of a spec: ``generated/`` in its project."""
+    return project_dir(spec_path) / "generated"
+
+
+def build_dir(spec_path: str | Path) -> Path:
+    """The default build folder of a spec: ``build/`` in its project."""
+    return project_dir(spec_path) / "build"
+
+
+def name_in_project(spec_path: str | Path) -> str:
+    """The spec's path as generated files name it: relative to its project, e.g. spec/wall_following.yaml."""
+    return Path(os.path.relpath(Path(spec_path).resolve(), project_dir(spec_path))).as_posix()
