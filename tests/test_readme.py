@@ -1,5 +1,6 @@
-"""Every command the README shows with its output (a fenced block starting `$ wallspec`)
-prints exactly that today. `...` in a block stands for any number of lines."""
+"""Every command the README and the docs (docs/*.md) show with its output (a fenced block starting
+`$ wallspec`) prints exactly that today. `...` in a block stands for any number of lines. Every
+relative link in them leads to a file and heading that exist, and the README stays a landing page."""
 
 from __future__ import annotations
 
@@ -14,11 +15,16 @@ import pytest
 from tests.conftest import ROOT
 from tests.support.cli_server import CliServer
 
-README = (ROOT / "README.md").read_text(encoding="utf-8")
-BLOCKS = [
-    textwrap.dedent(m.group(2))
-    for m in re.finditer(r"(?m)^( *)```\n(\1\$ wallspec .*?\n)\1```", README, re.S)
-]
+PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+TEXTS = {page: page.read_text(encoding="utf-8") for page in PAGES}
+README = "\n".join(TEXTS.values())  # the README and its docs, searched as one text
+BLOCKS = list(
+    dict.fromkeys(  # a block shown on two pages runs once
+        textwrap.dedent(m.group(2))
+        for text in TEXTS.values()
+        for m in re.finditer(r"(?m)^( *)```\n(\1\$ wallspec .*?\n)\1```", text, re.S)
+    )
+)
 PAPER_ROW_3 = "    3: [fx, left, fx, right, left, right, fx, fx]\n"
 SPEC_LINES = (ROOT / "spec" / "wall_following.yaml").read_text(encoding="utf-8").splitlines(keepends=True)
 # where the failing edit's cell (row 3, k1 = 2) sits: the README's failing check must name it
@@ -44,6 +50,40 @@ def test_the_readme_shows_commands_with_output() -> None:
     assert len(BLOCKS) >= 5
 
 
+def test_the_readme_is_a_landing_page_with_the_docs_beside_it() -> None:
+    readme = TEXTS[ROOT / "README.md"]
+    assert len(readme.splitlines()) <= 250
+    for page in ("spec", "cli", "abi", "simulation", "tuning", "benchmarks"):
+        assert f"](docs/{page}.md)" in readme
+
+
+def slug(heading: str) -> str:
+    """A heading's anchor as GitHub makes it."""
+    return re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
+
+
+def anchors(text: str) -> set[str]:
+    outside_code = re.sub(r"(?ms)^ *```.*?^ *```", "", text)
+    return {slug(m.group(1)) for m in re.finditer(r"(?m)^#+ (.*)$", outside_code)}
+
+
+LINKS = [
+    (page, m.group(1))
+    for page, text in TEXTS.items()
+    for m in re.finditer(r"\]\(([^)\s]+)\)", re.sub(r"(?ms)^ *```.*?^ *```", "", text))
+    if not re.match(r"[a-z]+:", m.group(1))
+]
+
+
+@pytest.mark.parametrize("page,link", LINKS, ids=[f"{p.name}:{link}" for p, link in LINKS])
+def test_a_link_leads_to_a_file_and_heading_that_exist(page: Path, link: str) -> None:
+    path, _, anchor = link.partition("#")
+    target = (page.parent / path).resolve() if path else page
+    assert target.exists(), f"{page.name}: {link} names no file"
+    if anchor:
+        assert anchor in anchors(target.read_text(encoding="utf-8")), f"{page.name}: {link} names no heading"
+
+
 @pytest.mark.parametrize("block", BLOCKS, ids=[b.splitlines()[0] for b in BLOCKS])
 def test_a_readme_example_prints_what_it_shows(block: str, tmp_path: Path, cli: CliServer) -> None:
     command, *expected = block.splitlines()
@@ -57,7 +97,7 @@ def test_a_readme_example_prints_what_it_shows(block: str, tmp_path: Path, cli: 
         record = re.search(r"(?m)^\$ (wallspec sim .*--record run\.mcap)$", README)
         assert record is not None
         assert cli.run(*shlex.split(record.group(1))[1:], cwd=tmp_path).returncode == 0
-    result = cli.run(*args, cwd=tmp_path)
+    result = cli.run(*args, cwd=tmp_path, timeout=600)  # a review of 10 rooms takes a minute on a busy machine
     assert "Traceback" not in result.stderr
     wanted = pattern(expected)
     outputs = (result.stdout, result.stderr, result.stdout + result.stderr)
@@ -76,7 +116,7 @@ def test_the_ros_2_node_runs_on_the_generated_python_api(monkeypatch: pytest.Mon
     from wallspec.verify.targets import load_python
 
     wallfollow = load_python(load(ROOT / "spec" / "wall_following.yaml"), ROOT / "generated")
-    section = README[README.index("### In a ROS 2 node (Python)") :]
+    section = README[README.index("### In a ROS 2 node (Python)") :]  # docs/abi.md
     source = section[section.index("```python\n") + len("```python\n") : section.index("\n```\n")]
     published: list[object] = []
 
