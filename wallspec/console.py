@@ -8,9 +8,24 @@ from __future__ import annotations
 import sys
 
 from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 out = Console(highlight=False, emoji=False, soft_wrap=True)
 err = Console(stderr=True, highlight=False, emoji=False, markup=False, soft_wrap=True)
+
+
+def progress_bar(label: str, count: str, *, quiet: bool) -> Progress:
+    """The progress bar of a long command, on stderr: ``label``, the bar, ``count`` and the time so
+    far (both rich formats of a task, e.g. ``"{task.completed}/{task.total} runs"``). ``quiet``
+    (--json) hides it unless stderr is a terminal, so a pipe gets JSON alone."""
+    return Progress(
+        TextColumn(label),
+        BarColumn(),
+        TextColumn(count),
+        TimeElapsedColumn(),
+        console=err,
+        disable=quiet and not sys.stderr.isatty(),
+    )
 
 
 def problem(line: str) -> None:

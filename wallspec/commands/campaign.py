@@ -3,15 +3,13 @@
 from __future__ import annotations
 
 import os
-import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, cast
 
 import typer
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
-from wallspec.console import err, out
+from wallspec.console import out, progress_bar
 from wallspec.spec import Spec
 
 from .common import refuse, refuse_build
@@ -107,14 +105,7 @@ def run_campaign_command(
     from .common import emit, envelope, writes_or_exit
 
     impls = (impl,) if impl else ("python", "c", "rust")
-    with Progress(
-        TextColumn("campaign"),
-        BarColumn(),
-        TextColumn("{task.completed}/{task.total} runs"),
-        TimeElapsedColumn(),
-        console=err,
-        disable=as_json and not sys.stderr.isatty(),
-    ) as bar:
+    with progress_bar("campaign", "{task.completed}/{task.total} runs", quiet=as_json) as bar:
         task = bar.add_task("campaign", total=count * len(impls))
         try:
             with writes_or_exit(out_dir):

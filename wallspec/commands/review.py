@@ -6,15 +6,13 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 import tempfile
 from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-from wallspec.console import err, out
+from wallspec.console import out, progress_bar
 from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, MAX_LAP_TIME_S
 from wallspec.spec.project import build_dir, generated_dir
 
@@ -78,14 +76,7 @@ def review(
         seeds = [seed] * len(names) + [seed + i for i in range(rooms)]
         if not places:
             refuse("no worlds to run", "give --worlds or --rooms N")
-        with Progress(
-            TextColumn("review"),
-            BarColumn(),
-            TextColumn("{task.completed}/{task.total} worlds x 2 specs"),
-            TimeElapsedColumn(),
-            console=err,
-            disable=as_json and not sys.stderr.isatty(),
-        ) as bar:
+        with progress_bar("review", "{task.completed}/{task.total} worlds x 2 specs", quiet=as_json) as bar:
             task = bar.add_task("review", total=len(places))
             try:
                 result = collect(

@@ -3,17 +3,16 @@
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import replace
 from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import typer
-from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeElapsedColumn
+from rich.progress import Progress, TaskID
 from rich.table import Table
 
-from wallspec.console import err, out
+from wallspec.console import out, progress_bar
 from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, MAX_LAP_TIME_S
 from wallspec.sim.world import builtin_world_names
 from wallspec.spec import Spec
@@ -142,14 +141,7 @@ def sim(
     worlds = [world_or_exit(name) for name in (WORLDS if run_all else (world,))]
     robot = robot_from_spec(model)
     results = []
-    with Progress(
-        TextColumn("{task.description}"),
-        BarColumn(),
-        TextColumn("{task.percentage:>3.0f}%"),
-        TimeElapsedColumn(),
-        console=err,
-        disable=as_json and not sys.stderr.isatty(),
-    ) as bar:
+    with progress_bar("{task.description}", "{task.percentage:>3.0f}%", quiet=as_json) as bar:
         for w in worlds:
             for name in impls:
                 task = bar.add_task(f"{w.name} x {name}", total=max_time)
