@@ -5,6 +5,7 @@ from __future__ import annotations
 import io
 
 import pytest
+from rich.progress import TextColumn
 
 from wallspec import console
 
@@ -29,5 +30,5 @@ def test_the_bar_shows_its_label_count_and_time() -> None:
     bar = console.progress_bar("review", "{task.completed}/{task.total} worlds x 2 specs", quiet=False)
     task = bar.add_task("review", total=15)
     bar.update(task, completed=4)
-    rendered = " ".join(str(column.render(bar.tasks[0])) for column in bar.columns if hasattr(column, "text_format"))
+    rendered = " ".join(str(column.render(bar.tasks[0])) for column in bar.columns if isinstance(column, TextColumn))
     assert rendered == "review 4/15 worlds x 2 specs"
