@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import sys
 
 import pytest
 from rich.progress import TextColumn
@@ -20,7 +21,7 @@ class Tty(io.StringIO):
 def test_json_hides_the_bar_only_when_stderr_is_no_terminal(
     quiet: bool, terminal: bool, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    monkeypatch.setattr(console.sys, "stderr", Tty() if terminal else io.StringIO())
+    monkeypatch.setattr(sys, "stderr", Tty() if terminal else io.StringIO())
     bar = console.progress_bar("campaign", "{task.completed}/{task.total} runs", quiet=quiet)
     assert bar.disable == (quiet and not terminal)
     assert bar.console is console.err
