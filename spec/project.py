@@ -1,8 +1,9 @@
 """Where a spec's defaults live, so that no result depends on the current directory.
 
-A spec belongs to a project: the folder above its ``spec/`` folder (as in this repository:
-spec/, generated/ and build/ side by side), else the spec's own folder. The default generated
-tree and build folder are the project's, and generated files name the spec relative to it."""
+A spec belongs to a project: the nearest folder, from the spec's own upward, that holds a
+``generated/`` tree (this repository, for every spec in it); without one, the folder above a
+``spec/`` folder, else the spec's own folder. The default generated tree and build folder are
+the project's, and generated files name the spec relative to it."""
 
 from __future__ import annotations
 
@@ -15,6 +16,9 @@ DEFAULT_SPEC = Path(__file__).resolve().with_name("wall_following.yaml")
 
 def project_dir(spec_path: str | Path) -> Path:
     folder = Path(spec_path).resolve().parent
+    for candidate in (folder, *folder.parents):
+        if (candidate / "generated").is_dir():
+            return candidate
     return folder.parent if folder.name == "spec" else folder
 
 

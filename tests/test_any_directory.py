@@ -76,6 +76,15 @@ def test_the_defaults_are_the_projects() -> None:
     assert project_dir(DEFAULT_SPEC) == ROOT
     assert (generated_dir(PAPER), build_dir(PAPER)) == (ROOT / "generated", ROOT / "build")
     assert name_in_project(PAPER) == "spec/wall_following.yaml"
-    # a spec outside a spec/ folder is its own folder's project
-    assert project_dir(MIRROR_BROKEN) == FIXTURES / "broken"
-    assert name_in_project(MIRROR_BROKEN) == "mirror_broken.yaml"
+    # every spec in the repository belongs to it: the nearest folder holding a generated/ tree
+    assert project_dir(MIRROR_BROKEN) == ROOT
+    assert name_in_project(MIRROR_BROKEN) == "tests/fixtures/broken/mirror_broken.yaml"
+
+
+def test_a_spec_with_no_generated_tree_above_it_is_its_folders_or_its_spec_folders(tmp_path: Path) -> None:
+    assert project_dir(tmp_path / "my_rules.yaml") == tmp_path
+    assert project_dir(tmp_path / "spec" / "my_rules.yaml") == tmp_path
+    (tmp_path / "robot" / "generated").mkdir(parents=True)
+    deep = tmp_path / "robot" / "rules" / "v2" / "my_rules.yaml"
+    assert project_dir(deep) == tmp_path / "robot"
+    assert name_in_project(deep) == "rules/v2/my_rules.yaml"
