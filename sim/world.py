@@ -44,6 +44,7 @@ from wallspec.sim.geometry import (
 from wallspec.sim.robot import DEFAULT_ROBOT_RADIUS_M
 from wallspec.spec import yamlsafe
 from wallspec.spec.errors import Location, Problem, SpecError
+from wallspec.spec.validation import Placed, placed_errors
 from wallspec.spec.yamlsafe import Positions
 
 #: Half-thickness of every wall (walls are 4 cm thick, centred on the polygon edges).
@@ -172,82 +173,73 @@ def _where(loc: _Loc) -> str:
     return ".".join(str(p) for p in loc)
 
 
-def _pydantic_error(err: ValidationError, marks: _Marks) -> WorldError:
-    errors = err.errors()
+def _pydantic_error(err: ValidationError, data: Any, marks: _Marks) -> WorldError:
+    """The first of pydantic's errors, in the world format's words."""
 
-    def order(e: Any) -> tuple[bool, tuple[int, int]]:
+    def order(placed: Placed) -> tuple[bool, tuple[int, int]]:
         # A wrong or misspelt key explains a "missing" one, so report those first.
-        return e["type"] == "missing", marks.at(tuple(e["loc"]))
+        return placed.err["type"] == "missing", marks.at(placed.path)
 
-    e = min(errors, key=order)
-    loc: _Loc = tuple(e["loc"])
+    first = min(placed_errors(err, data, marks.positions), key=order)
+    what, fix = _worded(first.path, first.err)
+    return WorldError(marks.source, first.where.line, first.where.col, what, fix)
+
+
+def _worded(loc: _Loc, e: Any) -> tuple[str, str]:
+    """(what, fix) for a pydantic error ``e`` about the node at ``loc``."""
     kind = e["type"]
     where = _where(loc)
     got = e.get("input")
     ctx = e.get("ctx") or {}
     if kind == "missing":
         parent = loc[:-1]
-        return marks.error(
-            parent,
+        return (
             f"missing key '{loc[-1]}' in {_where(parent)}",
             f"add `{loc[-1]}:` (required keys here: {_ALLOWED.get(parent, '?')})",
         )
     if kind == "extra_forbidden":
         parent = loc[:-1]
-        return marks.error(
-            loc,
+        return (
             f"unknown key '{loc[-1]}' in {_where(parent)}",
             f"remove it or fix its spelling (allowed: {_ALLOWED.get(parent, '?')})",
-            key=True,
         )
     if kind in ("greater_than_equal", "less_than_equal"):
-        return marks.error(
-            loc,
+        return (
             f"{where} is {got!r}, beyond ±{MAX_COORDINATE_M:g} m",
             "give coordinates in metres, as a room is drawn",
         )
     if kind in ("float_type", "finite_number", "float_parsing"):
         what = "a non-finite number" if kind == "finite_number" else f"{got!r}"
-        return marks.error(
-            loc,
+        return (
             f"{where} must be a finite number, got {what}",
             "write a plain number such as 1.5 (no quotes, no true/false)",
         )
     if kind in ("string_type", "string_too_short", "string_pattern_mismatch"):
-        return marks.error(
-            loc,
+        return (
             f"{where} must be a word of letters, digits, '-', '_' or '.', got {got!r}",
             "write a name such as `name: my-room`",
         )
     if kind in ("list_type", "tuple_type"):
-        return marks.error(
-            loc,
+        return (
             f"{where} must be a list, got {type(got).__name__}",
             "write it as a YAML list, e.g. [[0, 0], [1, 0], [1, 1]]",
         )
     if kind in ("model_type", "dict_type", "model_attributes_type"):
-        return marks.error(
-            loc,
+        return (
             f"{where} must be a mapping, got {type(got).__name__}",
             "write it as `key: value` pairs, e.g. {x: 1, y: 1, heading_deg: 0}",
         )
     if kind in ("too_short", "too_long"):
         n = ctx.get("actual_length")
         if len(loc) == 3:
-            return marks.error(
-                loc, f"{where} has {n} coordinates, a point needs exactly 2", "write each point as [x, y]"
-            )
+            return f"{where} has {n} coordinates, a point needs exactly 2", "write each point as [x, y]"
         if loc == ("walls",):
-            return marks.error(loc, "walls is empty", "give at least the outer boundary polygon")
+            return "walls is empty", "give at least the outer boundary polygon"
         if len(loc) == 2 and loc[0] == "walls":
-            return marks.error(
-                loc, f"{where} has {n} points, a polygon needs at least 3", "add vertices, or remove the polygon"
-            )
+            return f"{where} has {n} points, a polygon needs at least 3", "add vertices, or remove the polygon"
         if len(loc) == 2 and loc[0] == "segments":
-            return marks.error(
-                loc, f"{where} has {n} points, a polyline needs at least 2", "add points, or remove the polyline"
-            )
-    return marks.error(loc, f"{where}: {e['msg']}", "fix the value to match the world format")
+            return f"{where} has {n} points, a polyline needs at least 2", "add points, or remove the polyline"
+    return f"{where}: {e['msg']}", "fix the value to match the world format"
 
 
 # --------------------------------------------------------------------------------------------
@@ -413,7 +405,7 @@ def _parse(raw: bytes, source: str, robot_radius_m: float) -> World:
     try:
         _WorldModel.model_validate(data)
     except ValidationError as exc:
-        raise _pydantic_error(exc, marks) from None
+        raise _pydantic_error(exc, data, marks) from None
     return _check_world(data, marks, robot_radius_m)
 
 

@@ -33,6 +33,7 @@ from .model import (
     Tunable,
 )
 from .reserved import C_HEADERS, c_identifiers, clash
+from .validation import placed_errors
 from .yamlsafe import MAX_PROBLEMS, Path_, Positions, read
 
 _TYPE_WORDS = {
@@ -131,44 +132,6 @@ def _model_at(path: Path_) -> type[BaseModel] | None:
     return current if isinstance(current, type) and issubclass(current, BaseModel) else None
 
 
-def _real_path(data: Any, loc: tuple[Any, ...]) -> tuple[Path_, bool]:
-    """Map a pydantic error location onto the document, skipping union labels."""
-    path: list[str | int] = []
-    node = data
-    is_key = False
-    for part in loc:
-        if part == "[key]":
-            is_key = True
-            break
-        if isinstance(node, dict):
-            key: Any = part
-            if key not in node and isinstance(part, str) and part.lstrip("-").isdigit():
-                key = int(part)
-            if key in node:
-                path.append(key)
-                node = node[key]
-                continue
-            if isinstance(part, str) and not any(c in part for c in "[]-,"):
-                path.append(part)  # a missing or unknown key
-                node = None
-            continue
-        if isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
-            path.append(part)
-            node = node[part]
-    return tuple(path), is_key
-
-
-def _where(data: Any, positions: Positions, err: Any) -> tuple[Path_, Location]:
-    """The document path a pydantic error is about, and the position to report."""
-    path, is_key = _real_path(data, tuple(err["loc"]))
-    kind = err["type"]
-    if kind == "missing":
-        return path, positions.of(path[:-1])
-    if is_key or kind in ("extra_forbidden", "invalid_key"):
-        return path, positions.key_of(path)
-    return path, positions.of(path)
-
-
 def _problem(data: Any, path: Path_, where: Location, err: Any) -> Problem:
     is_key = "[key]" in err["loc"]
     kind = err["type"]
@@ -229,7 +192,7 @@ def _shape(data: Any, positions: Positions) -> doc.SpecDocument:
     try:
         return doc.SpecDocument.model_validate(data)
     except ValidationError as e:
-        found = [(*_where(data, positions, err), err) for err in e.errors(include_url=False)]
+        found = placed_errors(e, data, positions)
         # Union types report one error per branch; keep the most specific per place:
         # drop an error whose path leads to another kept one (longest paths first).
         found.sort(key=lambda pwe: (-len(pwe[0]), pwe[2]["type"] in _TYPE_WORDS))  # a wrong type last
