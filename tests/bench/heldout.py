@@ -1,5 +1,5 @@
-"""Paper spec against tuned specs on held-out rooms: the README's table in "Tuning the rule
-base: what the search found".
+"""Paper spec against tuned specs on held-out rooms: the table in docs/tuning.md, "What the
+search found".
 
     .venv/bin/python tests/bench/heldout.py spec/wall_following.yaml spec/tuned.yaml \
         --rooms 200 --seed 1000000 --max-time 600 --out reports/heldout

@@ -438,7 +438,7 @@ def bench_campaign() -> None:
 
 
 def bench_review() -> None:
-    """A review of two specs (the paper and the README's edit) against a one-spec campaign of
+    """A review of two specs (the paper and the edit of docs/spec.md, "Editing a rule") against a one-spec campaign of
     the same rooms, both through the CLI on both cores. BENCH_REVIEW_ROOMS sets the rooms."""
     import os
 

@@ -8,7 +8,7 @@ rooms with collisions, then the honest lap rate (`lap_completed`: once round the
 
     .venv/bin/python tests/bench/sweep_sensing.py --rooms 40 --seed 0
 
-prints a Markdown table (the README's) and writes build/sweep_sensing.json.
+prints a Markdown table (docs/simulation.md's) and writes build/sweep_sensing.json.
 """
 
 from __future__ import annotations

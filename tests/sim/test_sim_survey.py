@@ -1,5 +1,5 @@
 """Random-room statistics: every run lands in exactly one class, and the summary counts them.
-The full 200-room measurement is `wallspec sim --campaign 200` (see the README)."""
+The full 200-room measurement is `wallspec sim --campaign 200` (see docs/simulation.md)."""
 
 from __future__ import annotations
 
