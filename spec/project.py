@@ -23,8 +23,11 @@ def project_dir(spec_path: str | Path) -> Path:
 
 
 def generated_dir(spec_path: str | Path) -> Path:
-    """The default generated tree of a spec: ``generated/`` in its project."""
-    return project_dir(spec_path) / "generated"
+    """The generated tree a spec's commands read by default: ``generated/`` in its project, or, when
+    the project has none (a candidate edited in a scratch folder), the installed package's, which a
+    report compares it with. ``generate`` writes into the project's own (``project_dir``)."""
+    own = project_dir(spec_path) / "generated"
+    return own if own.is_dir() else project_dir(DEFAULT_SPEC) / "generated"
 
 
 def build_dir(spec_path: str | Path) -> Path:

@@ -83,6 +83,9 @@ def test_the_defaults_are_the_projects() -> None:
 
 def test_a_spec_with_no_generated_tree_above_it_is_its_folders_or_its_spec_folders(tmp_path: Path) -> None:
     assert project_dir(tmp_path / "my_rules.yaml") == tmp_path
+    # read from the installed package's tree, which a report compares it with; generate writes its own
+    assert generated_dir(tmp_path / "my_rules.yaml") == ROOT / "generated"
+    assert build_dir(tmp_path / "my_rules.yaml") == tmp_path / "build"
     assert project_dir(tmp_path / "spec" / "my_rules.yaml") == tmp_path
     (tmp_path / "robot" / "generated").mkdir(parents=True)
     deep = tmp_path / "robot" / "rules" / "v2" / "my_rules.yaml"

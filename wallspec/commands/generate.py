@@ -9,7 +9,7 @@ import typer
 
 from wallspec.console import out, problem
 from wallspec.spec.loader import display_path
-from wallspec.spec.project import generated_dir
+from wallspec.spec.project import project_dir
 
 from .common import DEFAULT_SPEC_PATH, SpecArg, check_problems, load_or_exit, run_checks, writes_or_exit
 
@@ -31,7 +31,7 @@ def generate(
 
     model = load_or_exit(spec)
     if out_dir is None:
-        out_dir = Path(display_path(generated_dir(model.path)))
+        out_dir = Path(display_path(project_dir(model.path) / "generated"))
     results = run_checks(model)
     verdict = exit_code(results)
     refused = verdict == 2 or (verdict == 1 and not allow_failed_proofs)
