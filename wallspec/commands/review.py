@@ -6,16 +6,15 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 import tempfile
 from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-from wallspec.console import err, out
+from wallspec.console import out, progress_bar
 from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, MAX_LAP_TIME_S
+from wallspec.spec.project import build_dir, generated_dir
 
 from .campaign import faults_or_exit
 from .common import emit, envelope, load_or_exit, refuse, refuse_build, wellformed_or_exit, writes_or_exit
@@ -80,14 +79,7 @@ def review(
         seeds = [seed] * len(names) + [seed + i for i in range(rooms)]
         if not places:
             refuse("no worlds to run", "give --worlds or --rooms N")
-        with Progress(
-            TextColumn("review"),
-            BarColumn(),
-            TextColumn("{task.completed}/{task.total} worlds x 2 specs"),
-            TimeElapsedColumn(),
-            console=err,
-            disable=as_json and not sys.stderr.isatty(),
-        ) as bar:
+        with progress_bar("review", "{task.completed}/{task.total} worlds x 2 specs", quiet=as_json) as bar:
             task = bar.add_task("review", total=len(places))
             try:
                 result = collect(
@@ -99,8 +91,8 @@ def review(
                     faults=faults,
                     max_time_s=max_time,
                     out_dir=out_dir,
-                    generated=Path("generated"),
-                    build=Path("build"),
+                    generated=generated_dir(specs[1].path),  # NEW's project's
+                    build=build_dir(specs[1].path),
                     progress=lambda done, _total: bar.update(task, completed=done),
                 )
             except BuildError as e:
