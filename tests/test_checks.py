@@ -62,7 +62,8 @@ def test_every_check_proves_on_the_paper_spec(paper: Spec) -> None:
     results = by_name(paper)
     assert set(results) == {c.name for c in CHECKS}
     for r in results.values():
-        assert r.status == "proved", r.message
+        # The dithering pairs are findings (listed, not failed); everything else is proved.
+        assert r.status == ("findings" if r.name == "no_opposite_turn_cycles" else "proved"), r.message
 
 
 def test_paper_contradiction_is_listed(paper: Spec) -> None:
@@ -129,7 +130,7 @@ def test_check_json_contract() -> None:
     assert data["spec"] == "spec/wall_following.yaml" and len(data["spec_sha256"]) == 64
     for c in data["checks"]:
         assert {"name", "status", "counterexample", "location", "seconds"} <= set(c)
-        assert c["status"] in ("proved", "failed", "error")
+        assert c["status"] in ("proved", "findings", "failed", "error")
 
 
 def test_failed_check_json_carries_counterexample() -> None:
@@ -150,7 +151,7 @@ def test_four_sensor_spec_loads_and_proves(tmp_path: Path) -> None:
     spec = load(write(synthetic(4), tmp_path / "four.yaml"))
     assert len(spec.sensors) == 4 and len(spec.states) == 16
     for r in run_checks(spec):
-        assert r.status == "proved", (r.name, r.message)
+        assert r.passed, (r.name, r.message)
 
 
 def test_four_sensor_spec_with_a_broken_cell_fails(tmp_path: Path) -> None:

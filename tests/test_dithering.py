@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import json
 import re
 from pathlib import Path
 
-from tests.conftest import PAPER
+from tests.conftest import PAPER, run_cli
 from tests.test_paper_tables import paper_action
 from wallspec.spec import Spec, load
 from wallspec.verify.checks import CheckResult, run_checks
@@ -48,16 +49,38 @@ def test_the_paper_tables_hold_22_pairs() -> None:
 
 def test_undeclared_the_pairs_are_findings_with_positions(paper: Spec) -> None:
     r = result(paper)
-    assert r.status == "proved" and r.counterexample is None
-    assert len(r.notes) == 22
+    # Findings are not a proof of their absence, nor a failure.
+    assert r.status == "findings" and r.passed and r.counterexample is None
+    assert len(r.findings) == 22 and r.notes == []
+    assert str(len(r.findings)) in r.message
     assert exit_code(run_checks(paper)) == 0
     lines = PAPER.read_text(encoding="utf-8").splitlines()
     row = {k: 1 + next(i for i, line in enumerate(lines) if line.startswith(f"    {k}: [")) for k in range(1, 9)}
     # (k=3, k1=5) is left and (k=5, k1=3) right, in both directions: Table 1 rows 3 and 5.
-    note = next(n for n in r.notes if n.startswith("finding: cw: (k=3, k1=5)"))
-    assert "left" in note and "right" in note
-    assert re.search(rf"wall_following\.yaml:{row[3]}:\d+", note)
-    assert re.search(rf"wall_following\.yaml:{row[5]}:\d+", note)
+    finding = next(n for n in r.findings if n.startswith("cw: (k=3, k1=5)"))
+    assert "left" in finding and "right" in finding
+    assert re.search(rf"wall_following\.yaml:{row[3]}:\d+", finding)
+    assert re.search(rf"wall_following\.yaml:{row[5]}:\d+", finding)
+
+
+def test_check_summarises_findings_in_one_line_and_lists_them_on_request() -> None:
+    plain = run_cli("check")
+    assert plain.returncode == 0, plain.stderr
+    mentions = [line for line in plain.stdout.splitlines() if NAME in line]
+    # The table row and one summary line; no line per pair.
+    assert len(mentions) == 2, mentions
+    summary = next(line for line in mentions if line.startswith(f"findings ({NAME}):"))
+    row = next(line for line in mentions if line != summary)
+    assert "findings" in row and "proved" not in row
+    assert "22" in summary and "--verbose" in summary
+    expected = {(way, k, k2) for way, k, k2 in paper_pairs()}
+    verbose = run_cli("check", "--verbose")
+    assert verbose.returncode == 0, verbose.stderr
+    listed = re.findall(rf"^finding \({NAME}\): (cw|ccw): \(k=(\d+), k1=(\d+)\)", verbose.stdout, re.M)
+    assert {(way, int(k), int(k2)) for way, k, k2 in listed} == expected and len(listed) == len(expected)
+    data = json.loads(run_cli("check", "--json").stdout)
+    entry = next(c for c in data["checks"] if c["name"] == NAME)
+    assert entry["status"] == "findings" and len(entry["findings"]) == len(expected)
 
 
 def test_declared_the_pairs_fail_as_the_counterexample(tmp_path: Path) -> None:
@@ -91,4 +114,4 @@ def test_a_spec_without_pairs_proves_it(tmp_path: Path) -> None:
     assert spec.mirror is None and spec.no_opposite_turn_cycles is not None
     assert opposite_turn_pairs(spec) == []
     r = result(spec)
-    assert r.status == "proved" and r.notes == []
+    assert r.status == "proved" and r.findings == []

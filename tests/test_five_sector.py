@@ -55,7 +55,7 @@ def test_derived_file_is_up_to_date() -> None:
 def test_every_check_is_proved(five: Spec, paper: Spec) -> None:
     results = run_checks(five)
     assert [r.name for r in results] == [r.name for r in run_checks(paper)]
-    assert all(r.status == "proved" for r in results), [(r.name, r.status, r.message) for r in results]
+    assert all(r.passed for r in results), [(r.name, r.status, r.message) for r in results]
 
 
 def test_shape(five: Spec, paper: Spec) -> None:

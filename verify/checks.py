@@ -22,7 +22,10 @@ from wallspec.spec.semantics import direction
 from . import sensing
 from .encoding import HOLE, Encoding
 
-Status = Literal["proved", "failed", "error"]
+# "findings": the check holds as declared but lists what it found (undeclared dithering
+# pairs): not a proof of their absence, and not a failure.
+Status = Literal["proved", "findings", "failed", "error"]
+PASSING: frozenset[str] = frozenset({"proved", "findings"})
 SOLVER_TIMEOUT_MS = 60_000
 
 
@@ -36,8 +39,13 @@ class CheckResult:
     location: list[str] = field(default_factory=list)
     message: str = ""
     notes: list[str] = field(default_factory=list)
+    findings: list[str] = field(default_factory=list)  # one line each, with the cells' positions
     seconds: float = 0.0
     skipped: bool = False  # not run because the tables are not well-formed
+
+    @property
+    def passed(self) -> bool:
+        return self.status in PASSING
 
     def as_json(self) -> dict[str, Any]:
         return {
@@ -49,9 +57,18 @@ class CheckResult:
             "location": self.location,
             "message": self.message,
             "notes": self.notes,
+            "findings": self.findings,
             "seconds": round(self.seconds, 4),
             "skipped": self.skipped,
         }
+
+
+@dataclass(frozen=True)
+class Found:
+    """A check's findings: its status becomes "findings" (when any), its message the summary."""
+
+    summary: str
+    items: list[str]
 
 
 class _Failed(Exception):
@@ -345,8 +362,8 @@ class Checker:
         return notes
 
 
-def _sensing_check(find: Callable[[Spec], sensing.Finding | None]) -> Callable[[Checker], list[str] | None]:
-    def run(checker: Checker) -> list[str] | None:
+def _sensing_check(find: Callable[[Spec], sensing.Finding | None]) -> Callable[[Checker], None]:
+    def run(checker: Checker) -> None:
         finding = find(checker.spec)
         if finding is not None:
             where = checker.spec.locations.get("sensing")
@@ -356,61 +373,131 @@ def _sensing_check(find: Callable[[Spec], sensing.Finding | None]) -> Callable[[
     return run
 
 
+Gate = Literal["wellformedness", "tune"]
+WELLFORMEDNESS_AND_TUNE: frozenset[Gate] = frozenset({"wellformedness", "tune"})
+TUNE: frozenset[Gate] = frozenset({"tune"})
+
+
 @dataclass(frozen=True)
 class CheckDef:
+    """One check's whole identity; every other table of checks is derived from CHECKS.
+
+    ``gates``: "wellformedness", a failure makes the spec invalid (exit 2, nothing is
+    generated or simulated); "tune", a tune candidate failing it is never simulated."""
+
     name: str
     title: str
-    wellformedness: bool
-    run: Callable[[Checker], list[str] | None]
+    fix: str  # what the user changes when the check fails
+    gates: frozenset[Gate]
+    run: Callable[[Checker], list[str] | Found | None]  # notes, findings or nothing
     reads_tables: bool = True
     applies: Callable[[Spec], bool] = lambda _spec: True
 
+    @property
+    def wellformedness(self) -> bool:
+        return "wellformedness" in self.gates
+
 
 CHECKS: tuple[CheckDef, ...] = (
-    CheckDef("encoding", "state predicates partition the sensor space", True, Checker.encoding),
-    CheckDef("completeness", "every (k, k1, direction) resolves to an action", True, Checker.completeness),
-    CheckDef("disjointness", "tie-breaks define exactly the fx cells; no cell twice", True, Checker.disjointness),
     CheckDef(
-        "update_order", "updating fx before or after the lookup never changes an action", False, Checker.update_order
+        "encoding",
+        "state predicates partition the sensor space",
+        "make the state predicates cover every sensor combination exactly once",
+        WELLFORMEDNESS_AND_TUNE,
+        Checker.encoding,
     ),
-    CheckDef("invariants", "declared invariants hold for all inputs", False, Checker.invariants),
+    CheckDef(
+        "completeness",
+        "every (k, k1, direction) resolves to an action",
+        "add the missing tie-break entry",
+        WELLFORMEDNESS_AND_TUNE,
+        Checker.completeness,
+    ),
+    CheckDef(
+        "disjointness",
+        "tie-breaks define exactly the fx cells; no cell twice",
+        "blank (~) the tie-break entry, or make the Table 1 cell fx",
+        WELLFORMEDNESS_AND_TUNE,
+        Checker.disjointness,
+    ),
+    CheckDef(
+        "update_order",
+        "updating fx before or after the lookup never changes an action",
+        "make every fx cell independent of the counter step that k1 triggers",
+        TUNE,
+        Checker.update_order,
+    ),
+    CheckDef(
+        "invariants",
+        "declared invariants hold for all inputs",
+        "change the cell, or the invariant if the rule is intended",
+        TUNE,
+        Checker.invariants,
+    ),
     CheckDef(
         "mirror",
         "swapping left/right and cw/ccw maps the rule base onto itself",
-        False,
+        "make the mirrored cells agree, or drop the mirror declaration",
+        TUNE,
         Checker.mirror,
         applies=lambda spec: spec.mirror is not None,
     ),
     CheckDef(
-        "counter_safety", "the fx update never overflows its declared width", False, Checker.counter_safety, False
+        "counter_safety",
+        "the fx update never overflows its declared width",
+        "set counter.saturate: true or widen counter.width_bits",
+        TUNE,
+        Checker.counter_safety,
+        reads_tables=False,
     ),
     CheckDef(
-        "examples", "the paper's narrated examples agree with the tables, except those marked", False, Checker.examples
+        "examples",
+        "the paper's narrated examples agree with the tables, except those marked",
+        "fix the cell, or mark the example `contradicts:` with the reason",
+        frozenset(),  # tune's best.yaml marks the examples its edits contradict
+        Checker.examples,
     ),
     CheckDef(
         "sectors_disjoint",
         "no lidar beam counts in two sectors (half-open arcs)",
-        False,
+        "a sector runs counter-clockwise from from_deg to to_deg: move the edges so that each sector ends where "
+        "the next begins",
+        TUNE,
         _sensing_check(sensing.sectors_overlap),
-        False,
+        reads_tables=False,
     ),
     CheckDef(
         "blind_sector_blocked",
         "a sector with no valid beam reads blocked",
-        False,
+        "declare sensing.beams.empty_sector: blocked",
+        TUNE,
         _sensing_check(sensing.blind_sector_not_blocked),
-        False,
+        reads_tables=False,
     ),
     CheckDef(
         "no_opposite_turn_cycles",
-        "no two cells k -> k' -> k turn opposite ways (listed; fails only when declared)",
-        False,
+        "no two cells k -> k' -> k turn opposite ways (findings; fails only when declared)",
+        "make one cell of each pair go forward or turn the same way, or drop the declaration",
+        TUNE,
         lambda checker: _dithering(checker),
     ),
 )
 
 
-def _dithering(checker: Checker) -> list[str]:
+def names_in(gate: Gate) -> frozenset[str]:
+    """The checks of one gate, by name."""
+    return frozenset(c.name for c in CHECKS if gate in c.gates)
+
+
+def fix_of(name: str) -> str:
+    return next(c.fix for c in CHECKS if c.name == name)
+
+
+WELL_FORMEDNESS = names_in("wellformedness")  # a spec failing these is invalid
+TUNE_GATE = names_in("tune")  # a tune candidate failing these is never simulated
+
+
+def _dithering(checker: Checker) -> Found:
     from .dithering import no_opposite_turn_cycles  # its own module, which imports this one
 
     return no_opposite_turn_cycles(checker)
@@ -427,14 +514,20 @@ def run_checks(
             continue
         start = time.perf_counter()
         result = CheckResult(c.name, c.title, "proved", c.wellformedness)
-        if c.reads_tables and not c.wellformedness and any(r.wellformedness and r.status != "proved" for r in results):
+        if c.reads_tables and not c.wellformedness and any(r.wellformedness and not r.passed for r in results):
             result.status, result.skipped = "error", True
             result.message = "not checked: the tables are not well-formed (see the failed checks above)"
             results.append(result)
             continue
         try:
-            result.notes = c.run(checker) or []
+            outcome = c.run(checker)
             result.message = "proved"
+            if isinstance(outcome, Found):
+                result.findings = outcome.items
+                if outcome.items:
+                    result.status, result.message = "findings", outcome.summary
+            else:
+                result.notes = outcome or []
         except _Failed as f:
             result.status, result.message = "failed", str(f)
             result.counterexample, result.location = f.counterexample, f.location

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from wallspec.spec.model import DIRECTIONS, Direction, Spec
 from wallspec.spec.semantics import resolve
 
-from .checks import Checker, _Failed
+from .checks import Checker, Found, _Failed
 
 
 @dataclass(frozen=True)
@@ -63,8 +63,8 @@ def opposite_turn_pairs(spec: Spec) -> list[DitherPair]:
     return pairs
 
 
-def no_opposite_turn_cycles(checker: Checker) -> list[str]:
-    """The check: findings (one note per pair, with its cells' positions) when undeclared; a
+def no_opposite_turn_cycles(checker: Checker) -> Found:
+    """The check: findings (one line per pair, with its cells' positions) when undeclared; a
     failure with every pair as the counterexample when declared."""
     spec = checker.spec
     pairs = opposite_turn_pairs(spec)
@@ -78,4 +78,8 @@ def no_opposite_turn_cycles(checker: Checker) -> list[str]:
             {"pairs": [p.as_json() for p in pairs]},
             [*(where for p in pairs for where in cells(p)), str(spec.no_opposite_turn_cycles)],
         )
-    return [f"finding: {p.describe()} at {', '.join(cells(p))}" for p in pairs]
+    return Found(
+        f"{len(pairs)} pairs of cells turn opposite ways between two states (a robot may dither there); "
+        "not declared, so listed, not failed",
+        [f"{p.describe()} at {', '.join(cells(p))}" for p in pairs],
+    )

@@ -75,8 +75,7 @@ def blind_sector_not_blocked(spec: Spec) -> Finding | None:
             )
             if not valid and not percept.flags[j]:
                 return Finding(
-                    f"sector '{sensor.name}' has no valid beam but reads clear — declare "
-                    "sensing.beams.empty_sector: blocked",
+                    f"sector '{sensor.name}' has no valid beam but reads clear",
                     {
                         "sector": sensor.name,
                         "ranges_mm": ranges,

@@ -87,7 +87,7 @@ def test_written_spec_keeps_comments_and_marks_changes(tmp_path: Path, paper: Sp
     assert loaded.table[(1, 2)].value == "forward"
     from wallspec.verify.checks import run_checks
 
-    assert all(r.status == "proved" for r in run_checks(loaded))
+    assert all(r.passed for r in run_checks(loaded))
 
 
 def _with_tunable(tmp_path: Path, block: str) -> Path:

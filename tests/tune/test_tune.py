@@ -244,7 +244,7 @@ def test_small_tune_best_checks_and_generates(tmp_path: Path) -> None:
     review_md = (out / "review" / "review.md").read_text(encoding="utf-8")  # the real `wallspec review`
     assert review_md.splitlines()[0].split(":")[0].strip("# *") in ("better", "worse", "no significant change")
     assert {"review.html", "review.json", "review.lcov"} <= {p.name for p in (out / "review").iterdir()}
-    assert all(r.status == "proved" for r in run_checks(load(out / "best.yaml")))
+    assert all(r.passed for r in run_checks(load(out / "best.yaml")))
     assert run_cli("check", str(out / "best.yaml")).returncode == 0
     assert run_cli("generate", str(out / "best.yaml"), "--out", str(tmp_path / "gen")).returncode == 0
     assert (tmp_path / "gen" / "c" / "wallfollow.c").exists()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Annotated
 
 import typer
 from rich.table import Table
@@ -29,7 +30,11 @@ def edited_cells(model: Spec) -> frozenset[tuple[int, int, Direction]]:
     return frozenset((c.k, c.k1, c.direction) for c in changed_cells(base, model))
 
 
-def check(spec: SpecArg = DEFAULT_SPEC_PATH, as_json: JsonOpt = False) -> None:
+def check(
+    spec: SpecArg = DEFAULT_SPEC_PATH,
+    as_json: JsonOpt = False,
+    verbose: Annotated[bool, typer.Option("--verbose", help="list every finding, not just their count")] = False,
+) -> None:
     """Prove the spec's well-formedness and properties with z3."""
     from wallspec.verify.checks import CHECKS
     from wallspec.verify.verdict import exit_code
@@ -42,9 +47,9 @@ def check(spec: SpecArg = DEFAULT_SPEC_PATH, as_json: JsonOpt = False) -> None:
         grid = Table(title=f"wallspec check {model.path}  (sha256 {model.sha256[:12]})")
         for column in ("check", "verdict", "seconds", "counterexample"):
             grid.add_column(column)
-        colours = {"proved": "green", "failed": "red", "error": "magenta"}
+        colours = {"proved": "green", "findings": "yellow", "failed": "red", "error": "magenta"}
         for r in results:
-            shown = "" if r.counterexample is None else json.dumps(r.counterexample)
+            shown = "" if r.counterexample is None else json.dumps(r.counterexample, ensure_ascii=False)
             grid.add_row(r.name, f"[{colours[r.status]}]{r.status}[/]", f"{r.seconds:.3f}", shown.replace("[", r"\["))
         out.print(grid)
         declared = {r.name for r in results}
@@ -54,6 +59,11 @@ def check(spec: SpecArg = DEFAULT_SPEC_PATH, as_json: JsonOpt = False) -> None:
         for r in results:
             for note in r.notes:
                 out.print(f"note ({r.name}): {note}", markup=False)
+            if r.status == "findings":
+                listed = "" if verbose else " (listed by --verbose and --json)"
+                out.print(f"findings ({r.name}): {r.message}{listed}", markup=False)
+            for finding in r.findings if verbose else ():
+                out.print(f"finding ({r.name}): {finding}", markup=False)
     for _, line in check_problems(model, results):
         problem(line)
     raise typer.Exit(exit_code(results))

@@ -28,7 +28,6 @@ if TYPE_CHECKING:
 SpecArg = Annotated[Path, typer.Argument(help="the spec file", show_default=True, metavar="SPEC")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="machine-readable output on stdout")]
 DEFAULT_SPEC_PATH = Path(DEFAULT_SPEC)
-WELL_FORMEDNESS = {"encoding", "completeness", "disjointness"}  # a spec failing these is invalid
 MAX_PROBLEMS = 20  # printed; the rest are counted
 
 
@@ -116,16 +115,17 @@ def run_checks(
 
 def check_problems(spec: Spec, results: Sequence[CheckResult]) -> list[tuple[dict[str, Any], str]]:
     """Failed checks as (JSON error, one line) pairs, at the first spec location involved."""
-    from wallspec.verify.verdict import FIXES
+    from wallspec.verify.checks import fix_of
 
     found = []
     for r in results:
-        if r.status == "proved" or r.skipped:
+        if r.passed or r.skipped:
             continue
         file, line, col = _location(r.location[0]) if r.location else (spec.path, None, None)
         message = f"{r.name} {r.status}: {r.message}"
         where = f"{r.location[0]}: " if r.location else f"{spec.path}: "
-        found.append((error_json(file, line, col, message, FIXES[r.name]), f"{where}{message} — {FIXES[r.name]}"))
+        fix = fix_of(r.name)
+        found.append((error_json(file, line, col, message, fix), f"{where}{message} — {fix}"))
     return found
 
 
@@ -139,7 +139,9 @@ def _location(text: str) -> tuple[str, int | None, int | None]:
 
 def wellformed_or_exit(specs: Sequence[Spec]) -> None:
     """Refuse (exit 2) a spec whose tables are not well-formed."""
-    broken = [p for spec in specs for p in check_problems(spec, run_checks(spec, WELL_FORMEDNESS))]
+    from wallspec.verify.checks import WELL_FORMEDNESS
+
+    broken = [p for spec in specs for p in check_problems(spec, run_checks(spec, set(WELL_FORMEDNESS)))]
     if broken:
         refuse_problems(broken)
 

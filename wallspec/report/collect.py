@@ -28,7 +28,7 @@ from wallspec.review.stats import mcnemar_exact
 from wallspec.sim.robot import MAX_LAP_TIME_S
 from wallspec.spec import Spec, load
 from wallspec.spec.jsonable import finite
-from wallspec.verify.checks import run_checks
+from wallspec.verify.checks import PASSING, run_checks
 from wallspec.verify.conformance import run_vectors
 from wallspec.verify.targets import BuildError, generated_for, load_target
 
@@ -84,7 +84,7 @@ def testcases(report: Report) -> list[dict[str, Any]]:
     """One JUnit testcase per proof, per conformance target and per world x target lap."""
     cases: list[dict[str, Any]] = []
     for c in report.sections.get("checks", {}).get("items", []):
-        failure = None if c["status"] == "proved" else f"{c['message']}\ncounterexample: {c['counterexample']}"
+        failure = None if c["status"] in PASSING else f"{c['message']}\ncounterexample: {c['counterexample']}"
         cases.append({"suite": "proofs", "name": c["name"], "seconds": c["seconds"], "failure": failure})
     for t in report.sections.get("conformance", {}).get("items", []):
         failure = None if t["verdict"] in ("pass", "skip") else "\n".join(t["mismatches"]) or t.get("error", "")
@@ -130,7 +130,7 @@ def junit_counts(report: Report) -> dict[str, int]:
 def check_stage(spec: Spec) -> dict[str, Any]:
     results = run_checks(spec)
     notes = [n for r in results if r.name == "examples" for n in r.notes]
-    ok = all(r.status == "proved" for r in results)
+    ok = all(r.passed for r in results)
     return {"verdict": "pass" if ok else "fail", "items": [r.as_json() for r in results], "contradicted": notes}
 
 
@@ -368,7 +368,7 @@ def collect(spec: Spec, options: Options, progress: Progress) -> Report:
     report = Report(spec.path, spec.sha256)
     progress("checks")
     report.sections["checks"] = check_stage(spec)
-    wellformed = not any(c["wellformedness"] and c["status"] != "proved" for c in report.sections["checks"]["items"])
+    wellformed = not any(c["wellformedness"] and c["status"] not in PASSING for c in report.sections["checks"]["items"])
     later = ("drift", "conformance", "laps", "baseline") if laps else ("drift", "conformance")
     if not wellformed:
         for name in later:

@@ -12,6 +12,7 @@ from typing import Any
 import jinja2
 
 from wallspec.codegen.writer import write_tree
+from wallspec.verify.checks import PASSING
 
 from .collect import Report, testcases
 
@@ -46,13 +47,14 @@ def _cell(value: Any) -> str:
 
 for env in (_ENV, _HTML):
     env.filters.update(num=_num, pct=_pct, cell=_cell)
+    env.globals["PASSING"] = PASSING
 
 
 def summary(report: Report) -> str:
     s = report.sections
     parts = []
     checks = s["checks"]["items"]
-    parts.append(f"{sum(c['status'] == 'proved' for c in checks)}/{len(checks)} proofs")
+    parts.append(f"{sum(c['status'] in PASSING for c in checks)}/{len(checks)} proofs")
     if "error" not in s.get("drift", {"error": 1}):
         parts.append("generated/ fresh" if s["drift"]["verdict"] == "pass" else "generated/ STALE")
     for name, label in (("conformance", "conformance targets"), ("laps", "laps")):

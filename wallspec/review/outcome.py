@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections import Counter, defaultdict
 from typing import Any
 
+from wallspec.verify.checks import PASSING
 from wallspec.verify.diff import SpecDiff
 
 from .cells import Cell, from_rows
@@ -38,7 +39,7 @@ def paired(records: list[dict[str, Any]]) -> dict[str, Any]:
 def verdict(outcome: dict[str, Any], diff: SpecDiff) -> tuple[str, list[str]]:
     """The verdict and the reasons for it, each one line."""
     fixed, broken, p = len(outcome["fixed"]), len(outcome["broken"]), outcome["mcnemar_p"]
-    proofs = [c.name for c in diff.properties if c.old == "proved" and c.new != "proved"]
+    proofs = [c.name for c in diff.properties if c.old in PASSING and c.new not in PASSING]
     why = []
     if p < ALPHA and broken > fixed:
         why.append(f"significant regression: NEW breaks {broken} and fixes {fixed} worlds (McNemar exact p = {p:.3g})")

@@ -181,7 +181,7 @@ def tune(
     text = write_spec(spec_path.read_text(encoding="utf-8"), best_spec, edits, params, evidence)
     best_path = out / "best.yaml"
     _write_atomic(best_path, text)
-    failed = [r.name for r in run_checks(load(best_path)) if r.status != "proved"]
+    failed = [r.name for r in run_checks(load(best_path)) if not r.passed]
     if failed:
         raise RuntimeError(f"{best_path}: best.yaml fails {', '.join(failed)} — this is a bug in wallspec tune")
 

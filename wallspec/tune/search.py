@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 from wallspec.spec.model import Spec
-from wallspec.verify.checks import run_checks
+from wallspec.verify.checks import TUNE_GATE, run_checks
 
 from .evaluate import Evaluation, Evaluator, RoomOutcome
 from .history import History
@@ -30,12 +30,11 @@ from .space import Candidate, Space, entry_codes
 
 Method = Literal["local", "random"]
 MAX_MISSES = 500  # candidates in a row already seen or failing a proof: the space is exhausted
-PROVED_CHECKS = {"encoding", "completeness", "disjointness", "update_order", "invariants", "mirror", "counter_safety"}
 
 
 def prove(spec: Spec) -> list[str]:
     """The checks ``spec`` fails (empty: proved). The narrated examples are not a gate."""
-    return [r.name for r in run_checks(spec, only=PROVED_CHECKS) if r.status != "proved"]
+    return [r.name for r in run_checks(spec, only=set(TUNE_GATE)) if not r.passed]
 
 
 @dataclass

@@ -1,0 +1,93 @@
+"""The check registry (verify/checks.py CHECKS) is the one table of checks: every check has a
+spec that fails it, and `check` and `generate` refuse that spec in one positioned line that
+carries the registry's fix, never a traceback. A check added without a failing spec here fails
+this test."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from tests.conftest import FIXTURES, ROOT
+from tests.support.cli_server import CliServer
+from wallspec.verify.checks import CHECKS, TUNE_GATE, WELL_FORMEDNESS, fix_of
+from wallspec.verify.verdict import exit_code
+
+BROKEN = FIXTURES / "broken"
+HOSTILE = FIXTURES / "hostile"
+# check -> a spec that fails it (the fixture of tests/test_checks.py that breaks it first)
+FAILING: dict[str, Path] = {
+    "encoding": BROKEN / "encoding_gap.yaml",
+    "completeness": BROKEN / "completeness_missing_tiebreak.yaml",
+    "disjointness": BROKEN / "disjointness_dead_rule.yaml",
+    "update_order": BROKEN / "update_order.yaml",
+    "invariants": BROKEN / "invariant_forward_into_front.yaml",
+    "mirror": BROKEN / "mirror_broken.yaml",
+    "counter_safety": BROKEN / "counter_overflow.yaml",
+    "examples": BROKEN / "examples_unmarked.yaml",
+    "sectors_disjoint": BROKEN / "sectors_overlap.yaml",
+    "blind_sector_blocked": BROKEN / "blind_sector_clear.yaml",
+    "no_opposite_turn_cycles": BROKEN / "opposite_turn_cycles.yaml",
+}
+# The held-out hostile specs that crashed `check` and `generate` with KeyError: 'sectors_disjoint'.
+HOSTILE_SPECS = {
+    "left_from_15": ("sectors_disjoint", HOSTILE / "left_from_15.yaml"),
+    "front_inverted_wrap": ("sectors_disjoint", HOSTILE / "front_inverted_wrap.yaml"),
+}
+PROBLEM = re.compile(r"^(?P<file>[^\s:]+):(?P<line>\d+):(?P<col>\d+): (?P<check>\w+) failed: .+ — (?P<fix>.+)$")
+
+
+def _refused_in_one_positioned_line(cli: CliServer, check: str, spec: Path, tmp_path: Path) -> None:
+    relative = str(spec.relative_to(ROOT))
+    expected = 2 if check in WELL_FORMEDNESS else 1
+    out = tmp_path / "out"
+    for args in (["check", relative], ["generate", relative, "--out", str(out)]):
+        result = cli.run(*args, cwd=ROOT)
+        assert "Traceback" not in result.stderr, result.stderr
+        assert result.returncode == expected, (args, result.returncode, result.stderr)
+        lines = result.stderr.splitlines()
+        assert lines and all(PROBLEM.match(line) for line in lines), result.stderr
+        mine = [m for m in map(PROBLEM.match, lines) if m and m["check"] == check]
+        assert len(mine) == 1, result.stderr
+        assert mine[0]["file"] == relative and int(mine[0]["line"]) >= 1
+        assert mine[0]["fix"].startswith(fix_of(check))
+        assert not out.exists(), "a refused generate wrote its output"
+
+
+@pytest.mark.parametrize("check", [c.name for c in CHECKS])
+def test_every_registered_check_has_a_failing_spec_refused_in_one_line(
+    check: str, cli: CliServer, tmp_path: Path
+) -> None:
+    assert check in FAILING, f"check '{check}' is registered without a failing spec in FAILING"
+    _refused_in_one_positioned_line(cli, check, FAILING[check], tmp_path)
+
+
+@pytest.mark.parametrize("name", sorted(HOSTILE_SPECS))
+def test_hostile_overlapping_sectors_are_refused_in_one_line(name: str, cli: CliServer, tmp_path: Path) -> None:
+    check, spec = HOSTILE_SPECS[name]
+    _refused_in_one_positioned_line(cli, check, spec, tmp_path)
+
+
+def test_the_failing_specs_name_only_registered_checks() -> None:
+    assert set(FAILING) == {c.name for c in CHECKS}
+
+
+def test_the_gates_are_drawn_from_the_registry() -> None:
+    # The sensing checks gate a tune candidate; the narrated examples do not (best.yaml marks them).
+    assert {"sectors_disjoint", "blind_sector_blocked"} <= TUNE_GATE
+    assert "examples" not in TUNE_GATE
+    assert {c.name for c in CHECKS if c.wellformedness} == WELL_FORMEDNESS
+    assert WELL_FORMEDNESS <= TUNE_GATE
+    assert all(c.fix and c.title for c in CHECKS)
+
+
+def test_a_registered_failure_sets_the_exit_code_its_gate_implies() -> None:
+    from wallspec.spec import load
+    from wallspec.verify.checks import run_checks
+
+    for check, spec in FAILING.items():
+        results = run_checks(load(spec), {check})
+        assert [r.status for r in results] == ["failed"], (check, [r.message for r in results])
+        assert exit_code(results) == (2 if check in WELL_FORMEDNESS else 1)
