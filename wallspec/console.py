@@ -1,7 +1,9 @@
 """The consoles every command prints through, and the one way a problem is printed.
 
 Neither console turns text into emoji or markup, and neither wraps a line: an error line
-stays ``file:line:col: ...`` whatever it holds and however narrow the terminal is."""
+stays ``file:line:col: ...`` whatever it holds and however narrow the terminal is. Written to
+a pipe or a file (a CI log), stdout is as wide as its widest line, so a table's cells are
+never cut or wrapped whatever COLUMNS says; a terminal keeps its own width."""
 
 from __future__ import annotations
 
@@ -9,7 +11,11 @@ import sys
 
 from rich.console import Console
 
-out = Console(highlight=False, emoji=False, soft_wrap=True)
+UNBOUNDED_WIDTH = 100_000  # columns of a pipe: wider than any table wallspec prints
+
+out = Console(
+    highlight=False, emoji=False, soft_wrap=True, width=None if sys.stdout.isatty() else UNBOUNDED_WIDTH
+)
 err = Console(stderr=True, highlight=False, emoji=False, markup=False, soft_wrap=True)
 
 

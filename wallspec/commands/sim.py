@@ -199,9 +199,9 @@ def criteria_or_exit(lap_coverage: float | None) -> LapCriteria:
 
 def _print_table(model: Spec, summaries: list[dict[str, Any]]) -> None:
     grid = Table(title=f"wallspec sim ({model.path})")
-    for column in ("world", "impl", "strict lap", "paper lap", "lap time s", "collisions", "coverage", "real-time x",
-                   "actions sha256"):
+    for column in ("world", "impl", "strict lap", "paper lap", "lap time s", "collisions", "coverage", "real-time x"):
         grid.add_column(column)
+    grid.add_column("actions sha256", overflow="fold")  # in full: it is compared across runs and targets
     for s in summaries:
         grid.add_row(
             s["world"],
@@ -212,6 +212,6 @@ def _print_table(model: Spec, summaries: list[dict[str, Any]]) -> None:
             str(s["collisions"]),
             f"{100 * s['wall_coverage']:.0f}%",
             f"{s['real_time_factor'] or 0:.0f}",
-            s["actions_sha256"][:12],
+            s["actions_sha256"],
         )
     out.print(grid)
