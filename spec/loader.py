@@ -33,6 +33,7 @@ from .model import (
     Tunable,
 )
 from .reserved import C_HEADERS, c_identifiers, clash
+from .semantics import milli
 from .yamlsafe import MAX_PROBLEMS, Path_, Positions, read
 
 _TYPE_WORDS = {
@@ -333,6 +334,14 @@ class _Resolver:
             self.name_free((*path, "name"), s.name, "sensor name")
             self.sensor_name_free((*path, "name"), s.name)
         sensors = tuple(Sensor(s.name, s.from_deg, s.to_deg, i) for i, s in enumerate(self.d.sensing.sensors))
+        threshold = self.d.sensing.threshold_m
+        if milli(threshold) < 1:  # ranges are whole millimetres: nothing could ever be nearer
+            self.bad(
+                ("sensing", "threshold_m"),
+                f"'threshold_m' is {threshold:g}, below the 1 mm resolution of the range codes: no reading "
+                "could ever be near",
+                "give a threshold of at least 0.001 m",
+            )
         for sensor in sensors:
             if sensor.span_deg == 0:
                 self.bad(

@@ -125,6 +125,7 @@ EXPECTED: dict[str, tuple[int, int, str, int]] = {
     "threshold_inf": (11, 16, "'threshold_m' is inf: must be a finite number", 1),
     "threshold_nan": (11, 16, "'threshold_m' is nan: must be a finite number", 1),
     "threshold_negative": (11, 16, "'threshold_m' is -0.7, out of range", 1),
+    "threshold_subnormal": (11, 16, "'threshold_m' is 1e-310, below the 1 mm resolution of the range codes", 1),
     "threshold_zero": (11, 16, "'threshold_m' is 0, out of range", 1),
     "tiebreak_for_decided_cell": (33, 9, "disjointness failed: (k=1, k1=1) is defined twice", 1),
     "tiebreak_missing": (36, 57, "completeness failed: (k=4, k1=7, ccw) resolves to no action", 1),
