@@ -7,6 +7,8 @@ cells involved and generated code can name its origin.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
+from itertools import product
 from typing import Literal
 
 from .errors import Location
@@ -217,3 +219,15 @@ class Spec:
 
     def state(self, k: int) -> State:
         return self.states[k - 1]
+
+    @cached_property
+    def state_by_flags(self) -> dict[tuple[bool, ...], int]:
+        """The first state whose predicate holds, for every combination of sensor flags (in
+        sensor order); 0 when none. Built once: at most 2^7 combinations, each a scan of the
+        states, where a check or a simulation classifies thousands of scans."""
+        names = [s.name for s in self.sensors]
+        table = {}
+        for flags in product((False, True), repeat=len(names)):
+            values = dict(zip(names, flags, strict=True))
+            table[flags] = next((st.id for st in self.states if st.holds(values)), 0)
+        return table

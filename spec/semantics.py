@@ -21,8 +21,7 @@ def classify(spec: Spec, flags: Sequence[bool]) -> int:
     """The state k whose predicate holds for these sensor flags (in sensor order); 0 if none."""
     if len(flags) != len(spec.sensors):
         raise ValueError(f"expected {len(spec.sensors)} sensor flags, got {len(flags)}")
-    values = {s.name: bool(f) for s, f in zip(spec.sensors, flags, strict=True)}
-    return next((st.id for st in spec.states if st.holds(values)), 0)
+    return spec.state_by_flags[tuple(bool(f) for f in flags)]
 
 
 def direction(spec: Spec, fx: int) -> Direction:

@@ -258,7 +258,13 @@ class Checker:
         ms = {name: s[mir.sensors[name]] for name in s}  # mirrored readings of s
         mt = {name: t[mir.sensors[name]] for name in t}
         k, k1, mk, mk1, cw = z3.Int("k"), z3.Int("k1"), z3.Int("mk"), z3.Int("mk1"), self.cw
-        pairing = [enc.in_state(k, s), enc.in_state(mk, ms), enc.in_state(k1, t), enc.in_state(mk1, mt)]
+        images = self._state_mirror()
+        if images is None:  # the pairs of states that mirrored sensor values give
+            pairing = [enc.in_state(k, s), enc.in_state(mk, ms), enc.in_state(k1, t), enc.in_state(mk1, mt)]
+            counter_pairing = [enc.in_state(k, s), enc.in_state(mk, ms)]
+        else:  # the same pairs, read from the state map: a far smaller query at 7 sensors
+            pairing = [_maps(k, mk, images), _maps(k1, mk1, images)]
+            counter_pairing = [pairing[0]]
         act, mirrored = enc.action(k, k1, cw), enc.action(mk, mk1, z3.Not(cw))
         expect = z3.IntVal(HOLE)
         for a, b in mir.actions.items():
@@ -284,7 +290,7 @@ class Checker:
                 },
                 self._cells(ki, k1i, (way,)) + self._cells(mki, mk1i, (other,)),
             )
-        m = _solve(enc.in_state(k, s), enc.in_state(mk, ms), enc.delta(k) != -enc.delta(mk))
+        m = _solve(*counter_pairing, enc.delta(k) != -enc.delta(mk))
         if m is not None:
             ki, mki = _int(m, k), _int(m, mk)
             raise _Failed(
@@ -300,6 +306,22 @@ class Checker:
                 {"action": inv, "mirror": mir.actions[inv]},
                 [str(mir.location)],
             )
+
+    def _state_mirror(self) -> dict[int, int] | None:
+        """Each state's mirror image, when the mirrored sensor values of every state's values
+        fall in one state; None when some do not (or match no state): then the proof pairs
+        sensor values itself."""
+        mir = self.spec.mirror
+        assert mir is not None
+        index = {sensor.name: sensor.index for sensor in self.spec.sensors}
+        swap = [index[mir.sensors[sensor.name]] for sensor in self.spec.sensors]
+        table = self.spec.state_by_flags
+        images: dict[int, int] = {}
+        for flags, k in table.items():
+            mk = table[tuple(flags[i] for i in swap)]
+            if k == 0 or mk == 0 or images.setdefault(k, mk) != mk:
+                return None
+        return images
 
     def counter_safety(self) -> None:
         enc, k1 = self.enc, self.k1
@@ -360,6 +382,11 @@ class Checker:
                     f"{label}: narrated '{ex.action}', tables give '{clash[1]}' — tables win. {ex.contradicts}"
                 )
         return notes
+
+
+def _maps(k: z3.ArithRef, image: z3.ArithRef, images: dict[int, int]) -> z3.BoolRef:
+    """k is a state and ``image`` its mirror image."""
+    return z3.Or(*[z3.And(k == a, image == b) for a, b in images.items()])
 
 
 def _sensing_check(find: Callable[[Spec], sensing.Finding | None]) -> Callable[[Checker], None]:

@@ -1,7 +1,9 @@
 """`make bench`: speed and size figures, each against a baseline measured in the same run.
 
-- checker: `wallspec check` wall time on the paper spec (target < 2 s with start-up), and
-  how the check cost grows with synthetic specs of 3 to 6 sensors (ratio to 3 sensors);
+- checker: `wallspec check` wall time on the paper spec (target < 2 s with start-up),
+  `wallspec check` end to end on a 7-sensor spec in CPU seconds against the paper spec's
+  (target < 5 s), and how the check cost grows with synthetic specs of 3 to 6 sensors (ratio
+  to 3 sensors);
 - firmware: wf_step cycles, flash and RAM on an ATmega2560 in simavr, against the
   hand-written nested-if version (targets: <= 60 cycles, <= 320 B flash, <= 5 B state);
 - loader: the worst flood spec under the 1 MB cap (unknown keys, invariants, a `when` list,
@@ -106,6 +108,16 @@ def bench_checker() -> None:
     record("checker", "all checks, paper spec, CPU without start-up", paper_cpu, "s", target="< 0.5",
            met=paper_cpu < 0.5)
     with tempfile.TemporaryDirectory() as tmp:
+        # End to end (start-up, loading, proofs, findings, output) in CPU seconds of the child:
+        # the machine is shared, so wall time measures the neighbours.
+        seven = write(synthetic(7), Path(tmp) / "s7.yaml")
+        paper_e2e, seven_e2e = (
+            median_time(partial(subprocess.run, [wallspec, "check", str(spec)], cwd=ROOT, capture_output=True),
+                        runs=3, clock=_children_cpu)
+            for spec in (ROOT / "spec" / "wall_following.yaml", seven)
+        )
+        record("checker", "wallspec check end to end CPU, 7 sensors / 128 states", seven_e2e, "s", paper_e2e,
+               "< 5 s", seven_e2e < 5.0)
         base = None
         for n in range(3, 8):
             spec = load(write(synthetic(n), Path(tmp) / f"s{n}.yaml"))
@@ -113,6 +125,12 @@ def bench_checker() -> None:
             base = base or seconds
             record("checker", f"all checks CPU, {n} sensors / {2 ** n} states", seconds, "s", base,
                    "< 5" if n == 7 else "", seconds < 5.0 if n == 7 else None)
+
+
+def _children_cpu() -> float:
+    """CPU seconds of every finished child process, a clock for median_time."""
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
 
 
 def _load_cpu_seconds(path: Path) -> float:

@@ -18,7 +18,8 @@ from .common import DEFAULT_SPEC_PATH, JsonOpt, SpecArg, check_problems, emit, e
 
 def edited_cells(model: Spec) -> frozenset[tuple[int, int, Direction]]:
     """The cells in which a spec other than the default one differs from it (a copy being
-    edited), so that a failed check names the edited cell first; empty without a default spec."""
+    edited), so that a failed check names the edited cell first; empty without a default spec
+    or when the spec has other states than the default."""
     from wallspec.verify.diff import changed_cells
 
     if not DEFAULT_SPEC_PATH.is_file() or DEFAULT_SPEC_PATH.resolve() == Path(model.path).resolve():
@@ -27,6 +28,8 @@ def edited_cells(model: Spec) -> frozenset[tuple[int, int, Direction]]:
         base = load(DEFAULT_SPEC_PATH)
     except SpecError:
         return frozenset()
+    if [st.name for st in base.states] != [st.name for st in model.states]:
+        return frozenset()  # other states: not a copy being edited, and every cell would differ
     return frozenset((c.k, c.k1, c.direction) for c in changed_cells(base, model))
 
 

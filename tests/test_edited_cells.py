@@ -1,0 +1,39 @@
+"""`check` names an edited cell first only for a copy of the default spec being edited: a spec
+with other states is not one (at 7 sensors every one of its 32 768 cells differs, and the mirror
+proof was asked about each), and the state lookup classify uses is the states' own predicates."""
+
+from __future__ import annotations
+
+from itertools import product
+from pathlib import Path
+
+import pytest
+
+from tests.conftest import PAPER
+from tests.support.specgen import synthetic, write
+from wallspec.commands.check import edited_cells
+from wallspec.spec import load
+from wallspec.spec.semantics import classify
+
+
+def test_a_spec_with_other_states_has_no_edited_cells(tmp_path: Path) -> None:
+    assert edited_cells(load(write(synthetic(4), tmp_path / "four.yaml"))) == frozenset()
+
+
+def test_an_edited_copy_names_its_edited_cells(tmp_path: Path) -> None:
+    text = PAPER.read_text(encoding="utf-8")
+    row = "    1: [forward, left, fx, right, left, right, fx, fx]"
+    assert row in text, "the paper's Table 1 row 1 moved"
+    edited = tmp_path / "edited.yaml"
+    edited.write_text(text.replace(row, row.replace("left", "forward", 1)), encoding="utf-8")
+    assert edited_cells(load(edited)) == {(1, 2, "cw"), (1, 2, "ccw")}
+
+
+@pytest.mark.parametrize("sensors", [3, 4, 5, 6])
+def test_classify_is_the_first_state_whose_predicate_holds(tmp_path: Path, sensors: int) -> None:
+    spec = load(write(synthetic(sensors), tmp_path / "spec.yaml"))
+    names = [s.name for s in spec.sensors]
+    for flags in product((False, True), repeat=sensors):
+        values = dict(zip(names, flags, strict=True))
+        first = next((state.id for state in spec.states if state.holds(values)), 0)
+        assert classify(spec, flags) == first
