@@ -2,15 +2,19 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from wallspec.spec.model import Spec
 
 from . import GENERATOR, c, python, rust
+from .origin import spec_name
 from .vectors import render as render_vectors
 from .view import build
 from .writer import MANIFEST, manifest
 
 
 def render_all(spec: Spec) -> dict[str, bytes]:
+    spec = replace(spec, path=spec_name(spec.path))  # the same bytes whatever path it was given by
     view = build(spec)
     texts: dict[str, str] = {}
     for emitter in (c, python, rust):

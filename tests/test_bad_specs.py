@@ -13,6 +13,7 @@ import shutil
 import subprocess
 import tomllib
 import unicodedata
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -363,6 +364,7 @@ def test_hostile_spec_path_stays_inside_comments(cli: CliServer, tmp_path: Path,
     """The spec's path is quoted in every header and origin comment; a directory may be named `x*`."""
     home = tmp_path / "x*" / '"y'
     home.mkdir(parents=True)
+    (tmp_path / ".git").mkdir()  # a project: generated code names the spec x*/"y/spec.yaml inside it
     spec = home / "spec.yaml"
     shutil.copy(TEXT_OK / "c_comment_breakout.yaml", spec)
     out = tmp_path / "out"
@@ -370,7 +372,7 @@ def test_hostile_spec_path_stays_inside_comments(cli: CliServer, tmp_path: Path,
     assert result.returncode == 0, result.stderr
     loaded = load(spec)
     assert "*/" in loaded.path
-    assert_inert(out, loaded, pristine, tmp_path)
+    assert_inert(out, replace(loaded, path='x*/"y/spec.yaml'), pristine, tmp_path)
 
 
 @given(st.text())
