@@ -199,6 +199,10 @@ class Properties(_Strict):
         default=False,
         description="no two states k, k' whose cells (k, k') and (k', k) turn opposite ways for one f_x sign",
     )
+    sectors_cover_circle: bool = Field(
+        default=False,
+        description="every beam direction lies in some sensor sector: the sectors leave no gap around the robot",
+    )
 
 
 class Example(_Strict):

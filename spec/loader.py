@@ -682,6 +682,9 @@ class _Resolver:
                 if d.properties.no_opposite_turn_cycles
                 else None
             ),
+            sectors_cover_circle=(
+                self.pos.key_of(("properties", "sectors_cover_circle")) if d.properties.sectors_cover_circle else None
+            ),
             tunable=tunable,
         )
 

@@ -205,6 +205,7 @@ class Spec:
     beams: BeamPolicy = BeamPolicy()
     motion: Motion | None = None
     no_opposite_turn_cycles: Location | None = None  # where the property is declared, if it is
+    sectors_cover_circle: Location | None = None  # likewise
     tunable: tuple[Tunable, ...] = ()
 
     @property

@@ -22,7 +22,7 @@ meta:
 # on 40 rooms from seed 0 (C, no lidar faults, 900 s). Front ±25°, sides to ±180° and gain 1.0
 # is the best measured: all 5 built-in worlds lap honestly, 17/40 rooms (42 %), 0 collisions.
 # ±20° laps as many but collides once; ±30° misses `corners`; 120° sides lap fewer rooms.
-# The sectors cover the whole circle and never overlap (`wallspec check` proves it).
+# The sectors cover the whole circle and never overlap (`wallspec check` proves both).
 sensing:
   threshold_m: 0.7          # §3 simulation; the real robot used 0.5 m (§4)
   sensors:
@@ -153,6 +153,7 @@ properties:
   mirror:
     sensors: {front: front, left: right, right: left}
     actions: {forward: forward, left: right, right: left, stop: stop}
+  sectors_cover_circle: true  # a gap would leave an obstacle unseen: proved, not assumed
 
 # The paper's narrated decisions. `direction` is given where the text states the
 # sign of f_x. An example marked `contradicts` disagrees with the tables; the

@@ -28,6 +28,7 @@ FAILING: dict[str, Path] = {
     "counter_safety": BROKEN / "counter_overflow.yaml",
     "examples": BROKEN / "examples_unmarked.yaml",
     "sectors_disjoint": BROKEN / "sectors_overlap.yaml",
+    "sectors_cover_circle": BROKEN / "sectors_gap.yaml",
     "blind_sector_blocked": BROKEN / "blind_sector_clear.yaml",
     "no_opposite_turn_cycles": BROKEN / "opposite_turn_cycles.yaml",
 }

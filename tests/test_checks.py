@@ -41,6 +41,7 @@ BROKEN: dict[str, tuple[str, dict[str, Any], list[int]]] = {
     "examples_stale_mark": ("examples", {"k": 2, "k1": 1, "narrated": "forward"}, [54, 125]),
     "sectors_overlap": ("sectors_disjoint", {"sectors": ["front", "left"]}, [21]),
     "blind_sector_clear": ("blind_sector_blocked", {"sector": "front"}, [21]),
+    "sectors_gap": ("sectors_cover_circle", {}, [26, 156]),
     "opposite_turn_cycles": (
         "no_opposite_turn_cycles",
         {

@@ -5,11 +5,14 @@ from __future__ import annotations
 from dataclasses import replace
 from pathlib import Path
 
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
 from tests.conftest import PAPER
 from wallspec.spec import load, semantics
 from wallspec.spec.model import Sensor
 from wallspec.verify.checks import run_checks
-from wallspec.verify.sensing import blind_sector_not_blocked, sectors_overlap
+from wallspec.verify.sensing import blind_sector_not_blocked, sectors_gap, sectors_overlap
 
 
 def _variant(tmp_path: Path, old: str, new: str) -> Path:
@@ -57,3 +60,35 @@ def test_a_policy_that_reads_blind_as_clear_fails(tmp_path: Path) -> None:
     percept = semantics.perceive(spec, case["ranges_mm"], case["angle_min_mdeg"], case["angle_increment_mdeg"])
     assert not percept.flags[[s.name for s in spec.sensors].index(case["sector"])]
     assert blind_sector_not_blocked(load(PAPER)) is None
+
+
+def test_the_paper_declares_and_proves_that_its_sectors_cover_the_circle() -> None:
+    paper = load(PAPER)
+    assert paper.sectors_cover_circle is not None
+    assert [r.status for r in run_checks(paper, {"sectors_cover_circle"})] == ["proved"]
+
+
+def test_coverage_is_checked_only_where_declared(tmp_path: Path) -> None:
+    declared = "  sectors_cover_circle: true"
+    gap = _variant(tmp_path, "{name: left, from_deg: 25, to_deg: 180}", "{name: left, from_deg: 25, to_deg: 170}")
+    text = gap.read_text(encoding="utf-8")
+    gap.write_text("\n".join(line for line in text.splitlines() if not line.startswith(declared)) + "\n")
+    assert run_checks(load(gap), {"sectors_cover_circle"}) == []
+
+
+ANGLE = st.integers(min_value=-180, max_value=180)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(ANGLE, ANGLE).filter(lambda a: a[0] != a[1] and a != (180, -180)), min_size=1, max_size=4))
+def test_a_gap_is_found_exactly_when_some_whole_degree_lies_in_no_sector(arcs: list[tuple[int, int]]) -> None:
+    paper = load(PAPER)
+    sensors = tuple(Sensor(f"s{i}", float(a), float(b), i) for i, (a, b) in enumerate(arcs))
+    spec = replace(paper, sensors=sensors)
+    # Integer-degree arcs: a gap, if any, holds a whole degree (each arc ends where a degree begins).
+    uncovered = [d for d in range(-180, 180) if not any(s.contains(d) for s in sensors)]
+    finding = sectors_gap(spec)
+    assert (finding is None) == (not uncovered)
+    if finding is not None:
+        angle = finding.counterexample["angle_mdeg"]
+        assert not any(semantics.in_arc(angle, *semantics.sensor_arc(s)) for s in sensors)

@@ -384,6 +384,15 @@ class Checker:
         return notes
 
 
+def _coverage(checker: Checker) -> None:
+    """The declared coverage: a gap is pointed at in the sensing section and at the declaration."""
+    spec = checker.spec
+    finding = sensing.sectors_gap(spec)
+    if finding is not None:
+        where = [spec.locations.get("sensing"), spec.sectors_cover_circle]
+        raise _Failed(finding.message, finding.counterexample, [str(w) for w in where if w is not None])
+
+
 def _maps(k: z3.ArithRef, image: z3.ArithRef, images: dict[int, int]) -> z3.BoolRef:
     """k is a state and ``image`` its mirror image."""
     return z3.Or(*[z3.And(k == a, image == b) for a, b in images.items()])
@@ -492,6 +501,15 @@ CHECKS: tuple[CheckDef, ...] = (
         TUNE,
         _sensing_check(sensing.sectors_overlap),
         reads_tables=False,
+    ),
+    CheckDef(
+        "sectors_cover_circle",
+        "every beam direction lies in a sector (when declared)",
+        "widen a sector so that each ends where the next begins, or drop the declaration",
+        TUNE,
+        lambda checker: _coverage(checker),
+        reads_tables=False,
+        applies=lambda spec: spec.sectors_cover_circle is not None,
     ),
     CheckDef(
         "blind_sector_blocked",

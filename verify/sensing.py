@@ -1,5 +1,6 @@
-"""Checks of the sensing declaration: the sectors do not overlap (a z3 proof over the
-integer half-open arcs the generated perception uses), and the invalid-beam policy gives
+"""Checks of the sensing declaration: the sectors do not overlap and, when the spec declares
+it, cover the whole circle (z3 proofs over the integer half-open arcs the generated perception
+uses), and the invalid-beam policy gives
 "blocked" for a sector with no valid beam (an exhaustive test of the reference perception,
 which every target matches through the conformance vectors)."""
 
@@ -45,6 +46,21 @@ def sectors_overlap(spec: Spec) -> Finding | None:
                 {"sectors": [s1.name, s2.name], "angle_mdeg": angle},
             )
     return None
+
+
+def sectors_gap(spec: Spec) -> Finding | None:
+    """A beam angle that no declared sector holds, or None (proved: the sectors cover the circle)."""
+    a = z3.Int("angle_mdeg")
+    solver = z3.Solver()
+    solver.add(a >= -semantics.HALF_TURN_MDEG, a < semantics.HALF_TURN_MDEG)
+    solver.add(*[z3.Not(_in_arc(a, *semantics.sensor_arc(s))) for s in spec.sensors])
+    if solver.check() != z3.sat:
+        return None
+    angle = solver.model()[a].as_long()
+    return Finding(
+        f"no sector holds a beam at {angle / 1000:g} deg: the sectors leave a gap there",
+        {"angle_mdeg": angle},
+    )
 
 
 def _scans(spec: Spec) -> Iterator[tuple[list[int], int, int]]:
