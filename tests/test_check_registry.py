@@ -6,6 +6,7 @@ this test."""
 from __future__ import annotations
 
 import re
+import shlex
 from pathlib import Path
 
 import pytest
@@ -92,3 +93,29 @@ def test_a_registered_failure_sets_the_exit_code_its_gate_implies() -> None:
         results = run_checks(load(spec), {check})
         assert [r.status for r in results] == ["failed"], (check, [r.message for r in results])
         assert exit_code(results) == (2 if check in WELL_FORMEDNESS else 1)
+
+
+DOCS = (ROOT / "docs" / "checks.md").read_text(encoding="utf-8")
+DOC_BLOCKS = [m.group(1) for m in re.finditer(r"(?m)^```\n(\$ wallspec .*?\n)```", DOCS, re.S)]
+
+
+def test_the_docs_table_lists_every_registered_check_with_its_gates() -> None:
+    table = DOCS[DOCS.index("## The checks") : DOCS.index("The gates:")]
+    rows = dict(re.findall(r"(?m)^\| `(\w+)` \| [^|]+ \| ([^|]+) \|", table))
+    assert set(rows) == {c.name for c in CHECKS}
+    for c in CHECKS:
+        gates = set() if rows[c.name].strip() == "—" else {g.strip() for g in rows[c.name].split(",")}
+        assert gates == {g.replace("wellformedness", "well-formedness") for g in c.gates}, c.name
+
+
+@pytest.mark.parametrize("block", DOC_BLOCKS, ids=[b.splitlines()[0] for b in DOC_BLOCKS])
+def test_a_docs_example_prints_what_it_shows(block: str, cli: CliServer) -> None:
+    from tests.test_readme import pattern
+
+    command, *expected = block.splitlines()
+    result = cli.run(*shlex.split(command.removeprefix("$ "))[1:], cwd=ROOT)
+    assert "Traceback" not in result.stderr
+    wanted = pattern(expected)
+    assert any(wanted.fullmatch(text) for text in (result.stdout, result.stderr, result.stdout + result.stderr)), (
+        f"{command}\n{result.stdout}{result.stderr}"
+    )

@@ -79,7 +79,7 @@ def no_opposite_turn_cycles(checker: Checker) -> Found:
             [*(where for p in pairs for where in cells(p)), str(spec.no_opposite_turn_cycles)],
         )
     return Found(
-        f"{len(pairs)} pairs of cells turn opposite ways between two states (a robot may dither there); "
-        "not declared, so listed, not failed",
+        f"{len(pairs)} pairs of cells turn opposite ways between two states, where a robot may dither; "
+        "undeclared, they are findings, not a failure",
         [f"{p.describe()} at {', '.join(cells(p))}" for p in pairs],
     )

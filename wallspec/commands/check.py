@@ -63,7 +63,7 @@ def check(
             for note in r.notes:
                 out.print(f"note ({r.name}): {note}", markup=False)
             if r.status == "findings":
-                listed = "" if verbose else " (listed by --verbose and --json)"
+                listed = "" if verbose else "; `wallspec check --verbose` lists them"
                 out.print(f"findings ({r.name}): {r.message}{listed}", markup=False)
             for finding in r.findings if verbose else ():
                 out.print(f"finding ({r.name}): {finding}", markup=False)
