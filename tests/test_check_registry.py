@@ -119,3 +119,14 @@ def test_a_docs_example_prints_what_it_shows(block: str, cli: CliServer) -> None
     assert any(wanted.fullmatch(text) for text in (result.stdout, result.stderr, result.stdout + result.stderr)), (
         f"{command}\n{result.stdout}{result.stderr}"
     )
+
+
+def test_the_tune_gate_rejects_a_candidate_whose_sectors_overlap_or_leave_a_gap() -> None:
+    from tests.conftest import PAPER
+    from wallspec.spec import load
+    from wallspec.tune.search import prove
+
+    assert prove(load(PAPER)) == []  # the dithering findings are no failure
+    for name in sorted(HOSTILE_SPECS):
+        assert prove(load(HOSTILE_SPECS[name][1])) == ["sectors_disjoint"]
+    assert prove(load(FAILING["sectors_cover_circle"])) == ["sectors_cover_circle"]

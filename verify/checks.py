@@ -507,7 +507,7 @@ CHECKS: tuple[CheckDef, ...] = (
         "every beam direction lies in a sector (when declared)",
         "widen a sector so that each ends where the next begins, or drop the declaration",
         TUNE,
-        lambda checker: _coverage(checker),
+        _coverage,
         reads_tables=False,
         applies=lambda spec: spec.sectors_cover_circle is not None,
     ),
