@@ -46,19 +46,19 @@ class DitherPair:
         )
 
 
-def _turn_sign(spec: Spec, action: str) -> int:
-    omega = spec.action(action).omega_radps
-    return (omega > 0.0) - (omega < 0.0)
+def _turn_signs(spec: Spec) -> dict[str, int]:
+    """Each action's turn: +1 left, -1 right, 0 none (the sign of its angular velocity)."""
+    return {a.name: (a.omega_radps > 0.0) - (a.omega_radps < 0.0) for a in spec.actions}
 
 
 def opposite_turn_pairs(spec: Spec) -> list[DitherPair]:
     """Every dithering pair of a complete spec, by direction, then k < k'."""
-    pairs = []
+    pairs, turn = [], _turn_signs(spec)
     for way in DIRECTIONS:
         for k in spec.state_ids:
             for k_other in range(k + 1, len(spec.states) + 1):
                 a, b = resolve(spec, k, k_other, way), resolve(spec, k_other, k, way)
-                if _turn_sign(spec, a) * _turn_sign(spec, b) < 0:
+                if turn[a] * turn[b] < 0:
                     pairs.append(DitherPair(way, k, k_other, a, b))
     return pairs
 
