@@ -54,7 +54,8 @@ def test_derived_file_is_up_to_date() -> None:
 
 def test_every_check_is_proved(five: Spec, paper: Spec) -> None:
     results = run_checks(five)
-    assert [r.name for r in results] == [r.name for r in run_checks(paper)]
+    # The same checks as the paper's, but for the coverage the paper declares and this spec does not.
+    assert [r.name for r in results] == [r.name for r in run_checks(paper) if r.name != "sectors_cover_circle"]
     assert all(r.passed for r in results), [(r.name, r.status, r.message) for r in results]
 
 

@@ -10,7 +10,9 @@ from typing import Any
 import pytest
 from junitparser import JUnitXml
 
-from tests.conftest import FIXTURES, run_cli
+from tests.conftest import FIXTURES, PAPER, run_cli
+from wallspec.spec import load
+from wallspec.verify.checks import CHECKS
 
 FAST = ("--worlds", "simple_room", "--max-time", "60")
 
@@ -27,7 +29,8 @@ def test_a_passing_report_writes_four_consistent_files(tmp_path: Path) -> None:
     assert data["verdict"] == "pass"
     assert set(data["sections"]) == {"checks", "drift", "conformance", "laps", "baseline"}
     cases = junit_cases(tmp_path / "junit.xml")
-    assert len(cases) == data["junit"]["tests"] == 11 + 5 + 3  # checks, conformance targets, 1 world x 3 targets
+    checks = sum(c.applies(load(PAPER)) for c in CHECKS)  # those the paper spec declares
+    assert len(cases) == data["junit"]["tests"] == checks + 5 + 3  # checks, conformance targets, 1 world x 3 targets
     assert sum(1 for c in cases if not c.is_passed) == data["junit"]["failures"] == 0
     md = (tmp_path / "report.md").read_text()
     assert md.splitlines()[0] == "# wallspec report: PASS"

@@ -9,9 +9,11 @@ from pathlib import Path
 
 from junitparser import JUnitXml
 
-from tests.conftest import ROOT, WALLSPEC
+from tests.conftest import PAPER, ROOT, WALLSPEC
 from wallspec.report.collect import Report
 from wallspec.report.render import write
+from wallspec.spec import load
+from wallspec.verify.checks import CHECKS
 
 AVR_TOOLS = ("avr-", "simavr", "run_avr")
 
@@ -43,8 +45,9 @@ def test_without_the_avr_toolchain_the_firmware_is_skipped_and_strict_fails(tmp_
     }
     assert runs[False].returncode == 0, runs[False].stderr
     assert runs[True].returncode == 1, runs[True].stderr
+    passed = sum(c.applies(load(PAPER)) for c in CHECKS) + 7  # the paper spec's checks and the 7 other passing cases
     for strict, result in runs.items():
-        assert result.stdout.splitlines()[-1] == "report: 18 passed, 0 failed, 1 skipped", result.stdout
+        assert result.stdout.splitlines()[-1] == f"report: {passed} passed, 0 failed, 1 skipped", result.stdout
         skip = [line for line in result.stderr.splitlines() if "skipped:" in line]
         assert len(skip) == 1 and "firmware toolchain missing: avr-gcc, avr-size, simavr" in skip[0]
         assert "apt-get install gcc-avr binutils-avr avr-libc simavr" in skip[0]

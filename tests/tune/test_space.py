@@ -115,7 +115,9 @@ def test_tunable_parameters_move_with_their_mirror(tmp_path: Path) -> None:
         ("front", -25, 25), ("left", 35.0, 180), ("right", -180, -35.0)
     ]
     assert space.changed_codes(space.origin(), moved) is None  # a parameter: no run can be reused
-    assert prove(tuned) == []
+    # The front stays at ±25 deg, so the sides from ±35 deg leave gaps the paper declares it has not.
+    assert prove(tuned) == ["sectors_cover_circle"]
+    assert prove(space.materialize(Candidate(space.origin().actions, (0, 1)))) == []
 
 
 def test_bad_tunable_is_one_line_with_position(tmp_path: Path) -> None:
