@@ -13,6 +13,7 @@ import shutil
 import subprocess
 import tomllib
 import unicodedata
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -125,6 +126,7 @@ EXPECTED: dict[str, tuple[int, int, str, int]] = {
     "threshold_inf": (11, 16, "'threshold_m' is inf: must be a finite number", 1),
     "threshold_nan": (11, 16, "'threshold_m' is nan: must be a finite number", 1),
     "threshold_negative": (11, 16, "'threshold_m' is -0.7, out of range", 1),
+    "threshold_subnormal": (11, 16, "'threshold_m' is 1e-310, below the 1 mm resolution of the range codes", 1),
     "threshold_zero": (11, 16, "'threshold_m' is 0, out of range", 1),
     "tiebreak_for_decided_cell": (33, 9, "disjointness failed: (k=1, k1=1) is defined twice", 1),
     "tiebreak_missing": (36, 57, "completeness failed: (k=4, k1=7, ccw) resolves to no action", 1),
@@ -362,6 +364,7 @@ def test_hostile_spec_path_stays_inside_comments(cli: CliServer, tmp_path: Path,
     """The spec's path is quoted in every header and origin comment; a directory may be named `x*`."""
     home = tmp_path / "x*" / '"y'
     home.mkdir(parents=True)
+    (tmp_path / ".git").mkdir()  # a project: generated code names the spec x*/"y/spec.yaml inside it
     spec = home / "spec.yaml"
     shutil.copy(TEXT_OK / "c_comment_breakout.yaml", spec)
     out = tmp_path / "out"
@@ -369,7 +372,7 @@ def test_hostile_spec_path_stays_inside_comments(cli: CliServer, tmp_path: Path,
     assert result.returncode == 0, result.stderr
     loaded = load(spec)
     assert "*/" in loaded.path
-    assert_inert(out, loaded, pristine, tmp_path)
+    assert_inert(out, replace(loaded, path='x*/"y/spec.yaml'), pristine, tmp_path)
 
 
 @given(st.text())

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from wallspec.spec.model import DIRECTIONS, Direction, Spec
 from wallspec.spec.semantics import resolve
 
-from .checks import Checker, _Failed
+from .checks import Checker, Found, _Failed
 
 
 @dataclass(frozen=True)
@@ -46,25 +46,25 @@ class DitherPair:
         )
 
 
-def _turn_sign(spec: Spec, action: str) -> int:
-    omega = spec.action(action).omega_radps
-    return (omega > 0.0) - (omega < 0.0)
+def _turn_signs(spec: Spec) -> dict[str, int]:
+    """Each action's turn: +1 left, -1 right, 0 none (the sign of its angular velocity)."""
+    return {a.name: (a.omega_radps > 0.0) - (a.omega_radps < 0.0) for a in spec.actions}
 
 
 def opposite_turn_pairs(spec: Spec) -> list[DitherPair]:
     """Every dithering pair of a complete spec, by direction, then k < k'."""
-    pairs = []
+    pairs, turn = [], _turn_signs(spec)
     for way in DIRECTIONS:
         for k in spec.state_ids:
             for k_other in range(k + 1, len(spec.states) + 1):
                 a, b = resolve(spec, k, k_other, way), resolve(spec, k_other, k, way)
-                if _turn_sign(spec, a) * _turn_sign(spec, b) < 0:
+                if turn[a] * turn[b] < 0:
                     pairs.append(DitherPair(way, k, k_other, a, b))
     return pairs
 
 
-def no_opposite_turn_cycles(checker: Checker) -> list[str]:
-    """The check: findings (one note per pair, with its cells' positions) when undeclared; a
+def no_opposite_turn_cycles(checker: Checker) -> Found:
+    """The check: findings (one line per pair, with its cells' positions) when undeclared; a
     failure with every pair as the counterexample when declared."""
     spec = checker.spec
     pairs = opposite_turn_pairs(spec)
@@ -78,4 +78,8 @@ def no_opposite_turn_cycles(checker: Checker) -> list[str]:
             {"pairs": [p.as_json() for p in pairs]},
             [*(where for p in pairs for where in cells(p)), str(spec.no_opposite_turn_cycles)],
         )
-    return [f"finding: {p.describe()} at {', '.join(cells(p))}" for p in pairs]
+    return Found(
+        f"{len(pairs)} pairs of cells turn opposite ways between two states, where a robot may dither; "
+        "undeclared, they are findings, not a failure",
+        [f"{p.describe()} at {', '.join(cells(p))}" for p in pairs],
+    )

@@ -1,5 +1,6 @@
-"""Checks of the sensing declaration: the sectors do not overlap (a z3 proof over the
-integer half-open arcs the generated perception uses), and the invalid-beam policy gives
+"""Checks of the sensing declaration: the sectors do not overlap and, when the spec declares
+it, cover the whole circle (z3 proofs over the integer half-open arcs the generated perception
+uses), and the invalid-beam policy gives
 "blocked" for a sector with no valid beam (an exhaustive test of the reference perception,
 which every target matches through the conformance vectors)."""
 
@@ -47,6 +48,21 @@ def sectors_overlap(spec: Spec) -> Finding | None:
     return None
 
 
+def sectors_gap(spec: Spec) -> Finding | None:
+    """A beam angle that no declared sector holds, or None (proved: the sectors cover the circle)."""
+    a = z3.Int("angle_mdeg")
+    solver = z3.Solver()
+    solver.add(a >= -semantics.HALF_TURN_MDEG, a < semantics.HALF_TURN_MDEG)
+    solver.add(*[z3.Not(_in_arc(a, *semantics.sensor_arc(s))) for s in spec.sensors])
+    if solver.check() != z3.sat:
+        return None
+    angle = solver.model()[a].as_long()
+    return Finding(
+        f"no sector holds a beam at {angle / 1000:g} deg: the sectors leave a gap there",
+        {"angle_mdeg": angle},
+    )
+
+
 def _scans(spec: Spec) -> Iterator[tuple[list[int], int, int]]:
     """Every scan of up to MAX_BEAMS beams, each beam invalid, near, at the threshold, far or
     without a return, on beam layouts that put beams on and next to every sector edge."""
@@ -75,8 +91,7 @@ def blind_sector_not_blocked(spec: Spec) -> Finding | None:
             )
             if not valid and not percept.flags[j]:
                 return Finding(
-                    f"sector '{sensor.name}' has no valid beam but reads clear — declare "
-                    "sensing.beams.empty_sector: blocked",
+                    f"sector '{sensor.name}' has no valid beam but reads clear",
                     {
                         "sector": sensor.name,
                         "ranges_mm": ranges,
