@@ -21,12 +21,15 @@ from pathlib import Path
 from typing import Any, Literal
 
 from wallspec.codegen.writer import write_tree
-from wallspec.sim.controllers import TargetController, controller, robot_from_spec
+from wallspec.sim.controllers import TargetController, controller, follow_distance, robot_from_spec
 from wallspec.sim.executor import open_executor
+from wallspec.sim.follower import IMPL as FOLLOWER
+from wallspec.sim.follower import WallFollower, follower_from_spec
 from wallspec.sim.lidar import LidarConfig
-from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M
+from wallspec.sim.oracle import Lappability, lappability
+from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, Controller, Ticker
 from wallspec.sim.rooms import random_room_info
-from wallspec.sim.run import Blind, RunResult, SimConfig, simulate
+from wallspec.sim.run import Blind, RunResult, SimConfig, coverage_reach, simulate
 from wallspec.sim.survey import RoomRun, room_run, summarize
 from wallspec.sim.world import World, dump_world
 from wallspec.spec import Spec, load
@@ -117,6 +120,24 @@ def _worker_target(impl: str, spec_path: str, generated: str, build: str) -> Tar
     return load_target(impl, _worker_spec(spec_path), Path(generated), Path(build))
 
 
+@cache
+def room_ceiling(spec_path: str, seed: int) -> Lappability:
+    """The oracle's verdict on a random room at the spec's follow distance (once per worker)."""
+    spec = _worker_spec(spec_path)
+    robot = robot_from_spec(spec)
+    world, _info = random_room_info(seed, robot_radius_m=robot.radius_m)
+    return lappability(world, follow_distance(spec), coverage_reach(robot), robot_radius_m=robot.radius_m)
+
+
+def worker_controller(impl: str, spec_path: str, generated: str, build: str) -> Controller | Ticker:
+    """A fresh controller: the built-in follower, or an implementation of the spec."""
+    spec = _worker_spec(spec_path)
+    if impl == FOLLOWER:
+        return WallFollower(follower_from_spec(spec, robot_from_spec(spec).radius_m))
+    target = _worker_target(impl, spec_path, generated, build)
+    return TargetController(target, target.controller())
+
+
 def _plot(result: RunResult, world: World, folder: str, spec: Spec) -> dict[str, bytes]:
     """The run's plots as files under ``folder`` (relative), drawn in a scratch directory of
     this worker: a worker on another machine returns them instead of writing them."""
@@ -132,19 +153,18 @@ def run_job(job: Job) -> dict[str, Any]:
     spec = _worker_spec(job.spec_path)
     robot = robot_from_spec(spec)
     world, info = random_room_info(job.seed, robot_radius_m=robot.radius_m)
-    target = _worker_target(job.impl, job.spec_path, job.generated, job.build)
     config = job.faults.config(job.seed)
     config = replace(config, lidar=replace(config.lidar, caster=job.caster))
     result = simulate(
         world,
         robot,
-        TargetController(target, target.controller()),
+        worker_controller(job.impl, job.spec_path, job.generated, job.build),
         impl=job.impl,
         seed=job.seed,
         max_time_s=job.max_time_s,
         config=config,
     )
-    row = room_run(info, result)
+    row = room_run(info, result, room_ceiling(job.spec_path, job.seed))
     # Files travel back with the record (FILES), so the parent writes them wherever the worker ran.
     record: dict[str, Any] = {"impl": job.impl, **asdict(row), FILES: {}}
     if result.lap_completed and job.plots == "all" and job.failures_dir is not None:
@@ -184,7 +204,8 @@ def run_campaign(
         raise ValueError(f"plots {plots!r}: use one of {', '.join(PLOTS)}")
     spec = load(spec_path)
     for impl in impls:  # build the native targets once, before the workers start
-        controller(impl, spec, generated, build)
+        if impl != FOLLOWER:
+            controller(impl, spec, generated, build)
     failures = str(out_dir / FAILURES) if out_dir is not None else None
     jobs = [
         Job(spec_path, impl, seed + i, faults, max_time_s, failures, str(generated), str(build), plots, caster)
@@ -232,9 +253,13 @@ def _summary(
             if r["impl"] == impl
         ]
         lap_times = [r.lap_time_s for r in rows if r.lap_completed and r.lap_time_s is not None]
+        lappable = [r for r in rows if r.lappable]
         per_impl[impl] = {
             "rooms": len(rows),
             "lap_rate": sum(r.lap_completed for r in rows) / len(rows) if rows else math.nan,
+            "lappable_rooms": len(lappable),
+            "laps_in_lappable_rooms": sum(r.lap_completed for r in lappable),
+            "lap_rate_of_lappable": sum(r.lap_completed for r in lappable) / len(lappable) if lappable else math.nan,
             "collisions": sum(r.collisions for r in rows),
             "mean_lap_time_s": sum(lap_times) / len(lap_times) if lap_times else None,
             "survey": summarize(rows),

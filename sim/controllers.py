@@ -25,6 +25,12 @@ def robot_from_spec(spec: Spec, radius_m: float = DEFAULT_ROBOT_RADIUS_M) -> Rob
     return RobotConfig(radius_m=radius_m, sectors=sectors, threshold_m=spec.threshold_m)
 
 
+def follow_distance(spec: Spec) -> float:
+    """The distance the spec's robot keeps from the wall: the motion law's, or without one the
+    obstacle threshold it turns at."""
+    return spec.motion.follow_distance_m if spec.motion is not None else spec.threshold_m
+
+
 def declared_motions(spec: Spec) -> dict[int, tuple[float, float]]:
     """Each action code's declared (v m/s, omega rad/s); the follow action's omega is what it
     gets with no wall near enough to steer by."""

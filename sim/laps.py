@@ -7,20 +7,22 @@ A trajectory is ``xy`` (n, 2) in metres, optionally ``heading`` (n,) in radians 
   2 m from the start, then comes back within 1.5 m.  It is fooled by non-convex rooms: in a
   U-shaped room the far end of the other arm can be within 1.5 m of the start (through the
   wall) half-way round.
-* :class:`LapDetector` / :func:`strict_lap_index` -- the honest lap: the robot went once round
-  the outer wall, keeping it on one side.  For each side (left, right), every sample the robot
-  drove to (turning in place is no progress) is projected onto the closest point of the outer
-  boundary on that side of it (the half-plane left or right of its heading), if one lies within
-  ``reach_m``: an arc length along the boundary.  The side matters in a corridor: after an
-  in-place U-turn the robot comes back on the same line, and only the wall on the side it keeps
-  moves on.  The farthest point reached the way round that keeps the wall on that side is the
-  *frontier*: a closest point ahead of it (by the shorter way round) moves it on, one behind it
-  is a *fall back*.  The frontier also moves on by jumps (a corner; the robot crossing the room):
-  the coverage is what catches the wall it skipped.  The lap closes at the first sample where,
-  after getting farther than 2 m from the start, the robot is back within 0.5 m of it with the
-  heading within 30 degrees of the start heading, and for one side
-  - the frontier went at least ``coverage_threshold`` of the perimeter round, never having
-    fallen back more than ``backtrack_m`` (an out-and-back falls back all the way);
+* :class:`LapDetector` / :func:`strict_lap_index` -- the honest lap: one net circuit of the
+  outer wall on the followed side.  For each side (left, right), every sample the robot drove to
+  (turning in place is no progress) is projected onto the closest point of the outer boundary on
+  that side of it (the half-plane left or right of its heading), if one lies within ``reach_m``:
+  an arc length along the boundary.  The side matters in a corridor: after an in-place U-turn the
+  robot comes back on the same line, and only the wall on the side it keeps moves on.  Between
+  consecutive projected samples the point moves by the shorter way round, signed: positive the
+  way that keeps the wall on that side.  The sum is the side's *net progress*; an excursion into a
+  pocket or a dead end and the way back out, U-turns included, cancel, and a jump (a corridor's
+  mouth skipped, a corner) counts as far as it goes once the point stays there for 0.3 m of
+  driving (a flicker between walls at a junction does not count): the coverage is what catches
+  the wall it skipped.  Over a closed path the net progress is a whole number of perimeters, plus the
+  distance between the first and the last projected point.  The lap closes at the first sample
+  where, after getting farther than 2 m from the start, the robot is back within 0.5 m of it with
+  the heading within 30 degrees of the start heading, and for one side
+  - the net progress is one perimeter, within ``progress_tol`` of it (an out-and-back nets 0);
   - the heading turned one full turn (360 +/- 45 degrees) that way round (clockwise with the
     wall on the left): two U-turns the same way make 360 degrees too, but no progress;
   - the share of the outer boundary passed within ``reach_m`` so far (the coverage) is at least
@@ -57,16 +59,18 @@ class LapCriteria:
     strict_heading_deg: float = 30.0
     winding_deg: float = 360.0
     winding_tol_deg: float = 45.0
-    #: share of the outer boundary the lap must pass, and of its perimeter it must advance
+    #: share of the outer boundary the lap must pass
     coverage_threshold: float = 0.9
-    #: how far the closest boundary point may fall back behind its best and still lap
-    backtrack_m: float = 1.0
+    #: how far from one perimeter (a share of it) the net progress may be and still lap
+    progress_tol: float = 0.2
     paper_leave_m: float = 2.0
     paper_return_m: float = 1.5
 
     def __post_init__(self) -> None:
         if not 0.0 < self.coverage_threshold <= 1.0:
             raise ValueError(f"coverage_threshold {self.coverage_threshold}: use a share in (0, 1]")
+        if not 0.0 < self.progress_tol < 0.5:
+            raise ValueError(f"progress_tol {self.progress_tol}: use a share in (0, 0.5)")
 
 
 DEFAULT_CRITERIA = LapCriteria()
@@ -90,13 +94,17 @@ class Boundary:
         self.orientation = 1.0 if signed_area(polygon) > 0.0 else -1.0
         pts: list[FloatArray] = []
         weights: list[FloatArray] = []
+        counts: list[int] = []
         for (ax, ay, bx, by), length in zip(self.edges.tolist(), self.lengths.tolist(), strict=True):
             n = max(1, math.ceil(length / spacing_m))
             s = (np.arange(n) + 0.5) / n
             pts.append(np.stack([ax + s * (bx - ax), ay + s * (by - ay)], axis=1))
             weights.append(np.full(n, length / n))
+            counts.append(n)
         self.samples: FloatArray = np.vstack(pts)
         self.weights: FloatArray = np.concatenate(weights)
+        #: the edge each sample lies on
+        self.sample_edges: IntArray = np.repeat(np.arange(len(counts)), counts)
 
     def project(self, xy: FloatArray, heading: FloatArray, side: float) -> tuple[FloatArray, FloatArray]:
         """Arc length of the closest boundary point on one side of each pose (``side`` +1: left
@@ -125,31 +133,44 @@ class Boundary:
 
 
 class _Progress:
-    """How far the closest boundary point on one side went round, the way that keeps the wall
-    on that side (``sense``: +1 in the direction of increasing arc length, -1 against it).
+    """The net progress of the closest boundary point on one side round the boundary, the way
+    that keeps the wall on that side (``sense``: +1 in the direction of increasing arc length,
+    -1 against it): each move counts the shorter way round, signed.
 
-    The *frontier* is the farthest point reached: a closest point ahead of it (by the shorter
-    way round) moves it on, and one behind it is a fall back (the worst is kept)."""
+    A move longer than ``JUMP_M`` (a corridor's mouth skipped, a corner) counts only once the
+    point stays there while the robot drives ``CONFIRM_M``: at a junction the closest point
+    flickers between walls metres apart for a few samples, and each flicker, the shorter way
+    round, could add up to a perimeter that was never driven."""
+
+    JUMP_M = 0.5
+    CONFIRM_M = 0.3
 
     def __init__(self, perimeter: float, sense: float) -> None:
         self.perimeter = perimeter
         self.sense = sense
-        self.progress_m = 0.0  # how far the frontier moved
-        self.fallback_m = 0.0
-        self._frontier: float | None = None
+        self.net_m = 0.0
+        self._last: float | None = None
+        self._jump: tuple[float, float] | None = None  # (where the point jumped to, odometer there)
 
-    def add(self, s: FloatArray) -> None:
+    def _step(self, a: float, b: float) -> float:
         half = 0.5 * self.perimeter
-        for si in s.tolist():
-            if self._frontier is None:
-                self._frontier = si
+        return (b - a + half) % self.perimeter - half
+
+    def add(self, s: FloatArray, odometer: FloatArray) -> None:
+        """Projected points ``s`` and the distance driven when each was reached."""
+        for si, oi in zip(s.tolist(), odometer.tolist(), strict=True):
+            if self._last is None:
+                self._last = si
                 continue
-            ahead = self.sense * ((si - self._frontier + half) % self.perimeter - half)
-            if ahead > 0.0:
-                self.progress_m += ahead
-                self._frontier = si
-            else:
-                self.fallback_m = max(self.fallback_m, -ahead)
+            step = self._step(self._last, si)
+            if abs(step) <= self.JUMP_M:
+                self.net_m += self.sense * step
+                self._last, self._jump = si, None
+            elif self._jump is None or abs(self._step(self._jump[0], si)) > self.JUMP_M:
+                self._jump = (si, oi)  # somewhere new: count it once it holds
+            elif oi - self._jump[1] >= self.CONFIRM_M:
+                self.net_m += self.sense * step
+                self._last, self._jump = si, None
 
 
 def _wrap_pi(a: float) -> float:
@@ -189,6 +210,7 @@ class LapDetector:
         self._covered = np.zeros(len(self.boundary.samples), dtype=bool)
         self._pending: list[tuple[float, float, float]] = []
         self._last_xy = np.asarray([start[:2]], dtype=np.float64)
+        self._odometer = 0.0  # metres driven up to the last projected sample
         self._n = 0
         self._leave = criteria.strict_leave_m
         self._radius = criteria.strict_radius_m
@@ -220,22 +242,25 @@ class LapDetector:
         # Only samples the robot drove to: turning in place sweeps the side's half-plane along
         # the wall, which is no progress (and would read as backtracking when it turns back).
         before = np.vstack([self._last_xy, pose[:-1, :2]])
-        moved = pose[np.hypot(*(pose[:, :2] - before).T) > MOVED_M]
+        step = np.hypot(*(pose[:, :2] - before).T)
+        moving = step > MOVED_M
+        moved = pose[moving]
+        odometer = self._odometer + np.cumsum(step)[moving]
+        self._odometer += float(step.sum())
         self._last_xy = pose[-1:, :2]
         for side, progress in self.progress.items():
             s, d = b.project(moved[:, :2], moved[:, 2], side)
-            progress.add(s[d <= self.reach_m])
+            near = d <= self.reach_m
+            progress.add(s[near], odometer[near])
 
     def went_round(self, side: float, turned: float) -> bool:
-        """Has the closest boundary point on ``side`` gone once round, the way that keeps the
+        """Has the closest boundary point on ``side`` gone once round net, the way that keeps the
         wall on that side, with the heading ``turned`` (radians) the same way round?"""
         self._flush()
-        c = self.criteria
-        p = self.progress[side]
+        perimeter = self.boundary.perimeter
         return (
             turned * side < 0.0  # clockwise with the wall on the left
-            and p.progress_m >= c.coverage_threshold * self.boundary.perimeter
-            and p.fallback_m <= c.backtrack_m
+            and abs(self.progress[side].net_m - perimeter) <= self.criteria.progress_tol * perimeter
         )
 
     def update(self, x: float, y: float, heading: float) -> bool:

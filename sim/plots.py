@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -21,6 +21,9 @@ from matplotlib.patches import Polygon as PolygonPatch
 from wallspec.sim.geometry import FloatArray
 from wallspec.sim.run import IntArray, RunResult
 from wallspec.sim.world import World
+
+if TYPE_CHECKING:
+    from wallspec.sim.oracle import Lappability
 
 FORMATS = ("png", "svg")
 
@@ -166,3 +169,26 @@ def plot_run(
     paths += plot_k(result, f"{base}_k")
     paths += plot_decisions(result, f"{base}_decisions", action_names=action_names)
     return paths
+
+
+def plot_ideal_paths(world: World, lap: Lappability, out_dir: str | Path) -> list[Path]:
+    """The oracle's two ideal paths side by side, the outer wall each leaves uncovered in red,
+    as ``<world>_ideal_<distance in cm>cm.{png,svg}``."""
+    fig = Figure(figsize=(12, 5.5))
+    panels = (("strict: d from every wall", lap.strict), ("with the motion law: centred in passages", lap.motion))
+    for i, (title, path) in enumerate(panels):
+        ax = fig.add_subplot(1, 2, i + 1)
+        draw_world(ax, world)
+        if len(path.xy):
+            ax.plot(path.xy[:, 0], path.xy[:, 1], color="tab:blue", lw=1.2, label="ideal path")
+        if len(path.uncovered_xy):
+            u = path.uncovered_xy
+            ax.plot(u[:, 0], u[:, 1], ".", color="tab:red", ms=3, label="wall not passed")
+        s = world.start
+        ax.plot([s.x], [s.y], "o", color="tab:green", ms=7, label="start")
+        causes = ", ".join(f"{c} {m:.1f} m" for c, m in sorted(path.causes().items())) or "none"
+        verdict = "lappable" if path.laps else "not lappable"
+        ax.set_title(f"{title}\n{verdict}, coverage {path.coverage:.0%}; uncovered: {causes}", fontsize=9)
+        ax.legend(loc="lower right", fontsize=7)
+    fig.suptitle(f"{world.name} at d = {lap.distance_m:g} m")
+    return _save(fig, Path(out_dir) / f"{world.name}_ideal_{round(100 * lap.distance_m)}cm")

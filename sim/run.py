@@ -45,6 +45,12 @@ IntArray = NDArray[np.int64]
 #: Extra reach beyond the obstacle threshold for :func:`sim.laps.wall_coverage`.
 COVERAGE_MARGIN_M = 0.3
 
+
+def coverage_reach(robot: RobotConfig) -> float:
+    """How near (robot centre to wall line) a run passes the outer wall to cover it."""
+    return robot.threshold_m + COVERAGE_MARGIN_M + WALL_RADIUS_M
+
+
 ProgressFn = Callable[[float, float], None]
 """``progress(sim_time_s, max_time_s)``, called every ``SimConfig.progress_every_s``."""
 
@@ -186,7 +192,7 @@ def actions_digest(actions: NDArray[np.integer[Any]] | list[int]) -> str:
 def simulate(
     world: World,
     robot: RobotConfig,
-    controller: Controller,
+    controller: Controller | Ticker,
     *,
     impl: str,
     seed: int,
@@ -218,7 +224,7 @@ def simulate(
             raise ValueError(f"cannot blind sector {cfg.blind.sector!r}: the robot has {', '.join(names)}")
         blind_mask = sector_beams(robot.sectors[names.index(cfg.blind.sector)], cfg.lidar.beams)
     late: deque[FloatArray] = deque(maxlen=cfg.latency_scans + 1)
-    reach = robot.threshold_m + COVERAGE_MARGIN_M + WALL_RADIUS_M
+    reach = coverage_reach(robot)
     detector = LapDetector(start, world.boundary, reach, criteria)
 
     ts: list[float] = []

@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from wallspec.sim.oracle import Lappability
 from wallspec.sim.rooms import RoomInfo
 from wallspec.sim.run import RunResult
 
@@ -50,6 +51,12 @@ class RoomRun:
     actions_sha256: str
     lap_coverage: float = 0.0
     repeated_path: float = 0.0  # share of the path driven over again (sim.laps.repeated_path)
+    # The ceiling (sim.oracle) at the spec's follow distance: lappable with the motion law, and
+    # strictly; metres of outer wall the ideal path leaves uncovered, by cause.
+    lappable: bool = False
+    lappable_strict: bool = False
+    uncovered: dict[str, float] = field(default_factory=dict)
+    uncovered_strict: dict[str, float] = field(default_factory=dict)
     extra: dict[str, Any] = field(default_factory=dict)
 
 
@@ -72,8 +79,8 @@ def classify_run(r: RunResult, *, radius_m: float = 0.5, stuck_window_s: float =
     return "never-back"
 
 
-def room_run(info: RoomInfo, r: RunResult) -> RoomRun:
-    """The survey row of one random room's run."""
+def room_run(info: RoomInfo, r: RunResult, ceiling: Lappability) -> RoomRun:
+    """The survey row of one random room's run, with the oracle's verdict on the room."""
     return RoomRun(
         seed=info.seed,
         outline=info.outline,
@@ -90,6 +97,10 @@ def room_run(info: RoomInfo, r: RunResult) -> RoomRun:
         actions_sha256=r.actions_sha256,
         lap_coverage=r.lap_coverage,
         repeated_path=r.repeated_path,
+        lappable=ceiling.lappable,
+        lappable_strict=ceiling.strict.laps,
+        uncovered={k: round(v, 3) for k, v in sorted(ceiling.motion.causes().items())},
+        uncovered_strict={k: round(v, 3) for k, v in sorted(ceiling.strict.causes().items())},
     )
 
 
@@ -105,6 +116,9 @@ def summarize(rows: Iterable[RoomRun]) -> dict[str, Any]:
     rows = list(rows)
     groups: dict[str, list[RoomRun]] = {
         "all": rows,
+        "lappable (the ceiling at the follow distance)": [r for r in rows if r.lappable],
+        "not lappable": [r for r in rows if not r.lappable],
+        "strictly lappable": [r for r in rows if r.lappable_strict],
         "rectangle": [r for r in rows if r.outline == "rectangle"],
         "l-shape": [r for r in rows if r.outline == "l-shape"],
         "irregular (non-orthogonal)": [r for r in rows if r.outline == "irregular"],
@@ -124,6 +138,8 @@ def summarize(rows: Iterable[RoomRun]) -> dict[str, Any]:
     return {
         "rooms": len(rows),
         "strict_laps": sum(r.lap_completed for r in rows),
+        "lappable_rooms": sum(r.lappable for r in rows),
+        "laps_in_lappable_rooms": sum(r.lap_completed and r.lappable for r in rows),
         "paper_laps": sum(r.paper_lap_completed for r in rows),
         "paper_only": sum(r.paper_lap_completed and not r.lap_completed for r in rows),
         "collisions": sum(r.collisions for r in rows),

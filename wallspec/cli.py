@@ -12,7 +12,7 @@ import typer
 from typer._click.exceptions import ClickException, UsageError  # typer's own click
 
 from wallspec import __version__
-from wallspec.commands import check, diff, generate, replay, report, review, sim, table, tune
+from wallspec.commands import check, diff, generate, replay, report, review, sim, table, tune, world
 from wallspec.commands.common import emit, error_json
 from wallspec.console import problem
 
@@ -27,6 +27,7 @@ COMMANDS: dict[str, Callable[..., Any]] = {
     "replay": replay.replay,
     "review": review.review,
     "tune": tune.tune,
+    "world": world.world,
 }
 
 app = typer.Typer(

@@ -25,6 +25,7 @@ from wallspec.sim.controllers import controller
 from wallspec.sim.geometry import Point
 from wallspec.sim.laps import (
     DEFAULT_CRITERIA,
+    Boundary,
     LapCriteria,
     LapDetector,
     lap_completed,
@@ -35,6 +36,8 @@ from wallspec.sim.laps import (
     strict_lap_index,
     wall_coverage,
 )
+from wallspec.sim.oracle import lappability
+from wallspec.sim.rooms import random_room
 from wallspec.sim.run import COVERAGE_MARGIN_M, RunResult, SimConfig, simulate
 from wallspec.sim.survey import classify_run
 from wallspec.sim.world import WALL_RADIUS_M, World, builtin_world, load_world
@@ -194,7 +197,7 @@ def test_two_u_turns_the_same_way_are_no_full_turn() -> None:
     assert honest(xy, hd, w) is None
     d = detector_after(xy, hd, w)
     # Each side saw the wall on one leg only: neither went round.
-    assert all(p.progress_m < 0.5 * d.boundary.perimeter for p in d.progress.values())
+    assert all(abs(p.net_m) < 0.5 * d.boundary.perimeter for p in d.progress.values())
 
 
 def test_u_turns_in_a_room_as_narrow_as_a_corridor_are_the_way_round() -> None:
@@ -205,22 +208,22 @@ def test_u_turns_in_a_room_as_narrow_as_a_corridor_are_the_way_round() -> None:
     assert honest(xy, hd, w) is not None
     d = detector_after(xy, hd, w)
     right = d.progress[-1.0]
-    assert right.progress_m >= 0.9 * d.boundary.perimeter and right.fallback_m <= DEFAULT_CRITERIA.backtrack_m
+    assert abs(right.net_m - d.boundary.perimeter) <= DEFAULT_CRITERIA.progress_tol * d.boundary.perimeter
 
 
-def test_backtracking_within_the_tolerance_is_allowed() -> None:
+@pytest.mark.parametrize("metres", [0.9, 1.1, 3.0])
+def test_going_back_and_on_again_cancels_out(metres: float) -> None:
     w = world("wide_room")
     ring = [(0.6, 0.6), (9.4, 0.6), (9.4, 5.4), (0.6, 5.4), (0.6, 0.6), (2.0, 0.6)]
     head, head_hd = polyline([(2.0, 0.6), (5.0, 0.6)])
     rest, rest_hd = polyline([(5.0, 0.6), *ring[1:]])
-    assert DEFAULT_CRITERIA.backtrack_m == 1.0
-    for metres, laps in {0.9: True, 1.1: False, 3.0: False}.items():
-        # Half-way along the first wall: U-turn, back ``metres``, U-turn the other way, on.
-        jiggle, jiggle_hd = drive((5.0, 0.6, 0.0), ("turn", 180), metres, ("turn", -180), metres)
-        xy = np.vstack([head, jiggle, rest])
-        hd = np.concatenate([head_hd, jiggle_hd, rest_hd])
-        assert old_strict_lap(xy, hd)
-        assert (honest(xy, hd, w) is not None) is laps, metres
+    # Half-way along the first wall: U-turn, back ``metres``, U-turn the other way, on. The frontier
+    # rule before the net one refused this from 1 m back.
+    jiggle, jiggle_hd = drive((5.0, 0.6, 0.0), ("turn", 180), metres, ("turn", -180), metres)
+    xy = np.vstack([head, jiggle, rest])
+    hd = np.concatenate([head_hd, jiggle_hd, rest_hd])
+    assert old_strict_lap(xy, hd)
+    assert honest(xy, hd, w) is not None
 
 
 def test_paper_criterion_is_fooled_by_a_u_shaped_room() -> None:
@@ -299,8 +302,63 @@ def test_when_the_detector_catches_up_changes_nothing(flushes: list[int], name: 
     assert poked.lap_index == plain.lap_index
     assert poked.coverage == plain.coverage == pytest.approx(wall_coverage(xy, w.boundary, REACH), abs=1e-12)
     for side in LapDetector.SIDES:
-        assert poked.progress[side].progress_m == pytest.approx(plain.progress[side].progress_m, abs=1e-9)
-        assert poked.progress[side].fallback_m == pytest.approx(plain.progress[side].fallback_m, abs=1e-9)
+        assert poked.progress[side].net_m == pytest.approx(plain.progress[side].net_m, abs=1e-9)
+
+
+def frontier_lap(xy: np.ndarray, hd: np.ndarray, w: World) -> bool:
+    """The lap rule before the net-progress one, as far as progress goes: on one side, the
+    farthest boundary point reached (by the shorter way round) went 90 % of the perimeter round
+    and the closest point never fell back more than 1 m behind it."""
+    b = Boundary(w.boundary)
+    moved = np.concatenate([[False], np.hypot(*np.diff(xy, axis=0).T) > 1e-3])
+    for side in LapDetector.SIDES:
+        s, d = b.project(xy[moved], hd[moved], side)
+        sense, half = -side * b.orientation, 0.5 * b.perimeter
+        frontier, progress, fallback = None, 0.0, 0.0
+        for si in s[d <= REACH].tolist():
+            if frontier is None:
+                frontier = si
+                continue
+            ahead = sense * ((si - frontier + half) % b.perimeter - half)
+            if ahead > 0.0:
+                progress, frontier = progress + ahead, si
+            else:
+                fallback = max(fallback, -ahead)
+        if progress >= 0.9 * b.perimeter and fallback <= 1.0:
+            return True
+    return False
+
+
+@pytest.mark.parametrize("name", ["pocket_uturn", "dead_end_uturn"])
+def test_a_u_turn_in_a_pocket_or_a_dead_end_is_part_of_a_real_lap(name: str) -> None:
+    # The ideal path at 0.4 m: once round, with a U-turn in the pocket or at the corridor's end.
+    w = world(name)
+    path = lappability(w, 0.4, REACH).strict
+    xy, hd = path.xy, path.heading
+    assert wall_coverage(xy, w.boundary, REACH) >= 0.9
+    assert not frontier_lap(xy, hd, w)  # refused before: the tracked point fell back > 1 m
+    i = honest(xy, hd, w)
+    assert i is not None and math.hypot(*(xy[i] - xy[0])) <= 0.5
+
+
+def test_the_frontier_rule_kept_here_is_the_one_that_counted_the_plain_laps() -> None:
+    # The helper above is a faithful copy: it counts what the net rule counts in a plain room.
+    w = world("wide_room")
+    xy, hd = polyline([(2.0, 0.6), (9.4, 0.6), (9.4, 5.4), (0.6, 5.4), (0.6, 0.6), (2.0, 0.6)])
+    assert frontier_lap(xy, hd, w) and honest(xy, hd, w) is not None
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 10**6), st.sampled_from([0.3, 0.4, 0.5, 0.6, 0.7]))
+def test_the_lap_rule_accepts_every_ideal_path_that_covers_the_wall(seed: int, distance: float) -> None:
+    # Wherever the oracle's ideal path (strict or with the motion law) passes >= 90 % of the outer
+    # wall, it is a lap.
+    room = random_room(seed)
+    ceiling = lappability(room, distance, REACH)
+    for path in (ceiling.strict, ceiling.motion):
+        if path.coverage >= DEFAULT_CRITERIA.coverage_threshold:
+            assert strict_lap_index(path.xy, path.heading, room.boundary, REACH) is not None, (seed, distance)
+            assert path.laps
 
 
 def cross(a: np.ndarray, b: np.ndarray) -> float:

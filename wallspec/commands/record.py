@@ -30,11 +30,12 @@ def record_path_or_exit(path: Path) -> None:
 
 @contextmanager
 def recording_or_exit(
-    path: Path | None, world: World, ctl: TargetController, lidar: LidarConfig, model: Spec
+    path: Path | None, world: World, ctl: TargetController | None, lidar: LidarConfig, model: Spec
 ) -> Iterator[ScanHook | None]:
     """An MCAP recorder as the run's scan hook, written beside ``path`` and renamed over it only
-    when the run is complete; a path that cannot be written is one line and exit 2."""
-    if path is None:
+    when the run is complete; a path that cannot be written is one line and exit 2. Without a
+    generated controller (the built-in follower) there is nothing to record."""
+    if path is None or ctl is None:
         yield None
         return
     from wallspec.sim.record import McapRecorder

@@ -35,6 +35,9 @@ def review(
     max_time: Annotated[float, typer.Option("--max-time", help="simulated seconds per run")] = MAX_LAP_TIME_S,
     impl: Annotated[Impl, typer.Option("--impl", help="the one implementation to run")] = "c",
     out_dir: Annotated[Path, typer.Option("--out", help="where the review files go")] = Path("reports/review"),
+    follower: Annotated[
+        bool, typer.Option("--follower", help="also run the built-in wall follower in every world, as a baseline")
+    ] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print review.json on stdout")] = False,
 ) -> None:
     """Review a rule edit by what it does: semantic diff, rule grid with firing counts, paired
@@ -50,6 +53,8 @@ def review(
         (rooms < 0, f"--rooms {rooms}", "use a number of rooms >= 0"),
         (seed < 0, f"--seed {seed}", "use a whole number >= 0"),
         (not (math.isfinite(max_time) and max_time > 0), f"--max-time {max_time}", "use a positive number of seconds"),
+        (impl == "follower", "--impl follower: the built-in follower is no implementation of a spec",
+         "give --impl reference, python, c or rust, and --follower to run the follower beside them"),
     ):
         if bad:
             refuse(what, fix)
@@ -99,6 +104,7 @@ def review(
                     generated=Path("generated"),
                     build=Path("build"),
                     progress=lambda done, _total: bar.update(task, completed=done),
+                    follower=follower,
                 )
             except BuildError as e:
                 refuse_build(e, impl)

@@ -24,11 +24,16 @@ from .common import DEFAULT_SPEC_PATH, emit, envelope, load_or_exit, readable_fi
 from .record import record_path_or_exit, recording_or_exit
 
 if TYPE_CHECKING:
+    from wallspec.sim.controllers import TargetController
     from wallspec.sim.laps import LapCriteria
+    from wallspec.sim.robot import Controller, Ticker
 
 WORLDS = builtin_world_names()
-Impl = Literal["reference", "python", "c", "rust"]  # IMPLEMENTATIONS, as choices typer lists and checks
-ImplOpt = Annotated[Impl | None, typer.Option("--impl", help="the implementation to run")]
+# IMPLEMENTATIONS and the built-in wall follower (sim.follower, not generated), as choices typer lists and checks
+Impl = Literal["reference", "python", "c", "rust", "follower"]
+ImplOpt = Annotated[
+    Impl | None, typer.Option("--impl", help="the implementation to run, or the built-in wall follower (a baseline)")
+]
 WorldOpt = Annotated[str, typer.Option("--world", help=f"a built-in world ({', '.join(WORLDS)}) or a world YAML file")]
 
 
@@ -86,6 +91,9 @@ def sim(
     With --campaign N: N random rooms for each target (--impl, or python, c and rust with
     --all or by default), with the given faults; exit 1 on any collision or disagreement."""
     from wallspec.sim.controllers import controller, robot_from_spec
+    from wallspec.sim.follower import ACTIONS as FOLLOWER_ACTIONS
+    from wallspec.sim.follower import IMPL as FOLLOWER
+    from wallspec.sim.follower import WallFollower, follower_from_spec
     from wallspec.sim.run import simulate
     from wallspec.verify.targets import BuildError
 
@@ -125,6 +133,8 @@ def sim(
     if record is not None:
         if run_all or campaign:
             refuse("--record takes one run", "give --world and --impl, without --all or --campaign")
+        if impl == "follower":
+            refuse("--record records a generated controller", "give --impl reference, python, c or rust")
         record_path_or_exit(record)
     faults = faults_or_exit(model, noise, dropout, blind, latency)
     criteria = criteria_or_exit(lap_coverage)
@@ -153,16 +163,20 @@ def sim(
         for w in worlds:
             for name in impls:
                 task = bar.add_task(f"{w.name} x {name}", total=max_time)
-                try:
-                    ctl = controller(name, model)
-                except BuildError as e:
-                    refuse_build(e, name)
                 config = replace(faults.config(seed), criteria=criteria)
+                ctl: TargetController | None = None
+                if name == FOLLOWER:
+                    driver: Controller | Ticker = WallFollower(follower_from_spec(model, robot.radius_m))
+                else:
+                    try:
+                        driver = ctl = controller(name, model)
+                    except BuildError as e:
+                        refuse_build(e, name)
                 with recording_or_exit(record, w, ctl, config.lidar, model) as on_scan:
                     result = simulate(
                         w,
                         robot,
-                        ctl,
+                        driver,
                         impl=name,
                         seed=seed,
                         max_time_s=max_time,
@@ -175,7 +189,8 @@ def sim(
                 if plot is not None:
                     from wallspec.sim.plots import plot_run  # matplotlib only when asked to plot
 
-                    plot_run(result, w, plot, {a.code: a.name for a in model.actions})
+                    names = FOLLOWER_ACTIONS if name == FOLLOWER else {a.code: a.name for a in model.actions}
+                    plot_run(result, w, plot, names)
     summaries = [{**r.summary(), "spec": model.path} for r in results]
     if as_json:
         emit(envelope(model, runs=summaries))

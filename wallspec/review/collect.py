@@ -47,6 +47,7 @@ def collect(
     build: Path,
     executor: Executor | None = None,
     progress: Callable[[int, int], None] | None = None,
+    follower: bool = False,
 ) -> Review:
     old, new = specs
     d = diff(old, new)
@@ -62,6 +63,7 @@ def collect(
         build=build,
         executor=executor,
         progress=progress,
+        follower=follower,
     )
     counts: tuple[Counter[Cell], Counter[Cell]] = (Counter(), Counter())
     for r in records:
@@ -126,10 +128,14 @@ def collect(
                 "world": r["world"],
                 "seed": r["seed"],
                 "flipped": r["flipped"],
+                "lappable": r["lappable"],
+                "uncovered": r["uncovered"],
                 "old": _slim(r["old"]),
                 "new": _slim(r["new"]),
+                **({"follower": r["follower"]} if "follower" in r else {}),
             }
-            for r in records
+            # Failures in lappable worlds first: they are the rule base's own.
+            for r in sorted(records, key=lambda r: not r["lappable"])
         ],
     }
     return review

@@ -1,6 +1,8 @@
 """The paired outcome of a review and its verdict.
 
-Over the same worlds: OLD's and NEW's strict lap rate, each with a 95 % Wilson interval;
+Over the same worlds: OLD's and NEW's strict lap rate, each with a 95 % Wilson interval, of all
+worlds and of the lappable ones (the oracle's ceiling, :mod:`sim.oracle`: a failure there is the
+rule base's own), and the built-in follower's when it ran;
 McNemar's exact test on the paired pass/fail; the worlds NEW fixed and broke. The verdict is
 ``worse`` on a significant regression at 5 %, any new collision, or a proof that held before and
 fails now; ``better`` on a significant improvement with none of those; else
@@ -23,11 +25,27 @@ VERDICTS = ("better", "worse", "no significant change")
 
 def paired(records: list[dict[str, Any]]) -> dict[str, Any]:
     n = len(records)
-    out: dict[str, Any] = {"worlds": n}
+    lappable = [r for r in records if r["lappable"]]
+    out: dict[str, Any] = {"worlds": n, "lappable": len(lappable)}
     for side in ("old", "new"):
         laps = sum(r[side]["lap_completed"] for r in records)
         lo, hi = wilson(laps, n)
-        out[side] = {"laps": laps, "rate": laps / n if n else None, "wilson95": [lo, hi]}
+        out[side] = {
+            "laps": laps,
+            "rate": laps / n if n else None,
+            "wilson95": [lo, hi],
+            "laps_lappable": sum(r[side]["lap_completed"] for r in lappable),
+            "rate_lappable": sum(r[side]["lap_completed"] for r in lappable) / len(lappable) if lappable else None,
+        }
+    if records and all("follower" in r for r in records):
+        laps = sum(r["follower"]["lap_completed"] for r in records)
+        in_lappable = sum(r["follower"]["lap_completed"] for r in lappable)
+        out["follower"] = {
+            "laps": laps,
+            "rate": laps / n,
+            "laps_lappable": in_lappable,
+            "rate_lappable": in_lappable / len(lappable) if lappable else None,
+        }
     out["fixed"] = [r["world"] for r in records if r["new"]["lap_completed"] and not r["old"]["lap_completed"]]
     out["broken"] = [r["world"] for r in records if r["old"]["lap_completed"] and not r["new"]["lap_completed"]]
     out["mcnemar_p"] = mcnemar_exact(len(out["fixed"]), len(out["broken"]))

@@ -33,8 +33,12 @@ for _env in (_MD, _HTML):
 def verdict_line(review: Review) -> str:
     d = review.data
     o = d["outcome"]
+    n, m = o["worlds"], o["lappable"]
+    own = [m - o[side]["laps_lappable"] for side in ("old", "new")]
     return (
-        f"{d['verdict']}: strict laps {o['old']['laps']}/{o['worlds']} -> {o['new']['laps']}/{o['worlds']}; "
+        f"{d['verdict']}: strict laps {o['old']['laps']}/{n} -> {o['new']['laps']}/{n}, "
+        f"of the {m} lappable {o['old']['laps_lappable']}/{m} -> {o['new']['laps_lappable']}/{m} "
+        f"(failures in lappable worlds, the rule base's own: {own[0]} -> {own[1]}); "
         + "; ".join(d["reasons"])
     )
 

@@ -14,11 +14,14 @@ from typing import Any
 import numpy as np
 
 from wallspec.sim.campaign import Faults
-from wallspec.sim.controllers import controller, declared_motions, robot_from_spec
+from wallspec.sim.controllers import controller, declared_motions, follow_distance, robot_from_spec
 from wallspec.sim.diagnose import diagnose
 from wallspec.sim.executor import Executor, open_executor
+from wallspec.sim.follower import IMPL as FOLLOWER
+from wallspec.sim.follower import WallFollower, follower_from_spec
+from wallspec.sim.oracle import lappability
 from wallspec.sim.rooms import random_room_info
-from wallspec.sim.run import RunResult, simulate
+from wallspec.sim.run import RunResult, coverage_reach, simulate
 from wallspec.sim.world import World, dump_world, resolve_world
 from wallspec.spec import Spec, load
 
@@ -49,6 +52,7 @@ class PairJob:
     max_time_s: float
     generated: str
     build: str
+    follower: bool = False  # also run the built-in wall follower (NEW's distance and limits)
 
 
 @cache
@@ -98,7 +102,23 @@ def run_pair(job: PairJob) -> dict[str, Any]:
         )
         results.append(r)
         sides.append(_side(r, world, spec))
-    record: dict[str, Any] = {"world": job.place.label, "seed": job.seed, "old": sides[0], "new": sides[1]}
+    new = _spec(job.specs[1])
+    robot = robot_from_spec(new)
+    ceiling = lappability(world, follow_distance(new), coverage_reach(robot), robot_radius_m=robot.radius_m)
+    record: dict[str, Any] = {
+        "world": job.place.label,
+        "seed": job.seed,
+        "lappable": ceiling.lappable,
+        "uncovered": ceiling.motion.causes(),
+        "old": sides[0],
+        "new": sides[1],
+    }
+    if job.follower:
+        r = simulate(
+            world, robot, WallFollower(follower_from_spec(new, robot.radius_m)), impl=FOLLOWER, seed=job.seed,
+            max_time_s=job.max_time_s, config=job.faults.config(job.seed),
+        )
+        record[FOLLOWER] = {k: getattr(r, k) for k in ("lap_completed", "lap_time_s", "collisions", "wall_coverage")}
     record["flipped"] = sides[0]["lap_completed"] != sides[1]["lap_completed"]
     if record["flipped"]:
         record["traces"] = [trace(r) for r in results]
@@ -118,13 +138,16 @@ def run_pairs(
     build: Path,
     executor: Executor | None = None,
     progress: Callable[[int, int], None] | None = None,
+    follower: bool = False,
 ) -> list[dict[str, Any]]:
-    """Every place x both specs; the records in place order. ``executor``: the campaign's
-    (a local pool on all cores when None)."""
+    """Every place x both specs (and the follower, if asked); the records in place order.
+    ``executor``: the campaign's (a local pool on all cores when None)."""
     for spec in specs:  # build each native target once, before the workers start
         controller(impl, spec, generated, build)
     jobs = [
-        PairJob(place, seed, (specs[0].path, specs[1].path), impl, faults, max_time_s, str(generated), str(build))
+        PairJob(
+            place, seed, (specs[0].path, specs[1].path), impl, faults, max_time_s, str(generated), str(build), follower
+        )
         for place, seed in zip(places, seeds, strict=True)
     ]
     records = []

@@ -1,0 +1,120 @@
+"""A classic continuous wall follower: the baseline a rule base is measured against.
+
+Not generated from the spec: it is the controller ROS and F1TENTH users write, given the spec's
+follow distance, forward speed and turn-rate limit (:func:`follower_from_spec`).  Per scan:
+
+* the followed side is chosen once, at the first scan: the side (left or right half of the
+  full 360-degree scan) with the nearer return;
+* ``omega = gain_distance * (d_side - target) + gain_bearing * psi``, mirrored for a wall on the
+  right and capped at ``omega_max``, where ``d_side`` is the nearest return on the followed
+  side, ``psi`` its bearing minus 90 degrees, and ``target`` the follow distance, or the middle
+  of a passage narrower than ``centre_below_m``: ``d_side`` plus the other side's nearest
+  return across the way (its lateral offset, abeam or up to ``look_ahead_m`` ahead);
+* blocked (a return in the body's path within the stop distance ahead, or any return within
+  the body's margin): turn in place away from the followed wall;
+* the nearest return on the followed side is behind (the wall ends at a convex corner): round
+  the corner at ``corner_m``, slowing to the speed at which the turn-rate limit allows it, so the robot
+  turns into a passage narrower than 2d rather than passing its mouth;
+* no return on the followed side within ``engage_m``: arc towards it.
+
+Readings of 0, NaN or inf (dropouts, no return) are ignored.  Action codes in the run log:
+1 follow (arc or straight), 2 turn in place; ``k`` is 0 (it has no discrete state).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from wallspec.sim.geometry import FloatArray
+from wallspec.sim.robot import DEFAULT_ROBOT_RADIUS_M
+from wallspec.spec.model import Spec
+
+FOLLOW, TURN = 1, 2
+ACTIONS = {FOLLOW: "follow", TURN: "turn in place"}
+IMPL = "follower"
+
+
+@dataclass(frozen=True)
+class FollowerConfig:
+    follow_distance_m: float
+    speed_mps: float
+    omega_max_radps: float
+    centre_below_m: float
+    gain_distance: float = 1.25
+    gain_bearing: float = 1.0
+    radius_m: float = DEFAULT_ROBOT_RADIUS_M
+    margin_m: float = 0.06  # body surface to wall the follower keeps in any case
+    engage_m: float = 2.0
+    #: distance kept round a corner where the followed wall ends (behind the robot), at the speed
+    #: that allows: so the robot turns into a passage narrower than 2d instead of passing it
+    corner_m: float = 0.4
+    behind_deg: float = 110.0
+    look_ahead_m: float = 1.5
+
+
+def follower_from_spec(spec: Spec, radius_m: float = DEFAULT_ROBOT_RADIUS_M) -> FollowerConfig:
+    """The spec's follow distance, forward speed and turn-rate limit (and its gains)."""
+    speed = max(a.v_mps for a in spec.actions)
+    omega = max(abs(a.omega_radps) for a in spec.actions)
+    m = spec.motion
+    if m is None:
+        return FollowerConfig(spec.threshold_m, speed, omega, 2.0 * spec.threshold_m, radius_m=radius_m)
+    return FollowerConfig(
+        m.follow_distance_m, speed, m.omega_max_radps, m.centre_below_m, m.gain_distance, m.gain_bearing,
+        radius_m=radius_m,
+    )
+
+
+class WallFollower:
+    """The follower as the simulator drives it (:class:`sim.robot.Ticker`)."""
+
+    def __init__(self, config: FollowerConfig) -> None:
+        self.config = config
+        self.side: float | None = None  # +1 the wall on the left, -1 on the right
+        self.fx = 0
+
+    def tick(self, ranges_m: FloatArray, angle_min: float, angle_increment: float) -> tuple[int, int, float, float]:
+        c = self.config
+        r = np.asarray(ranges_m, dtype=np.float64)
+        a = angle_min + angle_increment * np.arange(len(r))
+        a = (a + math.pi) % (2.0 * math.pi) - math.pi
+        ok = np.isfinite(r) & (r > 0.0)
+        r, a = r[ok], a[ok]
+        left, right = (a > 0.0) & (a < math.pi), (a < 0.0) & (a > -math.pi)
+        if self.side is None:
+            nearest_left = r[left].min(initial=math.inf)
+            nearest_right = r[right].min(initial=math.inf)
+            self.side = 1.0 if nearest_left <= nearest_right else -1.0
+        s = self.side
+        mine, other = (left, right) if s > 0 else (right, left)
+        x, y = r * np.cos(a), r * np.sin(a)
+        ahead = (x > 0.0) & (np.abs(y) < c.radius_m + c.margin_m)
+        stop = c.follow_distance_m if c.follow_distance_m > c.radius_m + c.margin_m else c.radius_m + 2 * c.margin_m
+        front = x[ahead].min(initial=math.inf)
+        nearest = r.min(initial=math.inf)
+        if not r[mine].size:
+            return 0, FOLLOW, c.speed_mps, s * c.omega_max_radps
+        i = int(np.argmin(r[mine]))
+        d_side, bearing = float(r[mine][i]), float(a[mine][i])
+        # The other side's nearest wall across the way: abeam, or ahead within the look-ahead
+        # (an obstacle ahead that narrows the way is centred on before it blocks).
+        across = other & (x > -c.radius_m) & (x < c.look_ahead_m)
+        d_other = float(np.abs(y[across]).min(initial=math.inf))
+        narrow = d_side + d_other < c.centre_below_m
+        rounding = s * bearing > math.radians(c.behind_deg)
+        target = 0.5 * (d_side + d_other) if narrow else c.follow_distance_m
+        if rounding:
+            target = min(target, c.corner_m)
+        blocked_at = min(stop, target + c.radius_m) if narrow else stop
+        if front < blocked_at or nearest < c.radius_m + c.margin_m:
+            return 0, TURN, 0.0, -s * c.omega_max_radps
+        if d_side > c.engage_m:
+            return 0, FOLLOW, c.speed_mps, s * c.omega_max_radps
+        psi = s * bearing - 0.5 * math.pi
+        omega = s * (c.gain_distance * (d_side - target) + c.gain_bearing * psi)
+        omega = max(-c.omega_max_radps, min(c.omega_max_radps, omega))
+        speed = min(c.speed_mps, c.omega_max_radps * target) if rounding else c.speed_mps
+        return 0, FOLLOW, speed, omega

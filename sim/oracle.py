@@ -1,0 +1,293 @@
+"""Lappability oracle: could any wall follower lap this world at follow distance d?
+
+Two ideal paths, both driven from the start once round and back (wall on the start's side):
+
+* **strict** -- the robot keeps d from every wall surface: the outer wall's inward offset at d,
+  minus the obstacles' outward offsets, in the free region nearest the start (its outer ring;
+  obstacles standing free in it are not followed).
+* **motion** -- what the spec's motion law drives at best: d from the wall where there is room,
+  and along the middle of a passage narrower than 2d (``centre_below_m``) wherever the body
+  (``robot_radius_m`` plus ``clearance_m``) fits.  The middles are the medial axis of the free
+  space (the Voronoi edges of the wall surface sampled every 5 cm, shapely/GEOS) where the two
+  nearest walls face each other (more than 100 degrees apart as seen from the axis), each
+  joined to the strict region by its shortest free line; the path is the outer ring of the
+  strict region with these lines added, so it goes up a passage's middle and comes back.
+
+Each path is sampled every 5 cm and judged as a run is (:mod:`sim.laps`): its coverage of the
+outer wall within the campaign's reach, and whether the honest lap closes on it.  Every stretch
+of outer wall it leaves uncovered gets a cause: ``obstacle`` (an obstacle stands within 2d of
+that wall), ``corridor`` (most of the stretch faces the outer wall within 2d: a passage too
+narrow), ``alcove`` (a recess that the room's opening at d leaves out) or ``other``.
+Deterministic: the same world and distances give the same result.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import shapely
+from shapely.geometry import LinearRing, LineString, MultiPoint, Polygon
+from shapely.geometry.base import BaseGeometry
+from shapely.geometry.polygon import orient
+
+from wallspec.sim.geometry import FloatArray
+from wallspec.sim.laps import DEFAULT_CRITERIA, Boundary, LapCriteria, strict_lap_index, within
+from wallspec.sim.robot import DEFAULT_ROBOT_RADIUS_M
+from wallspec.sim.world import WALL_RADIUS_M, World
+
+#: Margin the body keeps from a wall in a passage, beyond its radius, unless a caller declares one.
+BODY_CLEARANCE_M = 0.05
+SAMPLE_M = 0.05
+#: The two nearest walls, seen from a medial-axis point, are a passage's sides when more than
+#: this far apart (a room corner's bisector sees its two walls 90 degrees apart).
+PASSAGE_FEET_DEG = 100.0
+CAUSES = ("corridor", "obstacle", "alcove", "other")
+
+
+@dataclass(frozen=True)
+class Stretch:
+    """A stretch of outer wall the ideal path does not pass within reach."""
+
+    start_m: float  # arc length along the outer boundary, from its first vertex
+    length_m: float
+    x: float  # its middle
+    y: float
+    cause: str  # one of CAUSES
+
+
+@dataclass(frozen=True)
+class IdealPath:
+    xy: FloatArray = field(repr=False)
+    heading: FloatArray = field(repr=False)  # unwrapped, radians
+    coverage: float
+    laps: bool  # the honest lap closes on it (coverage included)
+    uncovered: tuple[Stretch, ...]
+    uncovered_xy: FloatArray = field(repr=False)  # the outer wall's samples it does not pass
+
+    def causes(self) -> dict[str, float]:
+        """Uncovered metres of outer wall per cause."""
+        found: dict[str, float] = {}
+        for s in self.uncovered:
+            found[s.cause] = found.get(s.cause, 0.0) + s.length_m
+        return found
+
+
+@dataclass(frozen=True)
+class Lappability:
+    distance_m: float
+    strict: IdealPath
+    motion: IdealPath
+
+    @property
+    def lappable(self) -> bool:
+        """Lappable with the motion law: the ceiling campaigns compare against."""
+        return self.motion.laps
+
+    def summary(self) -> dict[str, object]:
+        """JSON-ready: the verdicts, coverages and uncovered causes (metres)."""
+        return {
+            "distance_m": self.distance_m,
+            "lappable": self.lappable,
+            "lappable_strict": self.strict.laps,
+            "ideal_coverage": self.motion.coverage,
+            "ideal_coverage_strict": self.strict.coverage,
+            "uncovered": {k: round(v, 3) for k, v in sorted(self.motion.causes().items())},
+            "uncovered_strict": {k: round(v, 3) for k, v in sorted(self.strict.causes().items())},
+        }
+
+
+def _walls(world: World) -> tuple[Polygon, list[Polygon]]:
+    return Polygon(world.boundary), [Polygon(o) for o in world.obstacles]
+
+
+def free_region(world: World, offset_m: float) -> BaseGeometry:
+    """Where the robot's centre is at least ``offset_m`` from every wall surface."""
+    room, obstacles = _walls(world)
+    inner = room.buffer(-(offset_m + WALL_RADIUS_M))
+    blocked = [o.buffer(offset_m + WALL_RADIUS_M) for o in obstacles]
+    blocked += [LineString(s).buffer(offset_m + WALL_RADIUS_M) for s in world.segments]
+    return inner.difference(shapely.union_all(blocked)) if blocked else inner
+
+
+def _wall_lines(world: World) -> BaseGeometry:
+    lines = [LinearRing(w) for w in world.walls] + [LineString(s) for s in world.segments]
+    return shapely.union_all(lines)
+
+
+def passage_middles(world: World, distance_m: float, body_m: float) -> BaseGeometry:
+    """The medial axis of the passages narrower than 2d where a body of radius ``body_m`` fits,
+    each piece joined to the strict region."""
+    walls = _wall_lines(world)
+    samples = shapely.segmentize(walls, SAMPLE_M)
+    pts = MultiPoint(shapely.get_coordinates(samples))
+    edges = shapely.get_parts(shapely.voronoi_polygons(pts, only_edges=True))
+    if not len(edges):
+        return shapely.GeometryCollection()
+    mids = shapely.line_interpolate_point(edges, 0.5, normalized=True)
+    clearance = shapely.distance(mids, walls) - WALL_RADIUS_M
+    body_free = free_region(world, body_m)
+    keep = (clearance >= body_m) & (clearance < distance_m) & shapely.contains(body_free, mids)
+    edges, mids = edges[keep], mids[keep]
+    if not len(edges):
+        return shapely.GeometryCollection()
+    foot = shapely.get_coordinates(shapely.shortest_line(mids, walls))[1::2]
+    m = shapely.get_coordinates(mids)
+    along = shapely.get_coordinates(shapely.get_point(edges, -1)) - shapely.get_coordinates(shapely.get_point(edges, 0))
+    to_foot = foot - m
+    norm = np.hypot(*along.T) * np.hypot(*to_foot.T)
+    # The edge bisects its two generators, so they are 2 * angle(edge, foot) apart; a point-like
+    # edge has no direction and faces nothing.
+    cos = np.abs((along * to_foot).sum(axis=1)) / np.where(norm > 0.0, norm, 1.0)
+    facing = (norm > 1e-9) & (cos < math.cos(math.radians(0.5 * PASSAGE_FEET_DEG)))
+    axis = shapely.line_merge(shapely.union_all(edges[facing]))
+    strict = free_region(world, distance_m)
+    joined: list[BaseGeometry] = []
+    for piece in shapely.get_parts(axis):
+        joined.append(piece)
+        if strict.is_empty or piece.intersects(strict) or piece.length < SAMPLE_M:
+            continue
+        bridge = shapely.shortest_line(piece, strict)
+        if bridge is not None and body_free.buffer(1e-6).covers(bridge):
+            joined.append(bridge)
+    return shapely.union_all(joined)
+
+
+def _ring_near(region: BaseGeometry, x: float, y: float) -> LinearRing | None:
+    """The outer ring of the region's part nearest to (x, y), counter-clockwise."""
+    parts = [p for p in shapely.get_parts(region) if isinstance(p, Polygon) and not p.is_empty]
+    if not parts:
+        return None
+    here = shapely.Point(x, y)
+    nearest = min(parts, key=lambda p: (p.distance(here), -p.area))
+    ring = orient(nearest, sign=1.0).exterior
+    return ring if isinstance(ring, LinearRing) else LinearRing(ring.coords)
+
+
+def _drive(ring: LinearRing, world: World) -> tuple[FloatArray, FloatArray]:
+    """From the start onto the ring, once round it the way the start heading points, back."""
+    s = world.start
+    at = ring.project(shapely.Point(s.x, s.y))
+    coords = np.asarray(shapely.get_coordinates(shapely.segmentize(ring, SAMPLE_M)))[:-1]
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(coords, axis=0).T))])
+    i = int(np.searchsorted(arc, at)) % len(coords)
+    loop = np.vstack([coords[i:], coords[:i]])
+    ahead = loop[1] - loop[0]
+    heading0 = np.array([math.cos(s.heading_rad), math.sin(s.heading_rad)])
+    if float(ahead @ heading0) < 0.0:  # the start heading points clockwise round the ring
+        loop = np.vstack([loop[:1], loop[:0:-1]])
+    start = np.array([[s.x, s.y]])
+    xy = np.vstack([start, loop, loop[:1], start])
+    step = np.diff(xy, axis=0)
+    moving = np.hypot(*step.T) > 1e-9
+    directions = np.arctan2(step[moving, 1], step[moving, 0])
+    xy = np.vstack([xy[:1], xy[1:][moving]])
+    heading = np.unwrap(np.concatenate([[s.heading_rad], directions]))
+    # Back at the start: turn in place to the start heading, a whole number of turns round.
+    final = s.heading_rad + 2.0 * math.pi * round((heading[-1] - s.heading_rad) / (2.0 * math.pi))
+    return np.vstack([xy, xy[-1:]]), np.concatenate([heading, [final]])
+
+
+def _uncovered(
+    world: World, boundary: Boundary, covered: np.ndarray, distance_m: float
+) -> tuple[Stretch, ...]:
+    """Runs of uncovered boundary samples (round the closed boundary), each with its cause."""
+    n = len(covered)
+    if covered.all():
+        return ()
+    first = int(np.flatnonzero(covered)[0]) if covered.any() else 0
+    order = np.roll(np.arange(n), -first)  # start on a covered sample, so no run wraps
+    runs: list[list[int]] = []
+    for i in order.tolist():
+        if covered[i]:
+            if runs and runs[-1]:
+                runs.append([])
+            continue
+        if not runs:
+            runs.append([])
+        runs[-1].append(i)
+    room, obstacles = _walls(world)
+    obstacle_walls = shapely.union_all([o.exterior for o in obstacles]) if obstacles else None
+    opened = room.buffer(-(distance_m + WALL_RADIUS_M)).buffer(distance_m + WALL_RADIUS_M + 2 * WALL_RADIUS_M)
+    outer = room.exterior
+    across = 2.0 * (distance_m + WALL_RADIUS_M)
+    stretches = []
+    cum = np.concatenate([[0.0], np.cumsum(boundary.weights)])
+    for run in (r for r in runs if r):
+        idx = np.asarray(run)
+        pts = boundary.samples[idx]
+        mid = pts[len(pts) // 2]
+        cause = _cause(pts, boundary, idx, obstacle_walls, outer, opened, across)
+        length = float(boundary.weights[idx].sum())
+        stretches.append(Stretch(float(cum[idx[0]]), length, float(mid[0]), float(mid[1]), cause))
+    return tuple(stretches)
+
+
+def _cause(
+    pts: FloatArray,
+    boundary: Boundary,
+    idx: np.ndarray,
+    obstacle_walls: BaseGeometry | None,
+    outer: BaseGeometry,
+    opened: BaseGeometry,
+    across: float,
+) -> str:
+    points = shapely.points(pts)
+    if obstacle_walls is not None:
+        near = shapely.distance(points, obstacle_walls) - 2 * WALL_RADIUS_M < across
+        if near.mean() >= 0.5:
+            return "obstacle"
+    # Facing the outer wall within 2d along the inward normal: a passage too narrow.
+    edge = boundary.sample_edges[idx]
+    ex = boundary.edges[edge]
+    u = (ex[:, 2:4] - ex[:, 0:2]) / boundary.lengths[edge, None]
+    inward = boundary.orientation * np.stack([-u[:, 1], u[:, 0]], axis=1)
+    rays = shapely.linestrings(np.stack([pts + 1e-3 * inward, pts + across * inward], axis=1))
+    narrow = shapely.intersects(rays, outer)
+    if narrow.mean() >= 0.5:
+        return "corridor"
+    if (~shapely.intersects(points, opened)).mean() >= 0.5:
+        return "alcove"
+    return "other"
+
+
+def _judge(
+    world: World, region: BaseGeometry, distance_m: float, reach_m: float, criteria: LapCriteria
+) -> IdealPath:
+    boundary = Boundary(world.boundary, SAMPLE_M)
+    ring = _ring_near(region, world.start.x, world.start.y)
+    if ring is None:
+        none = np.zeros(len(boundary.samples), dtype=bool)
+        empty = np.zeros((0, 2))
+        stretches = _uncovered(world, boundary, none, distance_m)
+        return IdealPath(empty, np.zeros(0), 0.0, False, stretches, boundary.samples)
+    xy, heading = _drive(ring, world)
+    covered = within(boundary.samples, xy, reach_m)
+    coverage = float(boundary.weights[covered].sum() / boundary.weights.sum())
+    laps = strict_lap_index(xy, heading, world.boundary, reach_m, criteria) is not None
+    stretches = _uncovered(world, boundary, covered, distance_m)
+    return IdealPath(xy, heading, coverage, laps, stretches, boundary.samples[~covered])
+
+
+def lappability(
+    world: World,
+    distance_m: float,
+    reach_m: float,
+    *,
+    robot_radius_m: float = DEFAULT_ROBOT_RADIUS_M,
+    clearance_m: float = BODY_CLEARANCE_M,
+    criteria: LapCriteria = DEFAULT_CRITERIA,
+) -> Lappability:
+    """Both ideal paths at ``distance_m`` from the wall surface, judged with ``reach_m`` (the
+    coverage reach of a run) and ``criteria``."""
+    if not distance_m > 0.0:
+        raise ValueError(f"distance {distance_m} m: use a positive follow distance")
+    strict = free_region(world, distance_m)
+    middles = passage_middles(world, distance_m, robot_radius_m + clearance_m)
+    motion = strict.union(middles.buffer(0.01)) if not middles.is_empty else strict
+    return Lappability(
+        distance_m,
+        _judge(world, strict, distance_m, reach_m, criteria),
+        _judge(world, motion, distance_m, reach_m, criteria),
+    )
