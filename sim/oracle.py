@@ -9,9 +9,10 @@ Two ideal paths, both driven from the start once round and back (wall on the sta
   and along the middle of a passage narrower than 2d (``centre_below_m``) wherever the body
   (``robot_radius_m`` plus ``clearance_m``) fits.  The middles are the medial axis of the free
   space (the Voronoi edges of the wall surface sampled every 5 cm, shapely/GEOS) where the two
-  nearest walls face each other (more than 100 degrees apart as seen from the axis), each
-  joined to the strict region by its shortest free line; the path is the outer ring of the
-  strict region with these lines added, so it goes up a passage's middle and comes back.
+  nearest walls face each other (more than 100 degrees apart as seen from the axis), each loose
+  end joined to the strict region by its shortest free line if that is at most d long; the path
+  is the outer ring of the strict region with these lines added, so it goes up a passage's
+  middle and comes back.
 
 Each path is sampled every 5 cm and judged as a run is (:mod:`sim.laps`): its coverage of the
 outer wall within the campaign's reach, and whether the honest lap closes on it.  Every stretch
@@ -143,14 +144,23 @@ def passage_middles(world: World, distance_m: float, body_m: float) -> BaseGeome
     facing = (norm > 1e-9) & (cos < math.cos(math.radians(0.5 * PASSAGE_FEET_DEG)))
     axis = shapely.line_merge(shapely.union_all(edges[facing]))
     strict = free_region(world, distance_m)
+    if strict.is_empty:
+        return axis
+    # Where the two walls stop facing each other (a passage's mouth) the middle stops short of
+    # the region at d: each loose end is joined to it by its shortest free line, if that is short.
     joined: list[BaseGeometry] = []
+    reach = strict.buffer(1e-6)
+    room = body_free.buffer(1e-6)
     for piece in shapely.get_parts(axis):
         joined.append(piece)
-        if strict.is_empty or piece.intersects(strict) or piece.length < SAMPLE_M:
+        if piece.length < SAMPLE_M:
             continue
-        bridge = shapely.shortest_line(piece, strict)
-        if bridge is not None and body_free.buffer(1e-6).covers(bridge):
-            joined.append(bridge)
+        for end in (shapely.get_point(piece, 0), shapely.get_point(piece, -1)):
+            if reach.contains(end):
+                continue
+            bridge = shapely.shortest_line(end, strict)
+            if bridge is not None and bridge.length <= distance_m + WALL_RADIUS_M and room.covers(bridge):
+                joined.append(bridge)
     return shapely.union_all(joined)
 
 

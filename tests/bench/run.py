@@ -18,7 +18,11 @@
 - campaign: rooms x targets per CPU-minute against the campaign as it ran when issue 13 was
   measured (that loop, the spec read for every job, failed rooms plotted; target >= 4x), and
   against the same without its plots;
-- checker CPU time at 3..7 sensors (target < 5 s at 7) and on the paper spec (< 0.5 s).
+- checker CPU time at 3..7 sensors (target < 5 s at 7) and on the paper spec (< 0.5 s);
+- ceiling: the lappability oracle's CPU time a room against simulating that room with the C
+  target (target <= 0.25x: cheap enough for every room of a campaign), its determinism, and
+  laps of the rule base (C) and of the built-in wall follower beside it on the same rooms,
+  against the rooms the oracle calls lappable.
 
 Figures are the median of several runs; the machine is noisy, so compare the ratios.
 Results also go to build/bench.json.
@@ -511,8 +515,52 @@ def bench_tune() -> None:
            fast["laps"], target="= local search", met=naive["laps"] == fast["laps"])
 
 
+def bench_ceiling() -> None:
+    """The oracle a room against one C run of the room (CPU time, the same rooms), and laps of
+    the rule base and the follower beside it. BENCH_CEILING_ROOMS sets the rooms (default 20)."""
+    import os
+
+    from wallspec.sim.campaign import Faults, run_campaign, worker_controller
+    from wallspec.sim.controllers import follow_distance, robot_from_spec
+    from wallspec.sim.follower import IMPL as FOLLOWER
+    from wallspec.sim.oracle import lappability
+    from wallspec.sim.rooms import random_room
+    from wallspec.sim.run import coverage_reach, simulate
+
+    rooms, seed = int(os.environ.get("BENCH_CEILING_ROOMS", "20")), 3_000_000
+    spec_path = str(ROOT / "spec" / "wall_following.yaml")
+    spec = load(spec_path)
+    robot = robot_from_spec(spec)
+    worlds = [random_room(seed + i) for i in range(rooms)]
+    distance, reach = follow_distance(spec), coverage_reach(robot)
+    start = time.process_time()
+    ceilings = [lappability(w, distance, reach, robot_radius_m=robot.radius_m) for w in worlds]
+    oracle_s = (time.process_time() - start) / rooms
+    again = [lappability(w, distance, reach, robot_radius_m=robot.radius_m).summary() for w in worlds]
+    start = time.process_time()
+    for i, world in enumerate(worlds):
+        ctl = worker_controller("c", spec_path, str(GENERATED), str(BUILD))
+        simulate(world, robot, ctl, impl="c", seed=seed + i, max_time_s=600.0, config=Faults(0.0, 0.0).config(seed + i))
+    run_s = (time.process_time() - start) / rooms
+    record("ceiling", "oracle CPU a room (strict and motion-law paths, judged)", oracle_s, "s", run_s,
+           "<= 0.25x of a C run of the room", oracle_s <= 0.25 * run_s)
+    record("ceiling", "oracle deterministic (the same verdicts twice)", float(again == [c.summary() for c in ceilings]),
+           "", target="1", met=again == [c.summary() for c in ceilings])
+    lappable = sum(c.lappable for c in ceilings)
+    with tempfile.TemporaryDirectory() as tmp:
+        result = run_campaign(spec_path, ("c", FOLLOWER), rooms, seed, Faults(0.0, 0.0), max_time_s=600.0,
+                              out_dir=Path(tmp) / "ceiling", generated=GENERATED, build=BUILD)
+    t = result["targets"]
+    record("ceiling", f"rooms lappable at 0.7 m with the motion law (of {rooms}; strictly: "
+           f"{sum(c.strict.laps for c in ceilings)})", lappable, "rooms")
+    for impl in ("c", FOLLOWER):
+        record("ceiling", f"{impl}: strict laps in lappable rooms, noise-free", t[impl]["laps_in_lappable_rooms"],
+               "laps", lappable)
+
+
 SECTIONS = (
-    bench_checker, bench_loader, bench_firmware, bench_host, bench_sim, bench_campaign, bench_review, bench_tune
+    bench_checker, bench_loader, bench_firmware, bench_host, bench_sim, bench_campaign, bench_review, bench_tune,
+    bench_ceiling,
 )
 
 

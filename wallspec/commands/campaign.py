@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import sys
+from collections import Counter
 from pathlib import Path
 from typing import TYPE_CHECKING, cast
 
@@ -141,20 +142,34 @@ def run_campaign_command(
         emit(envelope(model, **{k: v for k, v in finite(result).items() if k not in ("spec", "spec_sha256")}))
         raise typer.Exit(0 if ok else 1)
     grid = Table(title=f"campaign: {count} rooms from seed {seed}, {_faults_text(faults)}")
-    for column in ("target", "strict lap rate", "paper lap rate", "collisions", "mean lap time s", "failure modes"):
+    columns = ("target", "strict laps of all rooms", "of lappable rooms", "paper lap rate", "collisions",
+               "mean lap time s", "failures in lappable rooms (its own)", "in the others")
+    for column in columns:
         grid.add_column(column)
     for name, t in result["targets"].items():
         survey = t["survey"]
-        modes = ", ".join(f"{m} {n}" for m, n in sorted(survey["modes"].items()) if m != "lap")
+        failed = [r for r in result["runs"] if r["impl"] == name and not r["lap_completed"]]
+        modes = [
+            ", ".join(f"{m} {n}" for m, n in sorted(Counter(r["mode"] for r in failed if r["lappable"] is own).items()))
+            for own in (True, False)
+        ]
+        lappable = t["lappable_rooms"]
         grid.add_row(
             name,
             f"{100 * t['lap_rate']:.1f}%",
+            f"{t['laps_in_lappable_rooms']}/{lappable}" + (f" = {t['lap_rate_of_lappable']:.1%}" if lappable else ""),
             f"{100 * survey['paper_laps'] / t['rooms']:.1f}%",
             str(t["collisions"]),
             "—" if t["mean_lap_time_s"] is None else f"{t['mean_lap_time_s']:.1f}",
-            modes,
+            *modes,
         )
     out.print(grid)
+    lappable = next(iter(result["targets"].values()))["lappable_rooms"]
+    out.print(
+        f"{lappable} of {count} rooms are lappable at the spec's follow distance (`wallspec world` draws one); "
+        "a failure there is the controller's own",
+        markup=False,
+    )
     out.print(
         f"actions identical across targets: {'yes' if result['identical_actions'] else 'NO'}; "
         f"results and failing rooms in {out_dir}",

@@ -90,5 +90,9 @@ def tune(
     for part in ("train", "holdout"):
         if part in result:
             p, b = result[part]["paper"], result[part]["best"]
-            out.print(f"{part}: spec {p['laps']}/{p['rooms']} laps, best {b['laps']}/{b['rooms']}", markup=False)
+            out.print(
+                f"{part}: spec {p['laps']}/{p['rooms']} laps ({p['laps_in_lappable_rooms']} of the "
+                f"{p['lappable_rooms']} lappable), best {b['laps']}/{b['rooms']} ({b['laps_in_lappable_rooms']})",
+                markup=False,
+            )
     out.print(f"best: {result['best']}", markup=False)

@@ -20,7 +20,7 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from wallspec.review.cells import fired
-from wallspec.sim.campaign import Faults
+from wallspec.sim.campaign import Faults, spec_ceiling
 from wallspec.sim.controllers import TargetController, robot_from_spec
 from wallspec.sim.executor import Executor
 from wallspec.sim.rooms import random_room_info
@@ -65,6 +65,7 @@ class RoomOutcome:
     wall_coverage: float
     actions_sha256: str
     fired: tuple[int, ...] = field(repr=False)
+    lappable: bool = False  # the oracle's ceiling at the candidate's follow distance (sim.oracle)
 
     def as_json(self) -> dict[str, Any]:
         return asdict(self)
@@ -98,6 +99,7 @@ def run_room(task: RoomTask) -> RoomOutcome:
         wall_coverage=r.wall_coverage,
         actions_sha256=r.actions_sha256,
         fired=fired_codes(task.spec, r),
+        lappable=spec_ceiling(task.spec, task.seed).lappable,
     )
 
 

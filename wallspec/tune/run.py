@@ -101,6 +101,9 @@ def summary(ev: Evaluation, rooms: int) -> dict[str, Any]:
         "rooms": rooms,
         "laps": laps,
         "lap_rate": laps / rooms if rooms else None,
+        # against the ceiling (sim.oracle): a failure in a lappable room is the rule base's own
+        "lappable_rooms": sum(o.lappable for o in ev.outcomes),
+        "laps_in_lappable_rooms": sum(o.lap and o.lappable for o in ev.outcomes),
         "collisions": sum(o.collisions for o in ev.outcomes),
         "mean_lap_time_s": -neg_time,
         "mean_repeated_path": -neg_rep,
