@@ -153,7 +153,7 @@ def passage_middles(world: World, distance_m: float, body_m: float) -> BaseGeome
     room = body_free.buffer(1e-6)
     for piece in shapely.get_parts(axis):
         joined.append(piece)
-        if piece.length < SAMPLE_M:
+        if piece.length < 1e-9:  # a point-like edge: no end of a middle
             continue
         for end in (shapely.get_point(piece, 0), shapely.get_point(piece, -1)):
             if reach.contains(end):
