@@ -45,6 +45,7 @@ SAMPLE_M = 0.05
 #: this far apart (a room corner's bisector sees its two walls 90 degrees apart).
 PASSAGE_FEET_DEG = 100.0
 CAUSES = ("corridor", "obstacle", "alcove", "other")
+MIN_MIDDLE_M = 0.1
 
 
 @dataclass(frozen=True)
@@ -148,14 +149,18 @@ def passage_middles(world: World, distance_m: float, body_m: float) -> BaseGeome
         return axis
     # Where the two walls stop facing each other (a passage's mouth) the middle stops short of
     # the region at d: each loose end is joined to it by its shortest free line, if that is short.
+    # Bits of middle shorter than MIN_MIDDLE_M (near a corner, where the sampled walls' Voronoi
+    # edges are point-like and point any way) are no passage.
     joined: list[BaseGeometry] = []
     reach = strict.buffer(1e-6)
     room = body_free.buffer(1e-6)
-    for piece in shapely.get_parts(axis):
-        joined.append(piece)
-        if piece.length < 1e-9:  # a point-like edge: no end of a middle
+    pieces = shapely.get_parts(axis)
+    for part in shapely.get_parts(axis.buffer(1e-6)):
+        middle = pieces[shapely.intersects(pieces, part)]
+        if sum(m.length for m in middle) < MIN_MIDDLE_M:
             continue
-        for end in (shapely.get_point(piece, 0), shapely.get_point(piece, -1)):
+        joined.extend(middle)
+        for end in shapely.get_parts(shapely.union_all([shapely.get_point(middle, 0), shapely.get_point(middle, -1)])):
             if reach.contains(end):
                 continue
             bridge = shapely.shortest_line(end, strict)
