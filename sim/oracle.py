@@ -181,16 +181,20 @@ def _ring_near(region: BaseGeometry, x: float, y: float) -> LinearRing | None:
 
 
 def _drive(ring: LinearRing, world: World) -> tuple[FloatArray, FloatArray]:
-    """From the start onto the ring, once round it the way the start heading points, back."""
+    """From the start onto the ring, once round it with the outer wall on the start's side, back."""
     s = world.start
     at = ring.project(shapely.Point(s.x, s.y))
     coords = np.asarray(shapely.get_coordinates(shapely.segmentize(ring, SAMPLE_M)))[:-1]
     arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(coords, axis=0).T))])
     i = int(np.searchsorted(arc, at)) % len(coords)
     loop = np.vstack([coords[i:], coords[:i]])
-    ahead = loop[1] - loop[0]
-    heading0 = np.array([math.cos(s.heading_rad), math.sin(s.heading_rad)])
-    if float(ahead @ heading0) < 0.0:  # the start heading points clockwise round the ring
+    # The outer wall nearest the start is on the side the robot keeps it: on the left it goes
+    # round clockwise (the ring runs counter-clockwise as it comes).
+    here = shapely.Point(s.x, s.y)
+    wx, wy = shapely.get_coordinates(shapely.shortest_line(here, Polygon(world.boundary).exterior))[1]
+    left = math.cos(s.heading_rad) * (wy - s.y) - math.sin(s.heading_rad) * (wx - s.x) > 0.0
+    sense = -1.0 if left else 1.0
+    if left:
         loop = np.vstack([loop[:1], loop[:0:-1]])
     start = np.array([[s.x, s.y]])
     xy = np.vstack([start, loop, loop[:1], start])
@@ -198,7 +202,11 @@ def _drive(ring: LinearRing, world: World) -> tuple[FloatArray, FloatArray]:
     moving = np.hypot(*step.T) > 1e-9
     directions = np.arctan2(step[moving, 1], step[moving, 0])
     xy = np.vstack([xy[:1], xy[1:][moving]])
-    heading = np.unwrap(np.concatenate([[s.heading_rad], directions]))
+    turns = np.diff(np.concatenate([[s.heading_rad], directions]))
+    turns = (turns + math.pi) % (2.0 * math.pi) - math.pi
+    # A reversal (the tip of a passage's middle, a spike of the ring) turns the way the ring runs.
+    turns[np.abs(turns) > math.pi - 1e-6] = sense * math.pi
+    heading = s.heading_rad + np.concatenate([[0.0], np.cumsum(turns)])
     # Back at the start: turn in place to the start heading, a whole number of turns round.
     final = s.heading_rad + 2.0 * math.pi * round((heading[-1] - s.heading_rad) / (2.0 * math.pi))
     return np.vstack([xy, xy[-1:]]), np.concatenate([heading, [final]])

@@ -15,6 +15,7 @@ import sys
 from collections import Counter
 from pathlib import Path
 
+from rich.console import Console
 from rich.progress import track
 
 from wallspec.sim.controllers import robot_from_spec
@@ -44,7 +45,7 @@ def main(argv: list[str] | None = None) -> int:
     for d in distances:
         strict = motion = 0
         causes: dict[str, Counter[str]] = {"strict": Counter(), "motion": Counter()}
-        for room in track(rooms, description=f"d = {d:g} m"):
+        for room in track(rooms, description=f"d = {d:g} m", console=Console(stderr=True)):
             lap = lappability(room, d, reach, robot_radius_m=robot.radius_m)
             strict += lap.strict.laps
             motion += lap.motion.laps
