@@ -180,8 +180,10 @@ def _ring_near(region: BaseGeometry, x: float, y: float) -> LinearRing | None:
     return ring if isinstance(ring, LinearRing) else LinearRing(ring.coords)
 
 
-def _drive(ring: LinearRing, world: World) -> tuple[FloatArray, FloatArray]:
-    """From the start onto the ring, once round it with the outer wall on the start's side, back."""
+def _drive(ring: LinearRing, world: World, distance_m: float) -> tuple[FloatArray, FloatArray]:
+    """From the start onto the ring, once round it with the outer wall on the start's side, and
+    back. A start farther than d from the ring (in a passage the path does not enter) is no
+    start of this path: it starts and ends on the ring, at the point nearest the start."""
     s = world.start
     at = ring.project(shapely.Point(s.x, s.y))
     coords = np.asarray(shapely.get_coordinates(shapely.segmentize(ring, SAMPLE_M)))[:-1]
@@ -197,18 +199,20 @@ def _drive(ring: LinearRing, world: World) -> tuple[FloatArray, FloatArray]:
     if left:
         loop = np.vstack([loop[:1], loop[:0:-1]])
     start = np.array([[s.x, s.y]])
-    xy = np.vstack([start, loop, loop[:1], start])
+    on_ring = ring.distance(here) > distance_m
+    xy = np.vstack([loop, loop[:1]]) if on_ring else np.vstack([start, loop, loop[:1], start])
     step = np.diff(xy, axis=0)
     moving = np.hypot(*step.T) > 1e-9
     directions = np.arctan2(step[moving, 1], step[moving, 0])
     xy = np.vstack([xy[:1], xy[1:][moving]])
-    turns = np.diff(np.concatenate([[s.heading_rad], directions]))
+    heading0 = float(directions[0]) if on_ring else s.heading_rad
+    turns = np.diff(np.concatenate([[heading0], directions]))
     turns = (turns + math.pi) % (2.0 * math.pi) - math.pi
     # A reversal (the tip of a passage's middle, a spike of the ring) turns the way the ring runs.
     turns[np.abs(turns) > math.pi - 1e-6] = sense * math.pi
-    heading = s.heading_rad + np.concatenate([[0.0], np.cumsum(turns)])
+    heading = heading0 + np.concatenate([[0.0], np.cumsum(turns)])
     # Back at the start: turn in place to the start heading, a whole number of turns round.
-    final = s.heading_rad + 2.0 * math.pi * round((heading[-1] - s.heading_rad) / (2.0 * math.pi))
+    final = heading0 + 2.0 * math.pi * round((heading[-1] - heading0) / (2.0 * math.pi))
     return np.vstack([xy, xy[-1:]]), np.concatenate([heading, [final]])
 
 
@@ -285,7 +289,7 @@ def _judge(
         empty = np.zeros((0, 2))
         stretches = _uncovered(world, boundary, none, distance_m)
         return IdealPath(empty, np.zeros(0), 0.0, False, stretches, boundary.samples)
-    xy, heading = _drive(ring, world)
+    xy, heading = _drive(ring, world, distance_m)
     covered = within(boundary.samples, xy, reach_m)
     coverage = float(boundary.weights[covered].sum() / boundary.weights.sum())
     laps = strict_lap_index(xy, heading, world.boundary, reach_m, criteria) is not None
