@@ -21,6 +21,7 @@ from tests.conftest import PAPER, ROOT, WALLSPEC, run_cli
 from tests.support.cli_server import CliServer
 from wallspec import __version__
 from wallspec.commands.sim import Impl
+from wallspec.sim.follower import IMPL as FOLLOWER
 from wallspec.sim.world import builtin_world_names
 from wallspec.verify.targets import IMPLEMENTATIONS
 
@@ -105,11 +106,11 @@ def test_usage_errors_are_one_line(cli: CliServer, args: tuple[str, ...], words:
 
 
 def test_impl_is_a_choice_listed_in_help_and_error(cli: CliServer) -> None:
-    assert get_args(Impl) == IMPLEMENTATIONS
+    assert get_args(Impl) == (*IMPLEMENTATIONS, FOLLOWER)  # the built-in follower is no generated target
     help_text = cli.run("sim", "--help", cwd=ROOT).stdout
-    assert "--impl <reference|python|c|rust>" in help_text and "[SPEC]" in help_text
+    assert "--impl <reference|python|c|rust|follower>" in help_text and "[SPEC]" in help_text
     line = one_line(cli.run("sim", "--world", "corners", "--impl", "java", cwd=ROOT).stderr)
-    assert all(f"'{name}'" in line for name in IMPLEMENTATIONS)
+    assert all(f"'{name}'" in line for name in (*IMPLEMENTATIONS, FOLLOWER))
 
 
 def test_unknown_world_lists_the_builtin_worlds(cli: CliServer) -> None:
