@@ -12,7 +12,7 @@ import typer
 from typer._click.exceptions import ClickException, UsageError  # typer's own click
 
 from wallspec import __version__
-from wallspec.commands import check, diff, generate, replay, report, review, ros, sim, table, tune
+from wallspec.commands import check, diff, generate, replay, report, review, ros, sim, table, tune, world
 from wallspec.commands.common import emit, error_json
 from wallspec.console import problem
 
@@ -28,6 +28,7 @@ COMMANDS: dict[str, Callable[..., Any]] = {
     "review": review.review,
     "tune": tune.tune,
     "ros": ros.ros,
+    "world": world.world,
 }
 
 app = typer.Typer(
