@@ -15,6 +15,7 @@ from tests.conftest import PAPER
 from wallspec.codegen.c import emit
 from wallspec.codegen.view import build
 from wallspec.spec import SpecError, load
+from wallspec.spec.semantics import milli
 from wallspec.verify.targets import C_FLAGS
 
 WRITTEN = "  threshold_m: 0.7 "
@@ -41,7 +42,7 @@ def test_a_threshold_loads_only_when_it_is_at_least_one_millimetre(tmp_path_fact
         assert value * 1000 < 0.5
         assert [(p.location.line, "threshold_m" in p.what) for p in e.problems] == [(LINE, True)]
         return
-    assert value * 1000 >= 0.5 and round(spec.threshold_m * 1000) >= 1
+    assert value * 1000 >= 0.5 and milli(spec.threshold_m) >= 1  # half up, as the range codes round
 
 
 @pytest.mark.parametrize("value", ["0.0005", "0.001"])
