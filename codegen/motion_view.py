@@ -71,6 +71,9 @@ class MotionView:
     commands: tuple[Command, ...]
     invalid: Command
     motion_origin: str
+    guard: semantics.Guard | None  # the collision guard, None when the spec switches it off
+    safety_origin: str  # where the safety block is written, or the defaults it takes
+    sin_table: tuple[int, ...] = semantics.SIN_TABLE
 
     @property
     def mask(self) -> int:
@@ -132,4 +135,10 @@ def build(spec: Spec) -> MotionView:
         commands=commands,
         invalid=next(c for c in commands if c.name == spec.invalid_action),
         motion_origin=f"{spec.path}:{spec.motion.location.line}" if spec.motion else "",
+        guard=semantics.guard(spec),
+        safety_origin=(
+            f"{spec.path}:{spec.safety.location.line}"
+            if spec.safety.location
+            else f"{spec.path} (no safety block: the defaults)"
+        ),
     )

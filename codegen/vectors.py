@@ -228,8 +228,36 @@ NONE, INVALID = semantics.RANGE_NONE, semantics.RANGE_INVALID
 
 
 def _percept(spec: Spec, p: semantics.Percept) -> list[int]:
-    """(k, then per followed side, cw side first: mm, mdeg), the order of every target's tuple."""
-    return [p.k, *[v for name in semantics.side_sensors(spec) for v in (p.side_mm[name], p.side_mdeg[name])]]
+    """The percept in the order of every target's tuple (semantics.percept_fields)."""
+    return semantics.percept_values(spec, p)
+
+
+def _guard_scans(spec: Spec) -> list[tuple[str, list[int], int, int]]:
+    """The guard's boundaries: a return exactly at radius + margin and at the swept width, the
+    edge beams of the swept area (the bearing where its lateral offset reaches the width, and
+    ±90°), the reach, invalid readings, and random scans near the body."""
+    g = semantics.guard(spec)
+    if g is None:
+        return []
+    rng = random.Random(SEED + 2)
+    w, reach = g.width_mm, g.reach_mm
+    at_margin = g.radius_mm + g.margin_mm
+    cases: list[tuple[str, list[int], int, int]] = []
+    for a in (0, 30000, -60000, 89999, 90000, -90000, 90001, -90001, 135000):
+        for r in sorted({at_margin - 1, at_margin, at_margin + 1, w - 1, w, w + 1}):
+            cases.append((f"guard_{a}_{r}", [r], a, 0))
+    for r in (reach - 1, reach, w + 20, w + g.lookahead_mm // 2):
+        # the first bearing whose offset from the heading line reaches the width: its beam and the one before
+        edge = next((m for m in range(90001) if r * semantics.sin_q(m) >> semantics.SIN_Q >= w), 90000)
+        for a in (edge - 1, edge, -edge, 1 - edge):
+            cases.append((f"guard_edge_{r}_{a}", [r], a, 0))
+    cases.append(("guard_invalid_ahead", [INVALID, NONE, INVALID, w + 5], -1000, 1000))
+    cases.append(("guard_near_behind", [1] * 90 + [NONE] * 181 + [1] * 89, 90500, 1000))
+    for i in range(8):
+        n = rng.randint(1, 400)
+        near = [rng.choice([rng.randint(1, reach + 50), INVALID, NONE, rng.randint(w - 3, w + 3)]) for _ in range(n)]
+        cases.append((f"guard_random_{i:02d}", near, rng.randint(-200000, 200000), rng.randint(-5000, 5000)))
+    return cases
 
 
 def _scan(rng: random.Random, n: int) -> list[int]:
@@ -280,7 +308,7 @@ def _perceive_cases(spec: Spec) -> list[tuple[str, list[int], int, int]]:
         for i in range(8)
     ]
     cases += [(f"random_laser_{i:02d}", _scan(rng, 541), -135000, 500) for i in range(2)]
-    return cases
+    return cases + _guard_scans(spec)
 
 
 def _command_cases(spec: Spec) -> list[dict[str, Any]]:
@@ -303,6 +331,12 @@ def _command_cases(spec: Spec) -> list[dict[str, Any]]:
         for b in bearings:
             percepts.append([1, *[d, b, *[NONE, 0] * (len(sides) - 1)][: 2 * len(sides)]])  # one wall only
         percepts.append([1, *[d, bearings[-1]] * len(sides)])  # both walls as near: a corridor
+    g_guard = semantics.guard(spec)
+    clears = [] if g_guard is None else [0, 1, g_guard.lookahead_mm // 2, g_guard.lookahead_mm - 1]
+    clears += [] if g_guard is None else [g_guard.lookahead_mm, g_guard.lookahead_mm + 1, NONE]
+    if g_guard is not None:  # the guard takes the full lookahead in the motion law's grid
+        percepts = [[*p, g_guard.lookahead_mm] for p in percepts]
+        percepts += [[1, *[g.follow_mm if g else 700, 90000] * len(sides), c] for c in clears]
     n_grid = len(percepts)
     for _ in range(100):
         percepts.append(
@@ -312,6 +346,7 @@ def _command_cases(spec: Spec) -> list[dict[str, Any]]:
                     rng.choice([rng.randint(1, 2000), NONE]) if i % 2 == 0 else rng.randint(-180000, 179999)
                     for i in range(2 * len(sides))
                 ],
+                *([] if g_guard is None else [rng.choice([*clears, rng.randint(0, g_guard.lookahead_mm)])]),
             ]
         )
     cases: list[dict[str, Any]] = []
@@ -325,12 +360,7 @@ def _command_cases(spec: Spec) -> list[dict[str, Any]]:
                 continue  # the grid in both directions, the random percepts once each
             follow = [spec.code(spec.motion.follow_action)] if spec.motion else codes[:1]
             for action in follow if grid else [*codes, -128, max(codes) + 1]:
-                p = semantics.Percept(
-                    percept[0],
-                    (),
-                    {name: percept[1 + 2 * j] for j, name in enumerate(sides)},
-                    {name: percept[2 + 2 * j] for j, name in enumerate(sides)},
-                )
+                p = semantics.percept_of(spec, percept)
                 v, omega = semantics.command(spec, ctl.fx, action, p)
                 cases.append(
                     {"steps": runs(steps), "fx": ctl.fx, "action": action, "percept": percept, "v": v, "omega": omega}
@@ -409,6 +439,7 @@ def _motion_vectors(spec: Spec) -> dict[str, Any]:
         "perceive": perceive,
         "command": _command_cases(spec),
         "sides": list(semantics.side_sensors(spec)),
+        "percept_fields": [list(f) for f in semantics.percept_fields(spec)],
         **_conversions(),
     }
 

@@ -127,6 +127,29 @@ class Motion(_Strict):
     sides: Sides = Field(description="which wall is followed, by the counter's direction")
 
 
+# The simulator's body is a 0.18 m disc (sim/robot.py); the guard's defaults match it.
+DEFAULT_RADIUS_M = 0.18
+DEFAULT_MARGIN_M = 0.05
+DEFAULT_LOOKAHEAD_M = 0.1
+# Up to 2 m each, so the guard's squared millimetres stay well inside 32 bits.
+GuardLength = Annotated[float, AfterValidator(_finite), Field(ge=0, le=2)]
+
+
+class Safety(_Strict):
+    """The collision guard in the generated command (docs/guard.md)."""
+
+    guard: bool = Field(default=True, description="false: no guard, the rule base and motion law alone")
+    radius_m: GuardLength = Field(default=DEFAULT_RADIUS_M, gt=0, description="radius of the robot's round body")
+    margin_m: GuardLength = Field(
+        default=DEFAULT_MARGIN_M, description="clearance kept between the body and any valid return"
+    )
+    lookahead_m: GuardLength = Field(
+        default=DEFAULT_LOOKAHEAD_M,
+        gt=0,
+        description="forward speed is scaled by the free travel ahead over this distance, zero at contact",
+    )
+
+
 class State(_Strict):
     name: Identifier
     when: Cube | Annotated[list[Cube], Field(max_length=MAX_STATES)] = Field(
@@ -236,6 +259,7 @@ class SpecDocument(_Strict):
     initial: Initial
     invalid_input: InvalidInput
     motion: Motion | None = Field(default=None, description="forward as wall following; absent: straight ahead")
+    safety: Safety = Field(default_factory=Safety, description="the collision guard; absent: on, with the defaults")
     properties: Properties = Field(default_factory=Properties)
     examples: list[Example] = Field(default_factory=list, max_length=MAX_EXAMPLES)
     tunable: list[Tunable] = Field(

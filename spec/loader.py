@@ -26,6 +26,7 @@ from .model import (
     Invariant,
     Mirror,
     Motion,
+    Safety,
     Sensor,
     Side,
     Spec,
@@ -565,6 +566,11 @@ class _Resolver:
             location=self.pos.key_of(("motion",)),
         )
 
+    def safety(self) -> Safety:
+        g = self.d.safety
+        location = self.pos.key_of(("safety",)) if "safety" in self.d.model_fields_set else None
+        return Safety(g.guard, g.radius_m, g.margin_m, g.lookahead_m, location)
+
     def identifiers(self) -> None:
         """No two spec names may become one identifier of the generated C, nor one that the
         generator declares itself (header guard included)."""
@@ -640,6 +646,7 @@ class _Resolver:
         motion = self.motion()
         self.identifiers()
         tunable = self.tunable()
+        safety = self.safety()
         if self.problems:
             raise SpecError(self.problems, self.omitted)
         return Spec(
@@ -674,6 +681,7 @@ class _Resolver:
                 else None
             ),
             tunable=tunable,
+            safety=safety,
         )
 
 

@@ -163,6 +163,17 @@ class Motion:
 
 
 @dataclass(frozen=True)
+class Safety:
+    """The collision guard (the ``safety`` block): the body it protects and how far it looks."""
+
+    guard: bool = True
+    radius_m: float = 0.18
+    margin_m: float = 0.05
+    lookahead_m: float = 0.1
+    location: Location | None = None  # where the block is written; None when absent
+
+
+@dataclass(frozen=True)
 class Tunable:
     """A continuous parameter `wallspec tune` may change: ``threshold_m`` or ``SENSOR.from_deg|to_deg``."""
 
@@ -204,6 +215,7 @@ class Spec:
     motion: Motion | None = None
     no_opposite_turn_cycles: Location | None = None  # where the property is declared, if it is
     tunable: tuple[Tunable, ...] = ()
+    safety: Safety = Safety()
 
     @property
     def state_ids(self) -> range:

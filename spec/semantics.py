@@ -171,11 +171,41 @@ class Percept:
     flags: tuple[bool, ...]
     side_mm: dict[str, int]
     side_mdeg: dict[str, int]
+    clear_mm: int | None = None  # the guard's free travel ahead (see clearance); None without a guard
 
 
 def side_sensors(spec: Spec) -> tuple[str, ...]:
     """The sectors whose nearest return perception reports: the motion's cw then ccw side."""
     return () if spec.motion is None else tuple(spec.motion.sides[way].sensor for way in DIRECTIONS)
+
+
+def percept_fields(spec: Spec) -> tuple[tuple[str, str], ...]:
+    """The percept's fields and C types in every target's order: k, per followed side (cw side
+    first) its mm and mdeg, then the guard's clear_mm when the spec has a guard."""
+    fields = [("k", "uint8_t")]
+    for name in side_sensors(spec):
+        fields += [(f"{name}_mm", "uint16_t"), (f"{name}_mdeg", "int32_t")]
+    if spec.safety.guard:
+        fields.append(("clear_mm", "uint16_t"))
+    return tuple(fields)
+
+
+def percept_values(spec: Spec, p: Percept) -> list[int]:
+    """A percept as the values of percept_fields."""
+    sides = [v for name in side_sensors(spec) for v in (p.side_mm[name], p.side_mdeg[name])]
+    return [p.k, *sides, *([] if p.clear_mm is None else [p.clear_mm])]
+
+
+def percept_of(spec: Spec, values: Sequence[int]) -> Percept:
+    """The percept of percept_fields' values (flags are not among them)."""
+    sides = side_sensors(spec)
+    return Percept(
+        values[0],
+        (),
+        {n: values[1 + 2 * i] for i, n in enumerate(sides)},
+        {n: values[2 + 2 * i] for i, n in enumerate(sides)},
+        values[1 + 2 * len(sides)] if spec.safety.guard else None,
+    )
 
 
 def perceive(spec: Spec, ranges_mm: Sequence[int], angle_min_mdeg: int, angle_increment_mdeg: int) -> Percept:
@@ -204,8 +234,18 @@ def perceive(spec: Spec, ranges_mm: Sequence[int], angle_min_mdeg: int, angle_in
                 best[name] = (r, a)
     blind = spec.beams.empty_sector_blocked
     flags = tuple(n or (blind and not v) for n, v in zip(near, valid, strict=True))
+    g = guard(spec)
+    clear = None
+    if g is not None:
+        step = angle_increment_mdeg % FULL_TURN_MDEG
+        angles = (wrap_mdeg(angle_min_mdeg + i * step) for i in range(len(ranges_mm)))
+        clear = clearance(g, zip(ranges_mm, angles, strict=False))
     return Percept(
-        classify(spec, flags), flags, {n: d for n, (d, _) in best.items()}, {n: b for n, (_, b) in best.items()}
+        classify(spec, flags),
+        flags,
+        {n: d for n, (d, _) in best.items()},
+        {n: b for n, (_, b) in best.items()},
+        clear,
     )
 
 
@@ -243,6 +283,15 @@ def gains(spec: Spec) -> Gains | None:
 
 
 def command(spec: Spec, fx: int, action: int, percept: Percept) -> tuple[int, int]:
+    """(v mm/s, omega mrad/s) for an action code: the motion law's command, then the guard's."""
+    v, omega = steered(spec, fx, action, percept)
+    g = guard(spec)
+    if g is None or percept.clear_mm is None:
+        return v, omega
+    return guarded_v(g, v, percept.clear_mm), omega
+
+
+def steered(spec: Spec, fx: int, action: int, percept: Percept) -> tuple[int, int]:
     """(v mm/s, omega mrad/s) for an action code: the action's declared motion, except that
     the follow action steers by the wall of the counter's side when it is near enough."""
     chosen = next((a for a in spec.actions if a.code == action), spec.action(spec.invalid_action))
@@ -268,3 +317,97 @@ def command(spec: Spec, fx: int, action: int, percept: Percept) -> tuple[int, in
     if acc <= -limit:
         return v, -g.omega_max
     return v, (acc + (1 << (Q - 1))) >> Q
+
+
+# -- the collision guard (the safety block): integers only, as on the AVR ------------------
+
+SIN_Q = 14  # sines in Q14
+#: sin of 0..90 degrees in Q14, rounded half up; between whole degrees it is interpolated.
+SIN_TABLE: tuple[int, ...] = tuple(math.floor(math.sin(math.radians(d)) * (1 << SIN_Q) + 0.5) for d in range(91))
+QUARTER_TURN_MDEG = 90_000
+
+
+@dataclass(frozen=True)
+class Guard:
+    """The swept area in millimetres: the points ahead of the centre (bearing within ±90°)
+    closer than ``width_mm`` to the straight segment of ``lookahead_mm`` along the heading.
+    ``width_mm`` is radius + margin + ``bend_mm``, the most any commanded arc strays from that
+    segment over the lookahead."""
+
+    radius_mm: int
+    margin_mm: int
+    bend_mm: int
+    lookahead_mm: int
+
+    @property
+    def width_mm(self) -> int:
+        return self.radius_mm + self.margin_mm + self.bend_mm
+
+    @property
+    def reach_mm(self) -> int:
+        """No return this far or farther lies in the swept area."""
+        return self.lookahead_mm + self.width_mm
+
+
+def max_curvature_per_m(spec: Spec) -> float:
+    """The tightest arc a forward command can take: |omega| / v over the actions that move
+    forward, and the motion law's cap over the follow action's speed."""
+    curves = [abs(a.omega_radps) / a.v_mps for a in spec.actions if a.v_mps > 0]
+    if spec.motion is not None:
+        follow = spec.action(spec.motion.follow_action)
+        if follow.v_mps > 0:
+            curves.append(spec.motion.omega_max_radps / follow.v_mps)
+    return max(curves, default=0.0)
+
+
+def guard(spec: Spec) -> Guard | None:
+    s = spec.safety
+    if not s.guard:
+        return None
+    lookahead = max(1, milli(s.lookahead_m))
+    # an arc of curvature c strays at most c * L^2 / 2 from its chord's start over L, and never more than L
+    bend = min(lookahead, math.ceil(max_curvature_per_m(spec) * lookahead * lookahead / 2000.0))
+    return Guard(milli(s.radius_m), milli(s.margin_m), bend, lookahead)
+
+
+def sin_q(mdeg: int) -> int:
+    """sin of an angle in [0, 90000] mdeg in Q14: the table, interpolated linearly (floor)."""
+    whole, part = divmod(mdeg, 1000)
+    if whole >= 90:
+        return SIN_TABLE[90]
+    low = SIN_TABLE[whole]
+    return low + (SIN_TABLE[whole + 1] - low) * part // 1000
+
+
+def beam_clearance(g: Guard, r: int, a: int) -> int | None:
+    """How far the centre may go straight on before the widened body (width_mm) reaches the
+    return of range code r at bearing a (mdeg, in [-180000, 180000)); 0 when it is already
+    within width_mm; None when the return is not in the swept area (or is no valid return)."""
+    if r in (RANGE_INVALID, RANGE_NONE) or r >= g.reach_mm or not -QUARTER_TURN_MDEG <= a <= QUARTER_TURN_MDEG:
+        return None
+    if r < g.width_mm:
+        return 0
+    bearing = abs(a)
+    y = r * sin_q(bearing) >> SIN_Q
+    if y >= g.width_mm:
+        return None
+    x = r * sin_q(QUARTER_TURN_MDEG - bearing) >> SIN_Q
+    return max(0, x - math.isqrt(g.width_mm * g.width_mm - y * y))
+
+
+def clearance(g: Guard, beams: Iterable[tuple[int, int]]) -> int:
+    """The free travel ahead over a scan's (range code, bearing) beams, capped at the lookahead."""
+    clear = g.lookahead_mm
+    for r, a in beams:
+        c = beam_clearance(g, r, a)
+        if c is not None and c < clear:
+            clear = c
+    return clear
+
+
+def guarded_v(g: Guard, v: int, clear_mm: int) -> int:
+    """Forward speed scaled by the free travel over the lookahead: full when the swept area is
+    empty, zero at contact. Reverse and standing commands pass unchanged."""
+    if v <= 0:
+        return v
+    return v * min(clear_mm, g.lookahead_mm) // g.lookahead_mm

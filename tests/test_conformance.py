@@ -20,7 +20,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from tests.conftest import PAPER, ROOT
-from wallspec.spec import Spec
+from wallspec.spec import Spec, semantics
 from wallspec.verify.conformance import c_header, read_vectors, run_vectors
 from wallspec.verify.targets import (
     C_FLAGS,
@@ -332,8 +332,11 @@ def test_a_spec_without_motion_perceives_and_moves_as_declared(tmp_path: Path) -
     spec = load(path)
     assert spec.motion is None
     data = make_vectors(spec)
-    assert {len(c["percept"]) for c in data["perceive"] + data["command"]} == {1}  # k only
+    assert {len(c["percept"]) for c in data["perceive"] + data["command"]} == {2}  # k and the guard's clear_mm
     forward = [c for c in data["command"] if c["action"] == spec.code("forward")]
-    assert forward and all((c["v"], c["omega"]) == (200, 0) for c in forward)  # straight, whatever is seen
+    lookahead = semantics.milli(spec.safety.lookahead_m)
+    clear = [c for c in forward if c["percept"][1] >= lookahead]
+    assert clear and all((c["v"], c["omega"]) == (200, 0) for c in clear)  # straight, whatever the sectors see
+    assert all(c["omega"] == 0 and 0 <= c["v"] <= 200 for c in forward)  # the guard only slows it
     for impl in ("reference", "python", "c"):
         assert run_vectors(load_target(impl, spec, GENERATED, tmp_path / "build"), data) == [], impl

@@ -15,11 +15,12 @@ from typing import Any, Literal
 
 import z3
 
+from wallspec.spec import semantics
 from wallspec.spec.errors import Location
 from wallspec.spec.model import DIRECTIONS, Direction, Spec
 from wallspec.spec.semantics import direction
 
-from . import sensing
+from . import guard, sensing
 from .encoding import HOLE, Encoding
 
 Status = Literal["proved", "failed", "error"]
@@ -402,12 +403,36 @@ CHECKS: tuple[CheckDef, ...] = (
         False,
     ),
     CheckDef(
+        "guard_stops_at_contact",
+        "with the guard, no forward command while a valid return lies ahead within radius + margin",
+        False,
+        lambda checker: _guard(checker.spec),
+        False,
+        applies=lambda spec: spec.safety.guard,
+    ),
+    CheckDef(
         "no_opposite_turn_cycles",
         "no two cells k -> k' -> k turn opposite ways (listed; fails only when declared)",
         False,
         lambda checker: _dithering(checker),
     ),
 )
+
+
+def _guard(spec: Spec) -> list[str]:
+    g = semantics.guard(spec)
+    where = [str(spec.safety.location)] if spec.safety.location else []
+    found = guard.contact_counterexample(spec)
+    if found is not None:
+        raise _Failed("a forward command survives a return within radius + margin", found, where)
+    found = guard.passthrough_counterexample(spec)
+    if found is not None:
+        raise _Failed("the guard turns a command into motion or speeds it up", found, where)
+    assert g is not None
+    return [
+        f"swept area: ahead within {g.width_mm} mm (radius {g.radius_mm} + margin {g.margin_mm} + arc bend"
+        f" {g.bend_mm}) of {g.lookahead_mm} mm along the heading; stops, turns and reverse pass unchanged"
+    ]
 
 
 def _dithering(checker: Checker) -> list[str]:

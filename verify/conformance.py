@@ -160,8 +160,8 @@ def c_header(vectors: dict[str, Any], name: str, prefix: str) -> str:
 
 def _c_motion(vectors: dict[str, Any], prefix: str) -> list[str]:
     """Perception and command vectors, and the percept <-> values glue for the spec's sides."""
-    fields = ["k", *[f"{side}_{unit}" for side in vectors["sides"] for unit in ("mm", "mdeg")]]
-    ctypes = ["uint8_t", *["uint16_t", "int32_t"] * len(vectors["sides"])]
+    fields = [name for name, _ in vectors["percept_fields"]]
+    ctypes = [ctype for _, ctype in vectors["percept_fields"]]
     lines = [
         f"typedef {prefix}_percept_t percept_t;",
         f"#define PERCEIVE {prefix}_perceive",

@@ -69,15 +69,11 @@ class Target(Protocol):
 
 
 def _as_tuple(spec: Spec, p: semantics.Percept) -> PerceptTuple:
-    sides = semantics.side_sensors(spec)
-    return (p.k, *[v for name in sides for v in (p.side_mm[name], p.side_mdeg[name])])
+    return tuple(semantics.percept_values(spec, p))
 
 
 def _as_percept(spec: Spec, t: PerceptTuple) -> semantics.Percept:
-    sides = semantics.side_sensors(spec)
-    return semantics.Percept(
-        t[0], (), {n: t[1 + 2 * i] for i, n in enumerate(sides)}, {n: t[2 + 2 * i] for i, n in enumerate(sides)}
-    )
+    return semantics.percept_of(spec, t)
 
 
 class _ReferenceStepper(semantics.Controller):
@@ -281,13 +277,11 @@ class NativeLibrary:
         )
         self._prefix = spec.c_prefix
         self._spec = spec
-        side_fields = [
-            (f"{name}_{unit}", ctype)
-            for name in semantics.side_sensors(spec)
-            for unit, ctype in (("mm", ctypes.c_uint16), ("mdeg", ctypes.c_int32))
-        ]
+        c_types = {"uint8_t": ctypes.c_uint8, "uint16_t": ctypes.c_uint16, "int32_t": ctypes.c_int32}
         self.percept_type: type[ctypes.Structure] = type(
-            "Percept", (ctypes.Structure,), {"_fields_": [("k", ctypes.c_uint8), *side_fields]}
+            "Percept",
+            (ctypes.Structure,),
+            {"_fields_": [(name, c_types[ctype]) for name, ctype in semantics.percept_fields(spec)]},
         )
         pointer = ctypes.POINTER(self.state_type)
         percept = ctypes.POINTER(self.percept_type)

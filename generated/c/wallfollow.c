@@ -132,6 +132,72 @@ static int32_t wf_wrap(int32_t a)
     return (a % FULL_TURN_MDEG + FULL_TURN_MDEG + HALF_TURN_MDEG) % FULL_TURN_MDEG - HALF_TURN_MDEG;
 }
 
+/* Guard (spec/wall_following.yaml (no safety block: the defaults)): sin of 0..90 deg in Q14, interpolated between whole degrees. */
+static const uint16_t wf_sin_q14[91] WF_FLASH = {
+0u, 286u, 572u, 857u, 1143u, 1428u, 1713u, 1997u, 2280u, 2563u,
+2845u, 3126u, 3406u, 3686u, 3964u, 4240u, 4516u, 4790u, 5063u, 5334u,
+5604u, 5872u, 6138u, 6402u, 6664u, 6924u, 7182u, 7438u, 7692u, 7943u,
+8192u, 8438u, 8682u, 8923u, 9162u, 9397u, 9630u, 9860u, 10087u, 10311u,
+10531u, 10749u, 10963u, 11174u, 11381u, 11585u, 11786u, 11982u, 12176u, 12365u,
+12551u, 12733u, 12911u, 13085u, 13255u, 13421u, 13583u, 13741u, 13894u, 14044u,
+14189u, 14330u, 14466u, 14598u, 14726u, 14849u, 14968u, 15082u, 15191u, 15296u,
+15396u, 15491u, 15582u, 15668u, 15749u, 15826u, 15897u, 15964u, 16026u, 16083u,
+16135u, 16182u, 16225u, 16262u, 16294u, 16322u, 16344u, 16362u, 16374u, 16382u,
+16384u
+};
+
+/* sin of m in [0, 90000] mdeg, Q14 (floor of the interpolation). */
+static uint32_t wf_sin(uint32_t m)
+{
+    const uint32_t whole = m / 1000u, part = m % 1000u;
+    uint32_t low;
+    if (whole >= 90u) {
+        return WF_READ16(&wf_sin_q14[90]);
+    }
+    low = WF_READ16(&wf_sin_q14[whole]);
+    return low + (((uint32_t)WF_READ16(&wf_sin_q14[whole + 1u]) - low) * part) / 1000u;
+}
+
+/* floor(sqrt(n)), bit by bit. */
+static uint32_t wf_isqrt(uint32_t n)
+{
+    uint32_t root = 0u, bit = 1UL << 30;
+    while (bit > n) {
+        bit >>= 2;
+    }
+    while (bit != 0u) {
+        if (n >= root + bit) {
+            n -= root + bit;
+            root = (root >> 1) + bit;
+        } else {
+            root >>= 1;
+        }
+        bit >>= 2;
+    }
+    return root;
+}
+
+/* How far the centre may go on before the widened body reaches the return (r mm, bearing a mdeg
+ * in [-90000, 90000], r below 338 mm): 0 within the width, the lookahead when beside the swept area. */
+static uint16_t wf_beam_clearance(uint16_t r, int32_t a)
+{
+    const uint32_t bearing = (uint32_t)(a < 0 ? -a : a);
+    int32_t x, y, gap;
+    if (r < WF_GUARD_WIDTH_MM) {
+        return 0u;  /* contact: within radius + margin + bend of the centre, ahead */
+    }
+    y = (int32_t)(((uint32_t)r * wf_sin(bearing)) >> 14);
+    if (y >= WF_GUARD_WIDTH_MM) {
+        return WF_GUARD_LOOKAHEAD_MM;
+    }
+    x = (int32_t)(((uint32_t)r * wf_sin(90000u - bearing)) >> 14);
+    gap = x - (int32_t)wf_isqrt((uint32_t)((int32_t)WF_GUARD_WIDTH_MM * WF_GUARD_WIDTH_MM - y * y));
+    if (gap <= 0) {
+        return 0u;
+    }
+    return gap < WF_GUARD_LOOKAHEAD_MM ? (uint16_t)gap : (uint16_t)WF_GUARD_LOOKAHEAD_MM;
+}
+
 void wf_perceive_ex(const uint16_t *ranges_mm, uint16_t n, int32_t angle_min_mdeg, int32_t angle_increment_mdeg, wf_percept_t *out)
 {
     int32_t a = wf_wrap(angle_min_mdeg);
@@ -141,6 +207,7 @@ void wf_perceive_ex(const uint16_t *ranges_mm, uint16_t n, int32_t angle_min_mde
     int32_t left_mdeg = 0;
     uint16_t right_mm = WF_RANGE_NONE;
     int32_t right_mdeg = 0;
+    uint16_t clear = WF_GUARD_LOOKAHEAD_MM;
     uint16_t i;
     for (i = 0u; i < n; i++) {
         const uint16_t r = ranges_mm[i];
@@ -167,6 +234,12 @@ void wf_perceive_ex(const uint16_t *ranges_mm, uint16_t n, int32_t angle_min_mde
                 right_mm = r;
                 right_mdeg = a;
             }
+            if (r < 338u && a >= -90000L && a <= 90000L) {  /* guard: may lie in the swept area */
+                const uint16_t c = wf_beam_clearance(r, a);
+                if (c < clear) {
+                    clear = c;
+                }
+            }
         }
         a += step;
         if (a >= HALF_TURN_MDEG) {
@@ -179,6 +252,7 @@ void wf_perceive_ex(const uint16_t *ranges_mm, uint16_t n, int32_t angle_min_mde
     out->left_mdeg = left_mdeg;
     out->right_mm = right_mm;
     out->right_mdeg = right_mdeg;
+    out->clear_mm = clear;
 }
 
 uint8_t wf_perceive(const uint16_t *ranges_mm, uint16_t n, int32_t angle_min_mdeg, int32_t angle_increment_mdeg)
@@ -229,6 +303,10 @@ void wf_command(const wf_state_t *s, int8_t action, const wf_percept_t *p, int16
                 omega = (int16_t)((acc + (int64_t)300L * 65536 + 32768) / 65536 - 300);
             }
         }
+    }
+    if (v > 0) {  /* the guard (spec/wall_following.yaml (no safety block: the defaults)): after the rules and the motion law */
+        const int32_t clear = p->clear_mm < WF_GUARD_LOOKAHEAD_MM ? (int32_t)p->clear_mm : WF_GUARD_LOOKAHEAD_MM;
+        v = (int16_t)((int32_t)v * clear / WF_GUARD_LOOKAHEAD_MM);
     }
     *v_mmps = v;
     *omega_mradps = omega;

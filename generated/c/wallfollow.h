@@ -102,17 +102,28 @@ typedef struct {
     int32_t left_mdeg;  /* its bearing in [-180000, 180000), 0 if none */
     uint16_t right_mm;  /* nearest valid return in the right sector (ccw side), WF_RANGE_NONE if none */
     int32_t right_mdeg;  /* its bearing in [-180000, 180000), 0 if none */
+    uint16_t clear_mm;  /* the guard's free travel ahead, 0..WF_GUARD_LOOKAHEAD_MM */
 } wf_percept_t;
+
+/* Collision guard (spec/wall_following.yaml (no safety block: the defaults)): the swept area is every point ahead of the centre
+ * (bearing within +-90 deg) closer than WIDTH to the segment of LOOKAHEAD along the heading;
+ * WIDTH = radius 180 + margin 50 + 8 mm that the tightest commanded arc strays
+ * over the lookahead. clear_mm is how far the centre may go on before the widened body reaches a
+ * valid return there; wf_command scales forward speed by clear_mm / LOOKAHEAD (0: stop). */
+#define WF_GUARD_WIDTH_MM 238
+#define WF_GUARD_LOOKAHEAD_MM 100
 
 /* k of the scan: wf_perceive_ex(...).k. n = 0 is a blind scan. */
 uint8_t wf_perceive(const uint16_t *ranges_mm, uint16_t n, int32_t angle_min_mdeg, int32_t angle_increment_mdeg);
 
-/* k, and per followed side the nearest return's distance (mm) and bearing (mdeg). */
+/* k, and per followed side the nearest return's distance (mm) and bearing (mdeg);
+ * clear_mm for the guard. */
 void wf_perceive_ex(const uint16_t *ranges_mm, uint16_t n, int32_t angle_min_mdeg, int32_t angle_increment_mdeg, wf_percept_t *out);
 
 /* The velocity command for an action (after wf_step): the action's declared motion;
  * forward steers along the wall of the counter's side (spec/wall_following.yaml:119). An unknown
- * action code gets stop's. No pointer may be NULL. */
+ * action code gets stop's. Then the guard: forward speed times p->clear_mm / WF_GUARD_LOOKAHEAD_MM;
+ * omega, standing and reverse commands pass unchanged. No pointer may be NULL. */
 void wf_command(const wf_state_t *s, int8_t action, const wf_percept_t *p, int16_t *v_mmps, int16_t *omega_mradps);
 
 #if !defined(__AVR__)

@@ -178,6 +178,53 @@ def bench_firmware() -> None:
         )
 
 
+def bench_guard() -> None:
+    """The guard's AVR cost in simavr: wf_perceive_ex and wf_command cycles and the perception and
+    motion flash of the paper spec, against the same spec with `safety: {guard: false}`, both on
+    the unguarded spec's scans and commands (the guarded commands see the full lookahead clear)."""
+    missing = toolchain_missing()
+    if missing:
+        console.print(f"[yellow]guard skipped: {missing}[/]")
+        return
+    from wallspec.codegen.generate import render_all
+    from wallspec.codegen.vectors import vectors as make_vectors
+    from wallspec.verify.firmware.motion import run_motion_firmware
+
+    paper = (ROOT / "spec" / "wall_following.yaml").read_text(encoding="utf-8")
+    with tempfile.TemporaryDirectory() as tmp:
+        results = {}
+        off_vectors: dict[str, Any] = {}
+        for label, text in (("off", paper + "\nsafety:\n  guard: false\n"), ("on", paper)):
+            work = Path(tmp) / label
+            (work / "c").mkdir(parents=True)
+            (work / "guard.yaml").write_text(text, encoding="utf-8")
+            spec = load(work / "guard.yaml")
+            for name, data in render_all(spec).items():
+                if name.startswith("c/wallfollow."):
+                    (work / name).write_bytes(data)
+            vec = make_vectors(spec)
+            if label == "off":
+                off_vectors = vec
+            else:
+                lookahead = round(spec.safety.lookahead_m * 1000)
+                commands = [{**c, "percept": [*c["percept"], lookahead]} for c in off_vectors["command"]]
+                perceive = [{**c, "percept": [*c["percept"], lookahead]} for c in off_vectors["perceive"]]
+                vec = {**vec, "perceive": perceive, "command": commands}
+            results[label] = run_motion_firmware(work / "c" / "wallfollow.c", work / "c", vec, work / "build")
+    on, off = results["on"], results["off"]
+
+    def mean(xs: list[int]) -> float:
+        return sum(xs) / len(xs)
+
+    record("guard", "wf_perceive_ex cycles mean (vector scans)", mean(on.perceive_cycles), "cycles",
+           mean(off.perceive_cycles))
+    record("guard", "wf_perceive_ex cycles max (vector scans)", max(on.perceive_cycles), "cycles",
+           max(off.perceive_cycles))
+    record("guard", "wf_command cycles mean", mean(on.command_cycles), "cycles", mean(off.command_cycles))
+    record("guard", "wf_command cycles max", max(on.command_cycles), "cycles", max(off.command_cycles))
+    record("guard", "perception + motion flash", on.motion_flash_bytes, "B", off.motion_flash_bytes)
+
+
 def _native_rate(objects: list[str], tmp: Path, name: str, driver: str = "decide_bench.c") -> float:
     exe = tmp / name
     subprocess.run(["gcc", "-O2", "-std=c99", f"-I{GENERATED / 'c'}", str(ROOT / "tests" / "bench" / driver),
@@ -512,7 +559,8 @@ def bench_tune() -> None:
 
 
 SECTIONS = (
-    bench_checker, bench_loader, bench_firmware, bench_host, bench_sim, bench_campaign, bench_review, bench_tune
+    bench_checker, bench_loader, bench_firmware, bench_guard, bench_host, bench_sim, bench_campaign, bench_review,
+    bench_tune,
 )
 
 

@@ -36,8 +36,7 @@ def _array(name: str, ctype: str, rows: list[str], row_bytes: int) -> str:
 
 def motion_header(vectors: dict[str, Any]) -> str:
     """motion_fw.h: the perception and command vectors in flash, and the percept glue."""
-    sides = vectors["sides"]
-    side_fields = [(f"{s}_{unit}", ctype) for s in sides for unit, ctype in (("mm", "uint16_t"), ("mdeg", "int32_t"))]
+    side_fields = [(name, ctype) for name, ctype in vectors["percept_fields"][1:]]  # after k
     ranges: list[str] = []
     scans: list[str] = []
     for c in vectors["perceive"]:
@@ -61,7 +60,7 @@ def motion_header(vectors: dict[str, Any]) -> str:
         f"typedef struct {{ int32_t fx; int8_t action; uint8_t k;{fields} }} mf_command_t;\n"
         + _array("mf_ranges", "uint16_t", ranges, 2)
         + _array("mf_scans", "mf_scan_t", scans, 12)
-        + _array("mf_commands", "mf_command_t", commands, 6 + 6 * len(sides))
+        + _array("mf_commands", "mf_command_t", commands, 6 + sum(4 if t == "int32_t" else 2 for _, t in side_fields))
         + "/* Case i: the state (fx as given) and the percept; returns the action. */\n"
         "static int8_t mf_load(uint16_t i, wf_state_t *s, wf_percept_t *p)\n{\n"
         "    mf_command_t c;\n    memcpy_P(&c, &mf_commands[i], sizeof c);\n"

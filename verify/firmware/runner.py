@@ -44,8 +44,8 @@ FLASH_SECTIONS = (".text", ".progmem", ".rodata", ".data")
 RAM_SECTIONS = (".data", ".bss", ".rodata", ".noinit")
 
 # The perception and motion functions of the generated C (and the helpers they alone call).
-MOTION_FUNCTIONS = ("perceive", "perceive_ex", "command", "in_arc", "wrap")
-MOTION_DATA = ("motion",)
+MOTION_FUNCTIONS = ("perceive", "perceive_ex", "command", "in_arc", "wrap", "sin", "isqrt", "beam_clearance")
+MOTION_DATA = ("motion", "sin_q14")
 
 _ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
 _RECORD = re.compile(r"@([A-Z])((?:[ \t]+-?\d+)*)[ \t]*;")

@@ -187,6 +187,50 @@ class Percept(NamedTuple):
     left_mdeg: int = 0
     right_mm: int = RANGE_NONE
     right_mdeg: int = 0
+    clear_mm: int = 100  # the guard's free travel ahead, 0..GUARD_LOOKAHEAD_MM
+
+
+# Collision guard (spec/wall_following.yaml (no safety block: the defaults)): the swept area is every point ahead of the centre
+# (bearing within +-90 deg) closer than GUARD_WIDTH_MM to the segment of GUARD_LOOKAHEAD_MM along
+# the heading; the width is radius 180 + margin 50 + 8 mm that the tightest
+# commanded arc strays over the lookahead. command_mm scales forward speed by clear_mm / lookahead.
+GUARD_WIDTH_MM: Final = 238
+GUARD_LOOKAHEAD_MM: Final = 100
+_GUARD_REACH_MM: Final = 338
+_SIN_Q14: Final = (
+0, 286, 572, 857, 1143, 1428, 1713, 1997, 2280, 2563,
+2845, 3126, 3406, 3686, 3964, 4240, 4516, 4790, 5063, 5334,
+5604, 5872, 6138, 6402, 6664, 6924, 7182, 7438, 7692, 7943,
+8192, 8438, 8682, 8923, 9162, 9397, 9630, 9860, 10087, 10311,
+10531, 10749, 10963, 11174, 11381, 11585, 11786, 11982, 12176, 12365,
+12551, 12733, 12911, 13085, 13255, 13421, 13583, 13741, 13894, 14044,
+14189, 14330, 14466, 14598, 14726, 14849, 14968, 15082, 15191, 15296,
+15396, 15491, 15582, 15668, 15749, 15826, 15897, 15964, 16026, 16083,
+16135, 16182, 16225, 16262, 16294, 16322, 16344, 16362, 16374, 16382,
+16384,
+)
+
+
+def _sin(m: int) -> int:
+    """sin of m in [0, 90000] mdeg, Q14: the table interpolated between whole degrees (floor)."""
+    whole, part = divmod(m, 1000)
+    if whole >= 90:
+        return _SIN_Q14[90]
+    low = _SIN_Q14[whole]
+    return low + (_SIN_Q14[whole + 1] - low) * part // 1000
+
+
+def _beam_clearance(r: int, a: int) -> int:
+    """How far the centre may go on before the widened body reaches the return (r mm below the
+    reach, bearing a mdeg within +-90000): 0 within the width, the lookahead beside the swept area."""
+    if r < GUARD_WIDTH_MM:
+        return 0  # contact: within radius + margin + bend of the centre, ahead
+    bearing = -a if a < 0 else a
+    y = r * _sin(bearing) >> 14
+    if y >= GUARD_WIDTH_MM:
+        return GUARD_LOOKAHEAD_MM
+    gap = (r * _sin(90000 - bearing) >> 14) - math.isqrt(GUARD_WIDTH_MM * GUARD_WIDTH_MM - y * y)
+    return 0 if gap <= 0 else min(gap, GUARD_LOOKAHEAD_MM)
 
 
 def range_code(r: float) -> int:
@@ -237,6 +281,7 @@ class _Shape(NamedTuple):
     inside: tuple[int, ...]
     sectors: tuple[tuple[tuple[int, int], ...], ...]  # in sensor order
     sides: tuple[tuple[tuple[int, int], ...], ...]  # in Percept order
+    ahead: tuple[int, ...]  # the beams within +-90 deg of the heading (the guard's half)
 
 
 _shapes: dict[tuple[int, int, int], _Shape] = {}
@@ -280,7 +325,8 @@ def _shape(angle_min_mdeg: int, angle_increment_mdeg: int, n: int) -> _Shape:
         sides = (_runs(inside, 2), _runs(inside, 4))
         if len(_shapes) >= _SHAPES_KEPT:
             _shapes.clear()
-        shape = _shapes[key] = _Shape(tuple(angles), tuple(inside), sectors, sides)
+        ahead = tuple(i for i, a in enumerate(angles) if -90000 <= a <= 90000)
+        shape = _shapes[key] = _Shape(tuple(angles), tuple(inside), sectors, sides, ahead)
     return shape
 
 
@@ -290,6 +336,11 @@ def perceive_mm(ranges_mm: Sequence[int], angle_min_mdeg: int, angle_increment_m
     left_mm, left_mdeg = RANGE_NONE, 0
     right_mm, right_mdeg = RANGE_NONE, 0
     shape = _shape(angle_min_mdeg, angle_increment_mdeg, len(ranges_mm))
+    clear = GUARD_LOOKAHEAD_MM
+    for i in shape.ahead:
+        r = ranges_mm[i]
+        if r != RANGE_INVALID and r < _GUARD_REACH_MM:
+            clear = min(clear, _beam_clearance(r, shape.angles[i]))
     for r, a, inside in zip(ranges_mm, shape.angles, shape.inside):
         if r != RANGE_INVALID:
             valid |= inside
@@ -300,7 +351,7 @@ def perceive_mm(ranges_mm: Sequence[int], angle_min_mdeg: int, angle_increment_m
             if inside & 4 and r < right_mm:
                 right_mm, right_mdeg = r, a
     flags = near | (~valid & 7)  # spec/wall_following.yaml:26: a sector with no valid beam is blocked
-    return Percept(_STATE_OF[flags], left_mm, left_mdeg, right_mm, right_mdeg)
+    return Percept(_STATE_OF[flags], left_mm, left_mdeg, right_mm, right_mdeg, clear)
 
 
 def _largest_range_coded_at_most(code: int) -> float:
@@ -336,6 +387,13 @@ def perceive_ex(ranges: Sequence[float], angle_min: float, angle_increment: floa
     sector's lowest code is the code of its nearest valid reading, and only that one is coded."""
     values = list(map(float, ranges))  # each reading as range_code takes it
     shape = _shape(angle_code(angle_min), angle_code(angle_increment), len(values))
+    clear = GUARD_LOOKAHEAD_MM
+    for i in shape.ahead:
+        r = values[i]
+        if 0.0 < r < _GUARD_REACH_MM / 1000.0 + 0.001:  # only these can code below the reach
+            code = range_code(r)
+            if code < _GUARD_REACH_MM:
+                clear = min(clear, _beam_clearance(code, shape.angles[i]))
     valid = near = 0
     nearest = []  # each sector's nearest valid reading (m), inf if none
     for bit, runs in enumerate(shape.sectors):
@@ -352,7 +410,7 @@ def perceive_ex(ranges: Sequence[float], angle_min: float, angle_increment: floa
     left_mm, left_mdeg = _nearest_return(values, shape.sides[0], shape.angles, nearest[1])
     right_mm, right_mdeg = _nearest_return(values, shape.sides[1], shape.angles, nearest[2])
     flags = near | (~valid & 7)  # spec/wall_following.yaml:26: a sector with no valid beam is blocked
-    return Percept(_STATE_OF[flags], left_mm, left_mdeg, right_mm, right_mdeg)
+    return Percept(_STATE_OF[flags], left_mm, left_mdeg, right_mm, right_mdeg, clear)
 
 
 def perceive(ranges: Sequence[float], angle_min: float, angle_increment: float) -> int:
@@ -361,6 +419,16 @@ def perceive(ranges: Sequence[float], angle_min: float, angle_increment: float) 
 
 
 def command_mm(state: Controller, action: int, percept: Percept) -> tuple[int, int]:
+    """(v mm/s, omega mrad/s) for an action after state.step: the motion law's command, then the
+    guard (spec/wall_following.yaml (no safety block: the defaults)): forward speed times clear_mm / GUARD_LOOKAHEAD_MM; omega,
+    standing and reverse commands pass unchanged."""
+    v, omega = _steered(state, action, percept)
+    if v > 0:
+        v = v * min(percept.clear_mm, GUARD_LOOKAHEAD_MM) // GUARD_LOOKAHEAD_MM
+    return v, omega
+
+
+def _steered(state: Controller, action: int, percept: Percept) -> tuple[int, int]:
     """(v mm/s, omega mrad/s) for an action after state.step: the action's declared motion; forward steers along the wall."""
     v, omega = {
         FORWARD: (200, 0),

@@ -255,6 +255,7 @@ fn percept_from(values: &[Json]) -> Percept {
         left_mdeg: v[2] as i32,
         right_mm: v[3] as u16,
         right_mdeg: v[4] as i32,
+        clear_mm: v[5] as u16,
     }
 }
 

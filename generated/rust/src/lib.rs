@@ -385,6 +385,80 @@ pub struct Percept {
     pub right_mm: u16,
     /// Its bearing in millidegrees, in [-180000, 180000); 0 if none.
     pub right_mdeg: i32,
+    /// The guard's free travel ahead, mm, `0..=GUARD_LOOKAHEAD_MM`.
+    pub clear_mm: u16,
+}
+
+// Collision guard (spec/wall_following.yaml (no safety block: the defaults)): the swept area is every point ahead of the centre
+// (bearing within +-90 deg) closer than GUARD_WIDTH_MM to the segment of GUARD_LOOKAHEAD_MM along
+// the heading; the width is radius 180 + margin 50 + 8 mm that the tightest
+// commanded arc strays over the lookahead. `command_mm` scales forward speed by clear_mm / lookahead.
+/// Half-width of the swept area, mm: radius + margin + the commanded arc's bend.
+pub const GUARD_WIDTH_MM: u16 = 238;
+/// Length of the swept area, mm: forward speed is scaled over it.
+pub const GUARD_LOOKAHEAD_MM: u16 = 100;
+const GUARD_REACH_MM: u16 = 338;
+/// sin of 0..90 degrees in Q14.
+const SIN_Q14: [u32; 91] = [
+0, 286, 572, 857, 1143, 1428, 1713, 1997, 2280, 2563,
+2845, 3126, 3406, 3686, 3964, 4240, 4516, 4790, 5063, 5334,
+5604, 5872, 6138, 6402, 6664, 6924, 7182, 7438, 7692, 7943,
+8192, 8438, 8682, 8923, 9162, 9397, 9630, 9860, 10087, 10311,
+10531, 10749, 10963, 11174, 11381, 11585, 11786, 11982, 12176, 12365,
+12551, 12733, 12911, 13085, 13255, 13421, 13583, 13741, 13894, 14044,
+14189, 14330, 14466, 14598, 14726, 14849, 14968, 15082, 15191, 15296,
+15396, 15491, 15582, 15668, 15749, 15826, 15897, 15964, 16026, 16083,
+16135, 16182, 16225, 16262, 16294, 16322, 16344, 16362, 16374, 16382,
+16384,
+];
+
+/// sin of m in [0, 90000] mdeg, Q14: the table interpolated between whole degrees (floor).
+fn sin_q14(m: u32) -> u32 {
+    let (whole, part) = ((m / 1000) as usize, m % 1000);
+    if whole >= 90 {
+        return SIN_Q14[90];
+    }
+    let low = SIN_Q14[whole];
+    low + (SIN_Q14[whole + 1] - low) * part / 1000
+}
+
+/// floor(sqrt(n)), bit by bit.
+fn isqrt(mut n: u32) -> u32 {
+    let (mut root, mut bit) = (0u32, 1u32 << 30);
+    while bit > n {
+        bit >>= 2;
+    }
+    while bit != 0 {
+        if n >= root + bit {
+            n -= root + bit;
+            root = (root >> 1) + bit;
+        } else {
+            root >>= 1;
+        }
+        bit >>= 2;
+    }
+    root
+}
+
+/// How far the centre may go on before the widened body reaches the return (r mm below the
+/// reach, bearing a mdeg within +-90000): 0 within the width, the lookahead beside the swept area.
+fn beam_clearance(r: u16, a: i32) -> u16 {
+    if r < GUARD_WIDTH_MM {
+        return 0; // contact: within radius + margin + bend of the centre, ahead
+    }
+    let bearing = a.unsigned_abs();
+    let y = (u32::from(r) * sin_q14(bearing)) >> 14;
+    let width = u32::from(GUARD_WIDTH_MM);
+    if y >= width {
+        return GUARD_LOOKAHEAD_MM;
+    }
+    let x = (u32::from(r) * sin_q14(90_000 - bearing)) >> 14;
+    let gap = i64::from(x) - i64::from(isqrt(width * width - y * y));
+    if gap <= 0 {
+        0
+    } else {
+        gap.min(i64::from(GUARD_LOOKAHEAD_MM)) as u16
+    }
 }
 
 /// `floor(x)` for |x| < 2^53 without std.
@@ -445,6 +519,7 @@ fn perceive_codes(ranges_mm: impl Iterator<Item = u16>, angle_min_mdeg: i32, ang
         left_mdeg: 0,
         right_mm: RANGE_NONE,
         right_mdeg: 0,
+        clear_mm: GUARD_LOOKAHEAD_MM,
     };
     for r in ranges_mm {
         if r != RANGE_INVALID {
@@ -465,6 +540,9 @@ fn perceive_codes(ranges_mm: impl Iterator<Item = u16>, angle_min_mdeg: i32, ang
             if inside & 4 != 0 && r < out.right_mm {
                 out.right_mm = r;
                 out.right_mdeg = a;
+            }
+            if r < GUARD_REACH_MM && (-90_000..=90_000).contains(&a) {
+                out.clear_mm = out.clear_mm.min(beam_clearance(r, a)); // guard: may lie in the swept area
             }
         }
         a += step;
@@ -493,8 +571,20 @@ pub fn perceive(ranges: &[f32], angle_min: f32, angle_increment: f32) -> u8 {
 }
 
 impl Controller {
-    /// (v mm/s, omega mrad/s) for an action after `step`: the action's declared motion; forward steers along the wall.
+    /// (v mm/s, omega mrad/s) for an action after `step`: the motion law's command, then the guard
+    /// (spec/wall_following.yaml (no safety block: the defaults)): forward speed times clear_mm / `GUARD_LOOKAHEAD_MM`; omega,
+    /// standing and reverse commands pass unchanged.
     pub fn command_mm(&self, action: i8, percept: &Percept) -> (i16, i16) {
+        let (v, omega) = self.steered(action, percept);
+        if v <= 0 {
+            return (v, omega);
+        }
+        let clear = i32::from(percept.clear_mm.min(GUARD_LOOKAHEAD_MM));
+        ((i32::from(v) * clear / i32::from(GUARD_LOOKAHEAD_MM)) as i16, omega)
+    }
+
+    /// (v mm/s, omega mrad/s) for an action after `step`: the action's declared motion; forward steers along the wall.
+    fn steered(&self, action: i8, percept: &Percept) -> (i16, i16) {
         let (v, omega) = match action {
             FORWARD => (200, 0),
             RIGHT => (0, -300),
