@@ -71,8 +71,13 @@ def test_paper_contradiction_is_listed(paper: Spec) -> None:
     assert "Fig. 21 (k=5, k1=7, cw)" in notes[0] and "tables win" in notes[0]
 
 
+# The guard's property holds for every valid safety block (its width is radius + margin + bend),
+# so no spec breaks it; tests/test_checks_guard.py shows the proof finds a guard that lets contact through.
+UNBREAKABLE_BY_A_SPEC = {"guard_stops_at_contact"}
+
+
 def test_every_check_has_a_breaking_fixture() -> None:
-    assert {check for check, _, _ in BROKEN.values()} == {c.name for c in CHECKS}
+    assert {check for check, _, _ in BROKEN.values()} == {c.name for c in CHECKS} - UNBREAKABLE_BY_A_SPEC
     assert {p.stem for p in (FIXTURES / "broken").glob("*.yaml")} == set(BROKEN)
 
 
