@@ -22,6 +22,6 @@ def test_a_guard_narrower_than_the_body_is_caught(monkeypatch: pytest.MonkeyPatc
     real = semantics.guard(spec)
     assert real is not None
     narrow = replace(real, margin_mm=real.margin_mm + 40, bend_mm=-60)  # width 40 mm short of radius + margin
-    monkeypatch.setattr(guard.semantics, "guard", lambda _spec: narrow)
+    monkeypatch.setattr(semantics, "guard", lambda _spec: narrow)
     with pytest.raises(AssertionError):  # the proof refuses a width below radius + margin outright
         guard.contact_counterexample(spec)
