@@ -236,6 +236,8 @@ def _summary(
             "rooms": len(rows),
             "lap_rate": sum(r.lap_completed for r in rows) / len(rows) if rows else math.nan,
             "collisions": sum(r.collisions for r in rows),
+            "guard_scans": sum(r.guard_scans for r in rows),
+            "guard_rooms": [r.seed for r in rows if r.guard_scans],  # seeds where the guard slowed it
             "mean_lap_time_s": sum(lap_times) / len(lap_times) if lap_times else None,
             "survey": summarize(rows),
         }

@@ -12,17 +12,20 @@ from pathlib import Path
 
 from wallspec.sim.geometry import FloatArray
 from wallspec.spec.model import Spec
+from wallspec.spec.semantics import milli16
 from wallspec.verify.targets import NativeController, PerceptTuple, Stepper, Target, load_target
 
 from .robot import DEFAULT_ROBOT_RADIUS_M, RobotConfig, Sector, composed_tick
 
 
 def robot_from_spec(spec: Spec, radius_m: float = DEFAULT_ROBOT_RADIUS_M) -> RobotConfig:
-    """The robot the spec describes: its sectors in sensor order and its threshold."""
+    """The robot the spec describes: its sectors in sensor order, its threshold and its
+    actions' forward speeds as the targets command them (whole mm/s)."""
     sectors = tuple(
         Sector(s.name, s.from_deg, s.to_deg if s.to_deg > s.from_deg else s.to_deg + 360.0) for s in spec.sensors
     )
-    return RobotConfig(radius_m=radius_m, sectors=sectors, threshold_m=spec.threshold_m)
+    forward = tuple((a.code, milli16(a.v_mps) / 1000.0) for a in spec.actions if a.v_mps > 0)
+    return RobotConfig(radius_m=radius_m, sectors=sectors, threshold_m=spec.threshold_m, forward_mps=forward)
 
 
 def declared_motions(spec: Spec) -> dict[int, tuple[float, float]]:

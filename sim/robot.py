@@ -57,12 +57,14 @@ class Sector:
 @dataclass(frozen=True)
 class RobotConfig:
     """What the closed loop needs about the robot besides its controller: the body radius, the
-    sectors (in sensor order; a fault may blind one) and the obstacle threshold (the reach of
-    the wall-coverage metric)."""
+    sectors (in sensor order; a fault may blind one), the obstacle threshold (the reach of
+    the wall-coverage metric) and each action code's declared forward speed (a commanded speed
+    below it is the collision guard slowing the robot)."""
 
     radius_m: float
     sectors: tuple[Sector, ...]
     threshold_m: float
+    forward_mps: tuple[tuple[int, float], ...] = ()  # (action code, declared v > 0)
 
     def __post_init__(self) -> None:
         if not self.radius_m > 0.0:

@@ -120,6 +120,7 @@ class RunResult:
     lap_time_s: float | None  # when the strict lap closed (even if there were collisions)
     paper_lap_time_s: float | None
     collisions: int
+    guard_scans: int  # scans whose forward speed the collision guard lowered (below the action's)
     path_length_m: float
     min_clearance_m: float  # robot surface to wall surface, over the scan samples
     wall_coverage: float
@@ -158,6 +159,7 @@ class RunResult:
             "lap_time_s",
             "paper_lap_time_s",
             "collisions",
+            "guard_scans",
             "path_length_m",
             "min_clearance_m",
             "wall_coverage",
@@ -230,6 +232,8 @@ def simulate(
     acts: list[int] = []
     fxs: list[int] = []
     contacts: list[int] = []
+    forward = dict(robot.forward_mps)
+    guard_scans = 0
     t_phys = t_lidar = t_ctrl = 0.0
     prev_k = 1
     lap_idx: int | None = None
@@ -256,6 +260,7 @@ def simulate(
         ks.append(k)
         k1s.append(prev_k)
         acts.append(action)
+        guard_scans += action in forward and v < forward[action]
         if on_scan is not None:
             on_scan(ScanSample(i, i * scan_dt, (x, y, h), ranges, k, prev_k, action, v, omega))
         prev_k = k
@@ -297,6 +302,7 @@ def simulate(
         lap_time_s=float(t[lap_idx]) if lap_idx is not None else None,
         paper_lap_time_s=float(t[paper_idx]) if paper_idx is not None else None,
         collisions=phys.collisions,
+        guard_scans=guard_scans,
         path_length_m=path_length(xy),
         min_clearance_m=clearance,
         wall_coverage=coverage,

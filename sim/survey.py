@@ -50,6 +50,7 @@ class RoomRun:
     actions_sha256: str
     lap_coverage: float = 0.0
     repeated_path: float = 0.0  # share of the path driven over again (sim.laps.repeated_path)
+    guard_scans: int = 0  # scans whose forward speed the collision guard lowered
     extra: dict[str, Any] = field(default_factory=dict)
 
 
@@ -90,6 +91,7 @@ def room_run(info: RoomInfo, r: RunResult) -> RoomRun:
         actions_sha256=r.actions_sha256,
         lap_coverage=r.lap_coverage,
         repeated_path=r.repeated_path,
+        guard_scans=r.guard_scans,
     )
 
 

@@ -71,8 +71,9 @@ def test_paper_contradiction_is_listed(paper: Spec) -> None:
     assert "Fig. 21 (k=5, k1=7, cw)" in notes[0] and "tables win" in notes[0]
 
 
-# The guard's property holds for every valid safety block (its width is radius + margin + bend),
-# so no spec breaks it; tests/test_checks_guard.py shows the proof finds a guard that lets contact through.
+# The guard's property holds for every valid safety block: its width is radius + margin + bend,
+# and the bend is never negative, so no spec can break it. tests/test_checks_guard.py breaks the
+# guard itself instead (a width short of radius + margin) and the check fails with the return.
 UNBREAKABLE_BY_A_SPEC = {"guard_stops_at_contact"}
 
 

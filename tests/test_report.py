@@ -27,11 +27,13 @@ def test_a_passing_report_writes_four_consistent_files(tmp_path: Path) -> None:
     assert data["verdict"] == "pass"
     assert set(data["sections"]) == {"checks", "drift", "conformance", "laps", "baseline"}
     cases = junit_cases(tmp_path / "junit.xml")
-    assert len(cases) == data["junit"]["tests"] == 11 + 5 + 3  # checks, conformance targets, 1 world x 3 targets
+    assert len(cases) == data["junit"]["tests"] == 12 + 5 + 3  # checks, conformance targets, 1 world x 3 targets
     assert sum(1 for c in cases if not c.is_passed) == data["junit"]["failures"] == 0
     md = (tmp_path / "report.md").read_text()
     assert md.splitlines()[0] == "# wallspec report: PASS"
     assert "Fig. 21 (k=5, k1=7, cw)" in md  # the paper's contradiction is listed
+    assert all(lap["guard_scans"] == 0 for lap in data["sections"]["laps"]["items"])
+    assert "Collision guard (scans where it lowered the forward speed): it never fired." in md
     html = (tmp_path / "report.html").read_text()
     assert "data:image/png;base64," in html and "<script" not in html and "http" not in html.split("<body>")[1]
 
@@ -70,6 +72,19 @@ def test_a_failing_lap_shows_in_all_four_files(tmp_path: Path, edited_spec: Call
     lap_failures = [c for c in failed if c.classname == "wallspec.laps"]
     assert len(lap_failures) == 3 and "lap_completed=False" in lap_failures[0].result[0].text
     assert len(failed) == data["junit"]["failures"]
+
+
+def test_a_rule_base_that_leans_on_the_guard_shows_it(tmp_path: Path, edited_spec: Callable[..., Path]) -> None:
+    # at a 0.3 m threshold the rules turn only inside the guard's swept area, so the guard slows forward
+    near = edited_spec(("  threshold_m: 0.7 ", "  threshold_m: 0.3 "))
+    run_cli("report", str(near), "--out", str(tmp_path), *FAST)
+    data = json.loads((tmp_path / "report.json").read_text())
+    laps = data["sections"]["laps"]["items"]
+    assert laps and all(lap["guard_scans"] > 0 for lap in laps)
+    shown = ", ".join(f"simple_room x {lap['impl']} {lap['guard_scans']}" for lap in laps)
+    md = (tmp_path / "report.md").read_text()
+    assert f"Collision guard (scans where it lowered the forward speed): {shown}." in md
+    assert shown in (tmp_path / "report.html").read_text()
 
 
 def test_an_invalid_spec_exits_2_without_writing(tmp_path: Path) -> None:

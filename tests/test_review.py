@@ -33,6 +33,11 @@ def test_self_review_is_no_significant_change(tmp_path: Path) -> None:
     assert data["verdict"] == "no significant change" and data["flips"] == [] and data["outcome"]["mcnemar_p"] == 1.0
     assert data["outcome"]["worlds"] == 7  # five built-in worlds and two rooms
     assert all(r["old"]["actions_sha256"] == r["new"]["actions_sha256"] for r in data["runs"])
+    fired = [r["world"] for r in data["runs"] if r["new"]["guard_scans"]]
+    assert data["outcome"]["old"]["guard_worlds"] == data["outcome"]["new"]["guard_worlds"] == fired
+    assert data["outcome"]["new"]["guard_scans"] == sum(r["new"]["guard_scans"] for r in data["runs"])
+    assert f"guard fired in {len(fired)} -> {len(fired)} worlds" in proc.stdout.splitlines()[0]
+    assert "- collision guard, NEW: " in (tmp_path / "r" / "review.md").read_text(encoding="utf-8")
     old = sum(c["old_count"] for rows in data["grid"]["directions"].values() for row in rows for c in row["cells"])
     new = sum(c["new_count"] for rows in data["grid"]["directions"].values() for row in rows for c in row["cells"])
     assert old == new > 0

@@ -18,8 +18,10 @@ from wallspec.spec.model import Spec
 INT16_MIN, INT16_MAX = semantics.INT16_MIN, semantics.INT16_MAX
 
 
-def _beam_clearance(g: semantics.Guard, r: z3.ArithRef) -> tuple[z3.ArithRef, z3.BoolRef]:
-    """semantics.beam_clearance for a return inside the reach and ahead: a z3 term and what defines it."""
+def beam_clearance(g: semantics.Guard, r: z3.ArithRef) -> tuple[z3.ArithRef, z3.BoolRef]:
+    """semantics.beam_clearance for a valid return ahead (bearing within ±90°) inside the
+    reach: a z3 term and what defines it (sin_lateral, sin_ahead and isqrt: the sines of the
+    bearing and of its complement in Q14, and the integer root the semantics takes)."""
     sin_y, sin_x, root = z3.Ints("sin_lateral sin_ahead isqrt")
     w = g.width_mm
     y = z3.Int("y")
@@ -48,7 +50,7 @@ def contact_counterexample(spec: Spec) -> dict[str, Any] | None:
     if g is None:
         return None
     r, a, v, other, clear = z3.Ints("range_mm bearing_mdeg v_mmps other_beams_min clear_mm")
-    beam, defined = _beam_clearance(g, r)
+    beam, defined = beam_clearance(g, r)
     contact = z3.And(
         r != semantics.RANGE_INVALID,
         r != semantics.RANGE_NONE,
@@ -57,7 +59,8 @@ def contact_counterexample(spec: Spec) -> dict[str, Any] | None:
         a >= -semantics.QUARTER_TURN_MDEG,
         a <= semantics.QUARTER_TURN_MDEG,
     )
-    nearest = z3.If(beam < other, beam, other)
+    counted = r < g.reach_mm  # farther returns lie outside the swept area: perception skips them
+    nearest = z3.If(z3.And(counted, beam < other), beam, other)
     scan = z3.And(
         other >= 0,  # the clearance of every other beam of the scan, whatever they read
         clear == z3.If(nearest < g.lookahead_mm, nearest, g.lookahead_mm),
@@ -66,8 +69,6 @@ def contact_counterexample(spec: Spec) -> dict[str, Any] | None:
     guarded = z3.If(v <= 0, v, (v * capped) / g.lookahead_mm)
     solver = z3.Solver()
     solver.set("timeout", 60_000)
-    # the beam is inside the reach (radius + margin <= width < reach), so perception counts it
-    assert g.radius_mm + g.margin_mm <= g.width_mm < g.reach_mm
     solver.add(defined, contact, scan, v >= INT16_MIN, v <= INT16_MAX, guarded > 0)
     result = solver.check()
     if result == z3.unsat:

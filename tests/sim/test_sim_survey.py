@@ -16,3 +16,11 @@ def test_campaign_rows_are_classified_and_summarized() -> None:
     summary = result["targets"]["reference"]["survey"]
     assert summary["rooms"] == 3 and set(summary["lap_rate_by_group"]) >= {"all", "with notch"}
     assert sum(summary["modes"].values()) == 3
+
+
+def test_campaign_rows_say_where_the_guard_fired() -> None:
+    result = run_campaign(str(PAPER), ["reference"], 2, 1000, Faults(), max_time_s=40.0, workers=1)
+    runs, target = result["runs"], result["targets"]["reference"]
+    assert all(isinstance(r["guard_scans"], int) and r["guard_scans"] >= 0 for r in runs)
+    assert target["guard_rooms"] == [r["seed"] for r in runs if r["guard_scans"] > 0]
+    assert target["guard_scans"] == sum(r["guard_scans"] for r in runs)

@@ -141,7 +141,8 @@ def run_campaign_command(
         emit(envelope(model, **{k: v for k, v in finite(result).items() if k not in ("spec", "spec_sha256")}))
         raise typer.Exit(0 if ok else 1)
     grid = Table(title=f"campaign: {count} rooms from seed {seed}, {_faults_text(faults)}")
-    for column in ("target", "strict lap rate", "paper lap rate", "collisions", "mean lap time s", "failure modes"):
+    for column in ("target", "strict lap rate", "paper lap rate", "collisions", "guard fired", "mean lap time s",
+                   "failure modes"):
         grid.add_column(column)
     for name, t in result["targets"].items():
         survey = t["survey"]
@@ -151,6 +152,7 @@ def run_campaign_command(
             f"{100 * t['lap_rate']:.1f}%",
             f"{100 * survey['paper_laps'] / t['rooms']:.1f}%",
             str(t["collisions"]),
+            _guard_text(t["guard_rooms"], t["guard_scans"]),
             "—" if t["mean_lap_time_s"] is None else f"{t['mean_lap_time_s']:.1f}",
             modes,
         )
@@ -161,6 +163,14 @@ def run_campaign_command(
         markup=False,
     )
     raise typer.Exit(0 if ok else 1)
+
+
+def _guard_text(rooms: list[int], scans: int) -> str:
+    """How much a rule base leans on the collision guard: rooms (seeds) and scans it slowed."""
+    if not rooms:
+        return "never"
+    shown = ", ".join(str(seed) for seed in rooms[:5]) + (", …" if len(rooms) > 5 else "")
+    return f"{len(rooms)} rooms ({shown}), {scans} scans"
 
 
 def _faults_text(faults: Faults) -> str:

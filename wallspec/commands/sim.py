@@ -199,8 +199,8 @@ def criteria_or_exit(lap_coverage: float | None) -> LapCriteria:
 
 def _print_table(model: Spec, summaries: list[dict[str, Any]]) -> None:
     grid = Table(title=f"wallspec sim ({model.path})")
-    for column in ("world", "impl", "strict lap", "paper lap", "lap time s", "collisions", "coverage", "real-time x",
-                   "actions sha256"):
+    for column in ("world", "impl", "strict lap", "paper lap", "lap time s", "collisions", "guard scans", "coverage",
+                   "real-time x", "actions sha256"):
         grid.add_column(column)
     for s in summaries:
         grid.add_row(
@@ -210,6 +210,7 @@ def _print_table(model: Spec, summaries: list[dict[str, Any]]) -> None:
             "yes" if s["paper_lap_completed"] else "no",
             "—" if s["lap_time_s"] is None else f"{s['lap_time_s']:.1f}",
             str(s["collisions"]),
+            str(s["guard_scans"]),
             f"{100 * s['wall_coverage']:.0f}%",
             f"{s['real_time_factor'] or 0:.0f}",
             s["actions_sha256"][:12],

@@ -27,7 +27,15 @@ def paired(records: list[dict[str, Any]]) -> dict[str, Any]:
     for side in ("old", "new"):
         laps = sum(r[side]["lap_completed"] for r in records)
         lo, hi = wilson(laps, n)
-        out[side] = {"laps": laps, "rate": laps / n if n else None, "wilson95": [lo, hi]}
+        guarded = [r for r in records if r[side]["guard_scans"]]
+        out[side] = {
+            "laps": laps,
+            "rate": laps / n if n else None,
+            "wilson95": [lo, hi],
+            # how much the rule base leans on the collision guard: where and how often it slowed forward
+            "guard_worlds": [r["world"] for r in guarded],
+            "guard_scans": sum(r[side]["guard_scans"] for r in guarded),
+        }
     out["fixed"] = [r["world"] for r in records if r["new"]["lap_completed"] and not r["old"]["lap_completed"]]
     out["broken"] = [r["world"] for r in records if r["old"]["lap_completed"] and not r["new"]["lap_completed"]]
     out["mcnemar_p"] = mcnemar_exact(len(out["fixed"]), len(out["broken"]))

@@ -66,7 +66,15 @@ def _world(place: Place, spec: Spec) -> World:
 
 def _side(result: RunResult, world: World, spec: Spec) -> dict[str, Any]:
     why = diagnose(result, world, declared_motions(spec))
-    keys = ("lap_completed", "paper_lap_completed", "lap_time_s", "collisions", "wall_coverage", "sim_time_s")
+    keys = (
+        "lap_completed",
+        "paper_lap_completed",
+        "lap_time_s",
+        "collisions",
+        "guard_scans",
+        "wall_coverage",
+        "sim_time_s",
+    )
     return {
         **{k: getattr(result, k) for k in keys},
         "actions_sha256": result.actions_sha256,
