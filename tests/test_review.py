@@ -36,11 +36,32 @@ def test_self_review_is_no_significant_change(tmp_path: Path) -> None:
     fired = [r["world"] for r in data["runs"] if r["new"]["guard_scans"]]
     assert data["outcome"]["old"]["guard_worlds"] == data["outcome"]["new"]["guard_worlds"] == fired
     assert data["outcome"]["new"]["guard_scans"] == sum(r["new"]["guard_scans"] for r in data["runs"])
-    assert f"guard fired in {len(fired)} -> {len(fired)} worlds" in proc.stdout.splitlines()[0]
-    assert "- collision guard, NEW: " in (tmp_path / "r" / "review.md").read_text(encoding="utf-8")
+    md = (tmp_path / "r" / "review.md").read_text(encoding="utf-8")
+    if fired:
+        line = f"lowered the forward speed in {data['outcome']['new']['guard_scans']} scans, in {len(fired)}/7 worlds"
+        assert f"- collision guard, NEW: {line}: {', '.join(fired)}" in md
+    else:
+        assert "- collision guard, NEW: never fired" in md
     old = sum(c["old_count"] for rows in data["grid"]["directions"].values() for row in rows for c in row["cells"])
     new = sum(c["new_count"] for rows in data["grid"]["directions"].values() for row in rows for c in row["cells"])
     assert old == new > 0
+
+
+def test_the_review_says_where_each_side_leant_on_the_guard(tmp_path: Path) -> None:
+    # the paper's rules fire the guard in the side-vertex world; with the guard off they cannot
+    off = tmp_path / "guard_off.yaml"
+    off.write_text(PAPER.read_text(encoding="utf-8") + "\nsafety:\n  guard: false\n", encoding="utf-8")
+    side = str(ROOT / "tests" / "fixtures" / "worlds" / "side_vertex.yaml")
+    out = tmp_path / "r"
+    run_cli("review", str(off), str(PAPER), "--rooms", "0", "--worlds", side, "--max-time", "20", "--out", str(out))
+    data = json.loads((out / "review.json").read_text(encoding="utf-8"))
+    old, new = data["outcome"]["old"], data["outcome"]["new"]
+    assert old["guard_worlds"] == [] and old["guard_scans"] == 0
+    assert new["guard_worlds"] == [side] and new["guard_scans"] == data["runs"][0]["new"]["guard_scans"] > 0
+    line = f"lowered the forward speed in {new['guard_scans']} scans, in 1/1 worlds: {side}"
+    assert f"- collision guard, NEW: {line}" in (out / "review.md").read_text(encoding="utf-8")
+    assert "- collision guard, OLD: never fired" in (out / "review.md").read_text(encoding="utf-8")
+    assert f"Collision guard, NEW: {line}" in (out / "review.html").read_text(encoding="utf-8")
 
 
 def test_a_lap_breaking_edit_is_worse_and_lists_the_broken_rooms(

@@ -36,7 +36,6 @@ def verdict_line(review: Review) -> str:
     return (
         f"{d['verdict']}: strict laps {o['old']['laps']}/{o['worlds']} -> {o['new']['laps']}/{o['worlds']}; "
         + "; ".join(d["reasons"])
-        + f"; guard fired in {len(o['old']['guard_worlds'])} -> {len(o['new']['guard_worlds'])} worlds"
     )
 
 
