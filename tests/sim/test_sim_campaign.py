@@ -223,3 +223,12 @@ def test_the_local_pool_keeps_a_few_jobs_in_flight_and_the_order() -> None:
         assert next(results) == 0
         assert taken <= 4 * 2 + 1
         assert list(results) == list(range(1, 1000))
+
+
+def test_the_campaign_table_names_the_rooms_the_guard_fired_in() -> None:
+    from wallspec.commands.campaign import guard_fired_text
+
+    assert guard_fired_text([], 0) == "never"
+    assert guard_fired_text([1000003], 38) == "1 room (1000003), 38 scans"
+    many = list(range(1000000, 1000007))
+    assert guard_fired_text(many, 90) == "7 rooms (1000000, 1000001, 1000002, 1000003, 1000004, …), 90 scans"

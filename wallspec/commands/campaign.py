@@ -152,7 +152,7 @@ def run_campaign_command(
             f"{100 * t['lap_rate']:.1f}%",
             f"{100 * survey['paper_laps'] / t['rooms']:.1f}%",
             str(t["collisions"]),
-            _guard_text(t["guard_rooms"], t["guard_scans"]),
+            guard_fired_text(t["guard_rooms"], t["guard_scans"]),
             "—" if t["mean_lap_time_s"] is None else f"{t['mean_lap_time_s']:.1f}",
             modes,
         )
@@ -165,12 +165,12 @@ def run_campaign_command(
     raise typer.Exit(0 if ok else 1)
 
 
-def _guard_text(rooms: list[int], scans: int) -> str:
+def guard_fired_text(rooms: list[int], scans: int) -> str:
     """How much a rule base leans on the collision guard: rooms (seeds) and scans it slowed."""
     if not rooms:
         return "never"
     shown = ", ".join(str(seed) for seed in rooms[:5]) + (", …" if len(rooms) > 5 else "")
-    return f"{len(rooms)} rooms ({shown}), {scans} scans"
+    return f"{len(rooms)} room{'' if len(rooms) == 1 else 's'} ({shown}), {scans} scans"
 
 
 def _faults_text(faults: Faults) -> str:
