@@ -77,6 +77,8 @@ def c_identifiers(
         *(f"{p}_{n}" for n in ("state_t", "init", "classify", "decide", "step", "state_of", "rules", "cell")),
         *(f"{p}_{n}" for n in ("run", "pairs", "move", "stop", "at_stop")),  # the batch step (host builds)
         *(f"{p}_{n}" for n in ("percept_t", "perceive", "perceive_ex", "command", "in_arc", "wrap", "motion")),
+        *(f"{big}_GUARD_{n}" for n in ("WIDTH_MM", "LOOKAHEAD_MM")),  # the collision guard (safety block)
+        *(f"{p}_{n}" for n in ("beam_clearance", "isqrt", "sin", "sin_q14")),
         "CODE_MIN",
         "CELL",
         "PAIR",

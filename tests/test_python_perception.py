@@ -87,6 +87,7 @@ def test_a_360_beam_scan_agrees_with_the_reference_semantics(
     assert tuple(module.perceive_ex(scan, angle_min, 2 * math.pi / 360)) == (
         want.k,
         *[v for name in sides for v in (want.side_mm[name], want.side_mdeg[name])],
+        *([] if want.clear_mm is None else [want.clear_mm]),  # the guard's free travel, with a guard
     )
 
 

@@ -44,7 +44,7 @@ def test_without_the_avr_toolchain_the_firmware_is_skipped_and_strict_fails(tmp_
     assert runs[False].returncode == 0, runs[False].stderr
     assert runs[True].returncode == 1, runs[True].stderr
     for strict, result in runs.items():
-        assert result.stdout.splitlines()[-1] == "report: 18 passed, 0 failed, 1 skipped", result.stdout
+        assert result.stdout.splitlines()[-1] == "report: 19 passed, 0 failed, 1 skipped", result.stdout
         skip = [line for line in result.stderr.splitlines() if "skipped:" in line]
         assert len(skip) == 1 and "firmware toolchain missing: avr-gcc, avr-size, simavr" in skip[0]
         assert "apt-get install gcc-avr binutils-avr avr-libc simavr" in skip[0]

@@ -35,7 +35,8 @@ def _spec_with_every_cell(tmp_path: Path, action: str) -> Path:
     rows = re.sub(r"^(    [1-8]): \[.*\]$", rf"\1: [{', '.join([action] * 8)}]", table, flags=re.M)
     assert rows.count(action) == 64
     path = tmp_path / f"all_{action}.yaml"
-    path.write_text(f"{head}\ntable:\n{rows}\n\n{tail}", encoding="utf-8")
+    # without the collision guard, so that driving into a wall is what the rules alone do
+    path.write_text(f"{head}\ntable:\n{rows}\n\n{tail}\nsafety:\n  guard: false\n", encoding="utf-8")
     return path
 
 
