@@ -57,6 +57,7 @@ class RoomRun:
     lappable_strict: bool = False
     uncovered: dict[str, float] = field(default_factory=dict)
     uncovered_strict: dict[str, float] = field(default_factory=dict)
+    guard_scans: int = 0  # scans whose forward speed the collision guard lowered
     extra: dict[str, Any] = field(default_factory=dict)
 
 
@@ -101,6 +102,7 @@ def room_run(info: RoomInfo, r: RunResult, ceiling: Lappability) -> RoomRun:
         lappable_strict=ceiling.strict.laps,
         uncovered={k: round(v, 3) for k, v in sorted(ceiling.motion.causes().items())},
         uncovered_strict={k: round(v, 3) for k, v in sorted(ceiling.strict.causes().items())},
+        guard_scans=r.guard_scans,
     )
 
 

@@ -26,6 +26,7 @@ from .model import (
     Invariant,
     Mirror,
     Motion,
+    Safety,
     Sensor,
     Side,
     Spec,
@@ -537,6 +538,11 @@ class _Resolver:
             location=self.pos.key_of(("motion",)),
         )
 
+    def safety(self) -> Safety:
+        g = self.d.safety
+        location = self.pos.key_of(("safety",)) if "safety" in self.d.model_fields_set else None
+        return Safety(g.guard, g.radius_m, g.margin_m, g.lookahead_m, location)
+
     def identifiers(self) -> None:
         """No two spec names may become one identifier of the generated C, nor one that the
         generator declares itself (header guard included)."""
@@ -612,6 +618,7 @@ class _Resolver:
         motion = self.motion()
         self.identifiers()
         tunable = self.tunable()
+        safety = self.safety()
         if self.problems:
             raise SpecError(self.problems, self.omitted)
         return Spec(
@@ -649,6 +656,7 @@ class _Resolver:
                 self.pos.key_of(("properties", "sectors_cover_circle")) if d.properties.sectors_cover_circle else None
             ),
             tunable=tunable,
+            safety=safety,
         )
 
 

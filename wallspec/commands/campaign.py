@@ -113,7 +113,7 @@ def run_campaign_command(
         raise typer.Exit(0 if ok else 1)
     grid = Table(title=f"campaign: {count} rooms from seed {seed}, {_faults_text(faults)}")
     columns = ("target", "strict laps of all rooms", "of lappable rooms", "paper lap rate", "collisions",
-               "mean lap time s", "failures in lappable rooms (its own)", "in the others")
+               "guard fired", "mean lap time s", "failures in lappable rooms (its own)", "in the others")
     for column in columns:
         grid.add_column(column)
     for name, t in result["targets"].items():
@@ -130,6 +130,7 @@ def run_campaign_command(
             f"{t['laps_in_lappable_rooms']}/{lappable}" + (f" = {t['lap_rate_of_lappable']:.1%}" if lappable else ""),
             f"{100 * survey['paper_laps'] / t['rooms']:.1f}%",
             str(t["collisions"]),
+            guard_fired_text(t["guard_rooms"], t["guard_scans"]),
             "—" if t["mean_lap_time_s"] is None else f"{t['mean_lap_time_s']:.1f}",
             *modes,
         )
@@ -146,6 +147,14 @@ def run_campaign_command(
         markup=False,
     )
     raise typer.Exit(0 if ok else 1)
+
+
+def guard_fired_text(rooms: list[int], scans: int) -> str:
+    """How much a rule base leans on the collision guard: rooms (seeds) and scans it slowed."""
+    if not rooms:
+        return "never"
+    shown = ", ".join(str(seed) for seed in rooms[:5]) + (", …" if len(rooms) > 5 else "")
+    return f"{len(rooms)} room{'' if len(rooms) == 1 else 's'} ({shown}), {scans} scans"
 
 
 def _faults_text(faults: Faults) -> str:

@@ -36,12 +36,16 @@ def paired(records: list[dict[str, Any]]) -> dict[str, Any]:
     for side in ("old", "new"):
         laps = sum(r[side]["lap_completed"] for r in records)
         lo, hi = wilson(laps, n)
+        guarded = [r for r in records if r[side]["guard_scans"]]
         out[side] = {
             "laps": laps,
             "rate": laps / n if n else None,
             "wilson95": [lo, hi],
             "laps_lappable": sum(r[side]["lap_completed"] for r in lappable),
             "rate_lappable": sum(r[side]["lap_completed"] for r in lappable) / len(lappable) if lappable else None,
+            # how much the rule base leans on the collision guard: where and how often it slowed forward
+            "guard_worlds": [r["world"] for r in guarded],
+            "guard_scans": sum(r[side]["guard_scans"] for r in guarded),
         }
     if records and all("follower" in r for r in records):
         laps = sum(r["follower"]["lap_completed"] for r in records)
