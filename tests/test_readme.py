@@ -158,3 +158,10 @@ def test_the_ros_2_node_runs_on_the_generated_python_api(monkeypatch: pytest.Mon
     (sent,) = published
     assert (sent.linear.x, sent.angular.z) == expected  # type: ignore[attr-defined]
     assert expected[0] == wallfollow.MOTION[wallfollow.FORWARD][0] and expected[1] < 0  # forward, turning right
+
+
+def test_the_documented_version_is_the_one_generated() -> None:
+    """docs/abi.md names the paper's rule base's package version; it follows the spec's hash."""
+    properties = (ROOT / "generated" / "c" / "library.properties").read_text(encoding="utf-8")
+    version = next(line.split("=", 1)[1] for line in properties.splitlines() if line.startswith("version="))
+    assert f"(`{version}` for\nthe paper's rule base)" in (ROOT / "docs" / "abi.md").read_text(encoding="utf-8")
