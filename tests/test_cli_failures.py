@@ -174,8 +174,8 @@ INTERRUPTED = "wallspec: interrupted — earlier output is unchanged; run the co
 def test_ctrl_c_during_check_exits_130_with_one_line(tmp_path: Path) -> None:
     from tests.support.specgen import synthetic, write
 
-    spec = write(synthetic(6), tmp_path / "six.yaml")  # its checks take several seconds
-    result = interrupt(["check", str(spec)], after=3.0)
+    spec = write(synthetic(7), tmp_path / "seven.yaml")  # 128 states: loading and proving take seconds
+    result = interrupt(["check", str(spec)], after=1.5)  # past start-up, before the proofs end
     assert (result.returncode, result.stderr.strip()) == (130, INTERRUPTED), result.stderr
 
 
