@@ -33,6 +33,11 @@ FAILING: dict[str, Path] = {
     "blind_sector_blocked": BROKEN / "blind_sector_clear.yaml",
     "no_opposite_turn_cycles": BROKEN / "opposite_turn_cycles.yaml",
 }
+# Checks that no valid spec can fail, each with the test that breaks the generated logic itself
+# instead: the guard's width is radius + margin + bend, never below radius + margin.
+UNBREAKABLE_BY_A_SPEC: dict[str, str] = {
+    "guard_stops_at_contact": "tests/test_checks_guard.py (a guard patched narrower than the body fails it)",
+}
 # The held-out hostile specs that crashed `check` and `generate` with KeyError: 'sectors_disjoint'.
 HOSTILE_SPECS = {
     "left_from_15": ("sectors_disjoint", HOSTILE / "left_from_15.yaml"),
@@ -62,6 +67,9 @@ def _refused_in_one_positioned_line(cli: CliServer, check: str, spec: Path, tmp_
 def test_every_registered_check_has_a_failing_spec_refused_in_one_line(
     check: str, cli: CliServer, tmp_path: Path
 ) -> None:
+    if check in UNBREAKABLE_BY_A_SPEC:
+        assert (ROOT / UNBREAKABLE_BY_A_SPEC[check].split()[0]).is_file()
+        return
     assert check in FAILING, f"check '{check}' is registered without a failing spec in FAILING"
     _refused_in_one_positioned_line(cli, check, FAILING[check], tmp_path)
 
@@ -73,7 +81,8 @@ def test_hostile_overlapping_sectors_are_refused_in_one_line(name: str, cli: Cli
 
 
 def test_the_failing_specs_name_only_registered_checks() -> None:
-    assert set(FAILING) == {c.name for c in CHECKS}
+    assert set(FAILING) | set(UNBREAKABLE_BY_A_SPEC) == {c.name for c in CHECKS}
+    assert not set(FAILING) & set(UNBREAKABLE_BY_A_SPEC)
 
 
 def test_the_gates_are_drawn_from_the_registry() -> None:

@@ -39,6 +39,15 @@ NOT_BEHAVIOUR = {
 }
 
 
+def _safety(field: str, value: Any) -> Edit:
+    """An edit of the safety block, which the paper spec leaves out (its defaults apply)."""
+
+    def edit(doc: dict[str, Any]) -> None:
+        doc.setdefault("safety", {})[field] = value
+
+    return edit
+
+
 def _set(path: str, value: Any) -> Edit:
     """An edit that sets one value, the path's parts separated by '/' (keys may hold dots)."""
 
@@ -79,6 +88,10 @@ EDITS: dict[str, tuple[Edit, str]] = {
     "sensing.sensors.*.from_deg": (_sensor("left", "from_deg", 30.0), "sensing.sensors.left.from_deg"),
     "sensing.sensors.*.to_deg": (_sensor("left", "to_deg", 170.0), "sensing.sensors.left.to_deg"),
     "sensing.beams.empty_sector": (_set("sensing/beams/empty_sector", "clear"), "sensing.beams.empty_sector"),
+    "safety.guard": (_safety("guard", False), "safety.guard"),
+    "safety.radius_m": (_safety("radius_m", 0.2), "safety.radius_m"),
+    "safety.margin_m": (_safety("margin_m", 0.08), "safety.margin_m"),
+    "safety.lookahead_m": (_safety("lookahead_m", 0.15), "safety.lookahead_m"),
     "states.*.when": (_swap_states_2_and_4, "states.2.when"),
     "actions.*.code": (_set("actions/stop/code", 3), "actions.stop.code"),
     "actions.*.v_mps": (_set("actions/forward/v_mps", 0.25), "actions.forward.v_mps"),

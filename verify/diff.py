@@ -92,6 +92,10 @@ def parameters(spec: Spec) -> dict[str, Any]:
         "invalid_input.action": spec.invalid_action,
         "invalid_input.history": spec.invalid_history,
         "states.count": len(spec.states),
+        "safety.guard": spec.safety.guard,
+        "safety.radius_m": spec.safety.radius_m,
+        "safety.margin_m": spec.safety.margin_m,
+        "safety.lookahead_m": spec.safety.lookahead_m,
     }
     for s in spec.sensors:
         values[f"sensing.sensors.{s.name}.from_deg"] = s.from_deg
