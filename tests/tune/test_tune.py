@@ -242,7 +242,8 @@ def test_small_tune_best_checks_and_generates(tmp_path: Path) -> None:
     assert set(result["holdout"]) == {"paper", "best"} and "best_train_minus_holdout" in result["gap"]
     assert (out / "progress.png").stat().st_size > 0
     review_md = (out / "review" / "review.md").read_text(encoding="utf-8")  # the real `wallspec review`
-    assert review_md.splitlines()[0].split(":")[0].strip("# *") in ("better", "worse", "not exercised", "no significant change")
+    verdicts = ("better", "worse", "not exercised", "no significant change")
+    assert review_md.splitlines()[0].split(":")[0].strip("# *") in verdicts
     assert {"review.html", "review.json", "review.lcov"} <= {p.name for p in (out / "review").iterdir()}
     assert all(r.passed for r in run_checks(load(out / "best.yaml")))
     assert run_cli("check", str(out / "best.yaml")).returncode == 0

@@ -116,7 +116,7 @@ def parameters_not_exercised(
     records: list[dict[str, Any]], specs: tuple[Spec, Spec], diff: SpecDiff
 ) -> list[dict[str, str]]:
     """Changed parameters that took effect in no run, each with why: an action's values take
-    effect when that action decides a scan, the motion block's when its follow action does,
+    effect when that action decides a scan, the motion and safety blocks' when the follow action does,
     invalid_input's never in simulation; the rest (sensing, states, counter, initial) at
     every scan, so any run exercises them."""
     decided = _decided(records, specs)
@@ -128,7 +128,7 @@ def parameters_not_exercised(
             silent.append({"name": change.name, "reason": NEVER_SIMULATED})
         elif block == "actions" and (action := rest.partition(".")[0]) not in decided:
             silent.append({"name": change.name, "reason": f"no run decided '{action}'"})
-        elif block == "motion" and not follow & decided:
+        elif block in ("motion", "safety") and not follow & decided:  # the guard acts on the forward command
             why = f"no run decided the follow action {', '.join(sorted(follow))}"
             silent.append({"name": change.name, "reason": why})
     return silent
