@@ -73,3 +73,42 @@ class SpecError(Exception):
         self.problems = ordered
         self.omitted = omitted  # further problems that were counted but not collected
         super().__init__("\n".join(str(p) for p in ordered))
+
+
+class Refusal(Exception):
+    """Any layer's refusal of bad input or an impossible request: what is wrong, how to fix it,
+    and where when there is a place (``file``, with ``line``/``col`` when known).
+
+    The CLI renders it once, as ``[where: ]what — fix`` on stderr and as the JSON envelope's
+    error; no layer packs the fix into the message text."""
+
+    def __init__(
+        self, what: str, fix: str, *, file: str | None = None, line: int | None = None, col: int | None = None
+    ) -> None:
+        self.what = printable(what, MAX_WHAT)
+        self.fix = printable(fix, MAX_FIX)
+        self.file = file
+        self.line = line
+        self.col = col
+        super().__init__(str(self))
+
+    @property
+    def where(self) -> str:
+        if self.file is None:
+            return ""
+        return f"{printable(self.file)}:{self.line}:{self.col}" if self.line is not None else printable(self.file)
+
+    def __str__(self) -> str:
+        return f"{self.where}: {self.what} — {self.fix}" if self.where else f"{self.what} — {self.fix}"
+
+    def __reduce__(self) -> tuple[object, ...]:
+        # Pickled across process and Dask workers with its fields, not a re-parsed string.
+        return (_refusal, (type(self), self.what, self.fix, self.file, self.line, self.col))
+
+
+def _refusal(
+    cls: type[Refusal], what: str, fix: str, file: str | None, line: int | None, col: int | None
+) -> Refusal:
+    error = cls.__new__(cls)
+    Refusal.__init__(error, what, fix, file=file, line=line, col=col)
+    return error
