@@ -57,6 +57,19 @@ class Combination:
 
 
 @dataclass(frozen=True)
+class CounterMove:
+    """How fx moves after a step whose previous state is ``k1``: by ``move``, unless fx is at the
+    bound ``stop`` ("MAX" or "MIN"; None when it does not move), where a wrapping counter becomes
+    ``at_stop``, the other bound. A k1 that moves nothing has 0 -> 0 + 0, so one formula serves all."""
+
+    k1: int
+    state: str
+    move: int
+    stop: str | None
+    at_stop: str | None
+
+
+@dataclass(frozen=True)
 class View:
     spec: Spec
     generator: str
@@ -66,6 +79,7 @@ class View:
     code_min: int
     invalid_origin: str
     counter_origin: str
+    counter_moves: tuple[CounterMove, ...]
 
     @property
     def n(self) -> int:
@@ -103,6 +117,14 @@ def build(spec: Spec) -> View:
         k = classify(spec, flags)
         combos.append(Combination(index, flags, k, spec.state(k).name, _line(spec, spec.state(k).location.line)))
     invalid = spec.locations["invalid_input"]
+    moves = []
+    for st in spec.states:
+        if st.id in spec.counter.increment_when_k1:
+            moves.append(CounterMove(st.id, st.name, 1, "MAX", "MIN"))
+        elif st.id in spec.counter.decrement_when_k1:
+            moves.append(CounterMove(st.id, st.name, -1, "MIN", "MAX"))
+        else:
+            moves.append(CounterMove(st.id, st.name, 0, None, None))
     return View(
         spec=spec,
         generator=GENERATOR,
@@ -112,4 +134,5 @@ def build(spec: Spec) -> View:
         code_min=min(a.code for a in spec.actions),
         invalid_origin=_line(spec, invalid.line),
         counter_origin=_line(spec, spec.counter.location.line),
+        counter_moves=tuple(moves),
     )
