@@ -20,6 +20,9 @@ from functools import cache
 from pathlib import Path
 from typing import Any, Literal
 
+from wallspec.codegen.build import cache_dir
+from wallspec.codegen.load import load_target
+from wallspec.codegen.targets import Target
 from wallspec.codegen.writer import write_tree
 from wallspec.sim.controllers import TargetController, controller, follow_distance, robot_from_spec
 from wallspec.sim.executor import open_executor
@@ -34,8 +37,7 @@ from wallspec.sim.survey import RoomRun, room_run, summarize
 from wallspec.sim.world import World, dump_world
 from wallspec.spec import Spec, load
 from wallspec.spec.jsonable import finite
-from wallspec.spec.project import build_dir, generated_dir
-from wallspec.verify.targets import Target, load_target
+from wallspec.spec.project import generated_dir
 
 Plots = Literal["none", "failed", "all"]
 PLOTS: tuple[Plots, ...] = ("none", "failed", "all")
@@ -209,7 +211,7 @@ def run_campaign(
         raise ValueError(f"plots {plots!r}: use one of {', '.join(PLOTS)}")
     spec = load(spec_path)
     generated = generated_dir(spec_path) if generated is None else generated  # the spec's project's
-    build = build_dir(spec_path) if build is None else build
+    build = cache_dir(spec_path) if build is None else build
     for impl in impls:  # build the native targets once, before the workers start
         if impl != FOLLOWER:
             controller(impl, spec, generated, build)

@@ -1,7 +1,7 @@
 """Controllers for the closed loop, from a spec and any of its implementations.
 
 Perception, decision and velocity command all come from the chosen target (reference, python,
-c or rust) through verify.targets: the simulator runs what the firmware runs. The robot's
+c or rust) through wallspec.codegen's targets: the simulator runs what the firmware runs. The robot's
 sectors and threshold come from the spec only for fault injection and metrics.
 """
 
@@ -10,10 +10,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+from wallspec.codegen.c.target import NativeController
+from wallspec.codegen.load import load_target
+from wallspec.codegen.targets import PerceptTuple, Stepper, Target
 from wallspec.sim.geometry import FloatArray
 from wallspec.spec.model import Spec
 from wallspec.spec.semantics import milli16
-from wallspec.verify.targets import NativeController, PerceptTuple, Stepper, Target, load_target
 
 from .robot import DEFAULT_ROBOT_RADIUS_M, RobotConfig, Sector, composed_tick
 

@@ -2,9 +2,9 @@
 ``lidar_cast.c``, the ray caster called once per scan through ctypes (cast + noise in one
 call), and ``physics_hold.c``, the physics hold between two scans (:mod:`sim.physics`).
 
-The library is compiled on first use into a cache directory (``$WALLSPEC_CACHE_DIR``, else
-``$XDG_CACHE_HOME/wallspec``, else ``~/.cache/wallspec``) under a name derived from the source
-and the flags, written atomically so parallel processes share it.  Without a working compiler
+The library is compiled on first use into the build cache (:mod:`wallspec.codegen.build`:
+``$WALLSPEC_CACHE_DIR``, else the installed package's project's ``build/``) under a key over the
+sources, the compiler and the flags, written atomically so parallel processes share it.  Without a working compiler
 :func:`native_library` returns None and the simulator keeps the numpy caster
 (:class:`sim.lidar.RayCaster`), which stays the reference the compiled one is tested against.
 """
@@ -13,16 +13,14 @@ from __future__ import annotations
 
 import ctypes
 import functools
-import hashlib
-import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
+from wallspec.codegen.build import BuildError, c_library, cache_dir
 from wallspec.sim.geometry import FloatArray
-from wallspec.verify.targets import BuildError, c_compiler, compile_library
 
 Float32Array = NDArray[np.float32]
 
@@ -32,14 +30,6 @@ if TYPE_CHECKING:
 SOURCES = (Path(__file__).with_name("lidar_cast.c"), Path(__file__).with_name("physics_hold.c"))
 # -ffp-contract=off: no fused multiply-adds, so every product rounds as numpy's does.
 FLAGS = ("-std=c99", "-O2", "-ffp-contract=off", "-Wall", "-Wextra", "-Werror", "-pedantic", "-shared", "-fPIC")
-
-
-def cache_dir() -> Path:
-    explicit = os.environ.get("WALLSPEC_CACHE_DIR")
-    if explicit:
-        return Path(explicit)
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    return (Path(xdg) if xdg else Path.home() / ".cache") / "wallspec"
 
 
 class _Caster(ctypes.Structure):
@@ -65,18 +55,11 @@ class _Caster(ctypes.Structure):
     ]
 
 
-def build_library(out_dir: Path) -> Path:
-    """Compile the sources into ``out_dir`` (cached by sources, compiler and flags); raises
-    BuildError when the compiler is missing or fails, OSError when ``out_dir`` is not writable."""
-    key = hashlib.sha256(b"".join(s.read_bytes() for s in SOURCES) + " ".join((c_compiler(), *FLAGS)).encode())
-    return compile_library(SOURCES, out_dir / f"libsimnative-{key.hexdigest()[:16]}.so", FLAGS)
-
-
 @functools.cache
 def native_library() -> ctypes.CDLL | None:
     """The loaded library, or None when it cannot be built here."""
     try:
-        lib = ctypes.CDLL(str(build_library(cache_dir())))
+        lib = ctypes.CDLL(str(c_library("simnative", SOURCES, FLAGS, cache_dir())))
     except (OSError, BuildError):
         return None
     fn = lib.ls_scan

@@ -22,11 +22,11 @@ from hypothesis import strategies as st
 
 from tests.conftest import PAPER, ROOT, run_cli
 from tests.support.cli_server import CliServer
+from wallspec.codegen.build import C_FLAGS  # -std=c99 -Wall -Wextra -Werror -pedantic
 from wallspec.codegen.view import comment_text
 from wallspec.spec import Spec, SpecError, load
 from wallspec.spec.errors import printable
 from wallspec.spec.yamlsafe import MAX_BYTES
-from wallspec.verify.targets import C_FLAGS  # -std=c99 -Wall -Wextra -Werror -pedantic
 
 BAD = ROOT / "tests" / "bad_specs"
 TEXT_OK = BAD / "text_ok"

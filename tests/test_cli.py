@@ -20,10 +20,10 @@ import pytest
 from tests.conftest import PAPER, ROOT, WALLSPEC, run_cli
 from tests.support.cli_server import CliServer
 from wallspec import __version__
+from wallspec.codegen.targets import IMPLEMENTATIONS
 from wallspec.commands.sim import Impl
 from wallspec.sim.follower import IMPL as FOLLOWER
 from wallspec.sim.world import builtin_world_names
-from wallspec.verify.targets import IMPLEMENTATIONS
 
 POSITIONED = re.compile(r"^[^\s:]+:\d+:\d+: .+ — .+$")
 SCHEMA = json.loads((ROOT / "spec" / "output.schema.json").read_text())

@@ -20,18 +20,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from tests.conftest import PAPER, ROOT
+from wallspec.codegen.build import C_FLAGS, SANITIZE
+from wallspec.codegen.c.target import NativeLibrary
+from wallspec.codegen.load import load_target
+from wallspec.codegen.python.target import PythonModule
+from wallspec.codegen.rust.target import cargo_target_dir
+from wallspec.codegen.targets import IMPLEMENTATIONS, Target
 from wallspec.spec import Spec, semantics
 from wallspec.verify.conformance import c_header, read_vectors, run_vectors
-from wallspec.verify.targets import (
-    C_FLAGS,
-    IMPLEMENTATIONS,
-    SANITIZE,
-    NativeLibrary,
-    PythonModule,
-    Target,
-    cargo_target_dir,
-    load_target,
-)
 
 GENERATED = ROOT / "generated"
 BUILD = ROOT / "build"
@@ -312,8 +308,8 @@ def test_vectors_cover_the_perception_edge_cases(vectors: dict[str, Any]) -> Non
 @settings(max_examples=300, deadline=None)
 @given(ranges=st.lists(st.floats(allow_nan=True, allow_infinity=True, width=64), max_size=40))
 def test_the_harness_conversion_is_the_reference_one(ranges: list[float]) -> None:
+    from wallspec.codegen.c.target import range_codes
     from wallspec.spec import semantics
-    from wallspec.verify.targets import range_codes
 
     edges = [0.0004999, 0.0005, 65.5344999, 65.5345, 65.535, 5e-324, -5e-324]
     values = ranges + edges

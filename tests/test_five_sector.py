@@ -16,14 +16,15 @@ from hypothesis import strategies as st
 
 from tests.conftest import PAPER, ROOT
 from tests.support.compile import missing_compilers
+from wallspec.codegen.c.target import NativeLibrary, build_c
 from wallspec.codegen.generate import render_all
+from wallspec.codegen.python.target import PythonModule, load_python
 from wallspec.sim.controllers import controller, robot_from_spec
 from wallspec.sim.run import simulate
 from wallspec.sim.world import builtin_world
 from wallspec.spec import Spec, SpecError, load, semantics
 from wallspec.verify.checks import run_checks
 from wallspec.verify.conformance import run_vectors
-from wallspec.verify.targets import NativeLibrary, PythonModule, build_c, load_python
 
 FIVE = ROOT / "spec" / "five_sector.yaml"
 GENERATOR = ROOT / "scripts" / "derive_sectors.py"

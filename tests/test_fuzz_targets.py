@@ -16,9 +16,11 @@ from pathlib import Path
 import pytest
 
 from tests.conftest import ROOT
+from wallspec.codegen.build import C_FLAGS, SANITIZE
+from wallspec.codegen.load import load_target
+from wallspec.codegen.targets import IMPLEMENTATIONS, Target
 from wallspec.spec import Spec
 from wallspec.spec.semantics import Controller, decide, resolve
-from wallspec.verify.targets import C_FLAGS, IMPLEMENTATIONS, SANITIZE, Target, load_target
 
 GENERATED = ROOT / "generated"
 BUILD = ROOT / "build"

@@ -14,10 +14,12 @@ import pytest
 from tests.conftest import ROOT
 from tests.support.compile import compile_errors, missing_compilers
 from tests.support.specgen import general, one_state, write
+from wallspec.codegen.c.target import NativeLibrary, build_c
 from wallspec.codegen.generate import render_all
+from wallspec.codegen.python.target import PythonModule, load_python
+from wallspec.codegen.rust.target import build_rust
 from wallspec.spec import Spec, load
 from wallspec.verify.conformance import run_vectors
-from wallspec.verify.targets import NativeLibrary, PythonModule, build_c, build_rust, load_python
 
 BUILD = ROOT / "build" / "generality"
 # Seven sensors (a 128 x 128 table) once: each of its cases costs as much as all of 1..5.

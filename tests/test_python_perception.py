@@ -16,8 +16,8 @@ from hypothesis import strategies as st
 
 from tests.conftest import PAPER, ROOT
 from wallspec.codegen.generate import render_all
+from wallspec.codegen.python.target import load_python
 from wallspec.spec import Spec, load, semantics
-from wallspec.verify.targets import load_python
 
 SPECS = {"paper": PAPER, "five_sector": ROOT / "spec" / "five_sector.yaml"}
 

@@ -112,8 +112,8 @@ def test_the_ros_2_node_runs_on_the_generated_python_api(monkeypatch: pytest.Mon
     import sys
     import types
 
+    from wallspec.codegen.python.target import load_python
     from wallspec.spec import load
-    from wallspec.verify.targets import load_python
 
     wallfollow = load_python(load(ROOT / "spec" / "wall_following.yaml"), ROOT / "generated")
     section = README[README.index("### In a ROS 2 node (Python)") :]  # docs/abi.md

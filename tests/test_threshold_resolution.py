@@ -12,11 +12,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from tests.conftest import PAPER
+from wallspec.codegen.build import C_FLAGS
 from wallspec.codegen.c import emit
 from wallspec.codegen.view import build
 from wallspec.spec import SpecError, load
 from wallspec.spec.semantics import milli
-from wallspec.verify.targets import C_FLAGS
 
 WRITTEN = "  threshold_m: 0.7 "
 LINE = 1 + PAPER.read_text(encoding="utf-8").splitlines().index(

@@ -13,10 +13,10 @@ from hypothesis import strategies as st
 
 from tests.conftest import ROOT
 from tests.support.specgen import general, write
+from wallspec.codegen.python.target import load_python
 from wallspec.codegen.vectors import run_sequence, vectors
 from wallspec.spec import Spec, load
 from wallspec.spec.semantics import Controller
-from wallspec.verify.targets import load_python
 
 _SPECS: dict[tuple[int, bool], Spec] = {}
 

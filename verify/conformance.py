@@ -8,9 +8,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from wallspec.codegen.targets import Target
 from wallspec.codegen.vectors import expand
-
-from .targets import Target
 
 
 @dataclass(frozen=True)

@@ -10,20 +10,21 @@ from pathlib import Path
 from .. import motion_view, package_version
 from ..render import environment
 from ..view import View
+from . import abi
 
 _ENV = environment(Path(__file__).parent)
-_FX_TYPES = {8: ("int8_t", "uint8_t"), 16: ("int16_t", "uint16_t"), 32: ("int32_t", "uint32_t")}
 
 
 def emit(view: View) -> dict[str, str]:
     """Relative path -> text of every C file."""
     counter = view.spec.counter
     width, bits = counter.width_bits, counter.storage_bits
-    fx_type, ufx_type = _FX_TYPES[bits]
+    fx_type, ufx_type = abi.FX_TYPES[bits]
     full = width == bits  # the store cannot hold a value outside the counter's range
     context = {
         "v": view,
         "m": motion_view.build(view.spec),
+        "abi": abi.describe(view.spec),
         "p": view.spec.c_prefix,
         "P": view.spec.c_prefix.upper(),
         "guard": f"{view.spec.name.upper()}_H",

@@ -60,10 +60,11 @@ sys.path.insert(0, str(ROOT))
 
 from tests.support.floods import FLOODS  # noqa: E402
 from tests.support.specgen import synthetic, write  # noqa: E402
+from wallspec.codegen.python.target import load_python  # noqa: E402
+from wallspec.codegen.rust.target import build_rust  # noqa: E402
 from wallspec.spec import SpecError, load  # noqa: E402
 from wallspec.verify.checks import run_checks  # noqa: E402
 from wallspec.verify.firmware import run_firmware, toolchain_missing  # noqa: E402
-from wallspec.verify.targets import build_rust, load_python  # noqa: E402
 
 GENERATED = ROOT / "generated"
 BUILD = ROOT / "build"

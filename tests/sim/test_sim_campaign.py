@@ -8,10 +8,11 @@ from typing import Any
 import pytest
 
 from tests.conftest import PAPER, ROOT, run_cli
+from wallspec.codegen.load import load_target
+from wallspec.codegen.targets import Target
 from wallspec.sim import campaign
 from wallspec.sim.campaign import Faults, Job, run_campaign
 from wallspec.spec import Spec, load
-from wallspec.verify.targets import Target, load_target
 
 
 def test_by_default_failures_are_saved_without_plots(tmp_path: Path) -> None:
@@ -192,7 +193,7 @@ def test_a_mount_point_or_an_unusable_name_is_refused_before_any_room_runs(
 
 
 def test_a_missing_compiler_is_a_build_error_with_its_fix(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
-    from wallspec.verify.targets import BuildError, compile_library
+    from wallspec.codegen.build import BuildError, compile_library
 
     monkeypatch.setenv("CC", str(tmp_path / "no-cc"))
     source = tmp_path / "x.c"

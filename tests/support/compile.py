@@ -8,7 +8,7 @@ import shutil
 import subprocess
 from pathlib import Path
 
-from wallspec.verify.targets import C_FLAGS  # -std=c99 -Wall -Wextra -Werror -pedantic
+from wallspec.codegen.build import C_FLAGS  # -std=c99 -Wall -Wextra -Werror -pedantic
 
 WARNINGS = [f for f in C_FLAGS if not f.startswith("-std=")]
 DIALECTS: dict[str, list[str]] = {

@@ -77,10 +77,10 @@ def run_campaign_command(
     executor: str | None,
     as_json: bool = False,
 ) -> None:
+    from wallspec.codegen.build import BuildError
     from wallspec.sim.campaign import run_campaign
     from wallspec.sim.executor import ExecutorUnreachable
     from wallspec.spec.jsonable import finite
-    from wallspec.verify.targets import BuildError
 
     from .common import emit, envelope, writes_or_exit
 

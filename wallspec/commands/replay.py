@@ -96,13 +96,13 @@ def replay(
     Exit 0 when every recorded command agrees (or none is recorded), 1 when some disagree,
     2 on bad input (no bag, a file that is no bag, a damaged bag, a missing topic, a topic of
     the wrong type, a /tf_static with no chain to the lidar or a tilted one)."""
+    from wallspec.codegen.build import BuildError
     from wallspec.codegen.writer import write_tree
     from wallspec.sim.controllers import controller, declared_motions
     from wallspec.sim.mount import Mount, MountError, mount_from_tf
     from wallspec.sim.replay import ReplayError, SectorStepper, render_files, summary
     from wallspec.sim.replay import replay as run_replay
     from wallspec.sim.rosbag_io import BagError, read_bag
-    from wallspec.verify.targets import BuildError
 
     from .common import out_dir_or_exit
 

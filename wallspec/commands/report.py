@@ -8,10 +8,11 @@ from typing import Annotated
 
 import typer
 
+from wallspec.codegen.build import cache_dir
 from wallspec.console import err, out, problem
 from wallspec.sim.robot import MAX_LAP_TIME_S
 from wallspec.spec.loader import display_path
-from wallspec.spec.project import build_dir, generated_dir
+from wallspec.spec.project import generated_dir
 
 from .common import DEFAULT_SPEC_PATH, SpecArg, load_or_exit, out_dir_or_exit, refuse, writes_or_exit
 
@@ -47,7 +48,7 @@ def report(
 
     z3.set_param("ctrl_c", False)  # Ctrl-C is the user's: exit 130, never a failed proof
     generated = Path(display_path(generated_dir(model.path)))  # the spec's project's, shown as before
-    options = Options(generated=generated, build=build_dir(model.path), worlds=chosen, max_time_s=max_time)
+    options = Options(generated=generated, build=cache_dir(model.path), worlds=chosen, max_time_s=max_time)
     with Progress(
         SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(), console=err, transient=False
     ) as bar:

@@ -12,9 +12,10 @@ from typing import Annotated
 
 import typer
 
+from wallspec.codegen.build import cache_dir
 from wallspec.console import out, progress_bar
 from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, MAX_LAP_TIME_S
-from wallspec.spec.project import build_dir, generated_dir
+from wallspec.spec.project import generated_dir
 
 from .campaign import faults_or_exit
 from .common import emit, envelope, load_or_exit, refuse, refuse_build, wellformed_or_exit, writes_or_exit
@@ -45,12 +46,12 @@ def review(
     lap outcome with McNemar's test, why each failed run failed, the flipped worlds.
     Exit 0 no regression, 1 a regression, 2 bad input, 3 a changed entry that no run
     exercised (the review cannot judge the edit)."""
+    from wallspec.codegen.build import BuildError
     from wallspec.review.collect import collect
     from wallspec.review.render import verdict_line, write
     from wallspec.review.runs import Place
     from wallspec.review.source import SourceError, spec_file
     from wallspec.sim.world import builtin_world_names
-    from wallspec.verify.targets import BuildError
 
     from .common import out_dir_or_exit
 
@@ -97,7 +98,7 @@ def review(
                     max_time_s=max_time,
                     out_dir=out_dir,
                     generated=generated_dir(specs[1].path),  # NEW's project's
-                    build=build_dir(specs[1].path),
+                    build=cache_dir(specs[1].path),
                     progress=lambda done, _total: bar.update(task, completed=done),
                     follower=follower,
                 )

@@ -18,10 +18,10 @@ from .common import DEFAULT_SPEC_PATH, load_or_exit, refuse, refuse_build
 from .sim import Impl
 
 if TYPE_CHECKING:
+    from wallspec.codegen.targets import Target
     from wallspec.sim.replay import ScanStepper
     from wallspec.sim.run import ProgressFn, RunResult, SimConfig
     from wallspec.sim.world import World
-    from wallspec.verify.targets import Target
 
 #: Seconds `sim --ros` waits for a controller to appear on the graph.
 CONTROLLER_WAIT_S = 60.0
@@ -82,9 +82,10 @@ def ros(
 
 def stepper_or_exit(impl: str, model: Spec) -> ScanStepper:
     """The named implementation's generated perception, step and command, built if need be."""
+    from wallspec.codegen.build import BuildError
+    from wallspec.codegen.targets import IMPLEMENTATIONS
     from wallspec.sim.controllers import controller
     from wallspec.sim.replay import SectorStepper
-    from wallspec.verify.targets import IMPLEMENTATIONS, BuildError
 
     if impl not in IMPLEMENTATIONS:
         refuse(f"parameter impl {impl!r}: no such implementation", f"use one of {', '.join(IMPLEMENTATIONS)}")
@@ -106,9 +107,10 @@ def simulate_over_ros(
     progress: ProgressFn,
 ) -> RunResult:
     """One run of ``world`` whose controller is whatever answers on /cmd_vel."""
+    from wallspec.codegen.build import BuildError
+    from wallspec.codegen.load import load_target
     from wallspec.ros.graph import GraphError, joined
     from wallspec.ros.robot import RosTimeout
-    from wallspec.verify.targets import BuildError, load_target
 
     try:
         judge = load_target("python", model)  # k of each scan, for the run's log: the generated perception

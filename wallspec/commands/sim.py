@@ -12,11 +12,11 @@ import typer
 from rich.progress import Progress, TaskID
 from rich.table import Table
 
+from wallspec.codegen.targets import IMPLEMENTATIONS
 from wallspec.console import out, progress_bar
 from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, MAX_LAP_TIME_S
 from wallspec.sim.world import builtin_world_names
 from wallspec.spec import Spec
-from wallspec.verify.targets import IMPLEMENTATIONS
 
 from .campaign import MAX_ROOMS, campaign_out_or_exit, executor_or_exit, faults_or_exit, run_campaign_command
 from .common import DEFAULT_SPEC_PATH, emit, envelope, load_or_exit, readable_file_or_exit, refuse, refuse_build
@@ -96,12 +96,12 @@ def sim(
     --all or by default), with the given faults; exit 1 on any collision or disagreement.
     With --ros: the robot on a ROS 2 graph, driven by whatever answers on /cmd_vel (e.g.
     `wallspec ros`); lockstep unless --real-time."""
+    from wallspec.codegen.build import BuildError
     from wallspec.sim.controllers import controller, robot_from_spec
     from wallspec.sim.follower import ACTIONS as FOLLOWER_ACTIONS
     from wallspec.sim.follower import IMPL as FOLLOWER
     from wallspec.sim.follower import WallFollower, follower_from_spec
     from wallspec.sim.run import simulate
-    from wallspec.verify.targets import BuildError
 
     if spec_opt is not None and spec != DEFAULT_SPEC_PATH and spec_opt != spec:
         refuse(f"two specs given: {spec} and --spec {spec_opt}", "give the spec once, as SPEC")

@@ -20,7 +20,9 @@ from pathlib import Path
 from typing import Any
 
 from wallspec.codegen import GENERATOR
+from wallspec.codegen.build import BuildError
 from wallspec.codegen.generate import render_all
+from wallspec.codegen.load import generated_for, load_target
 from wallspec.codegen.vectors import expand, vectors
 from wallspec.codegen.writer import stale
 from wallspec.review.cells import Cell, from_rows, grid, lcov
@@ -32,7 +34,6 @@ from wallspec.spec.loader import display_path
 from wallspec.spec.project import DEFAULT_SPEC, name_in_project
 from wallspec.verify.checks import PASSING, run_checks
 from wallspec.verify.conformance import run_vectors
-from wallspec.verify.targets import BuildError, generated_for, load_target
 
 LAP_IMPLS = ("python", "c", "rust")
 CONFORMANCE_IMPLS = ("reference", "python", "c", "rust")

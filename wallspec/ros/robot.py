@@ -39,6 +39,8 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 from visualization_msgs.msg import Marker, MarkerArray
 
+from wallspec.codegen.c.target import range_codes
+from wallspec.codegen.targets import Target
 from wallspec.ros.graph import COMMAND_QOS, LATCHED_QOS, command_of, stamp
 from wallspec.sim.geometry import FloatArray
 from wallspec.sim.lidar import LidarConfig
@@ -47,7 +49,6 @@ from wallspec.sim.rosbag_io import Command
 from wallspec.sim.run import ScanSample
 from wallspec.sim.world import WALL_RADIUS_M, World
 from wallspec.spec import semantics
-from wallspec.verify.targets import Target, range_codes
 
 ODOM_FRAME = "odom"
 ROBOT_FRAME = "base_link"

@@ -19,6 +19,7 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from wallspec.codegen.c.target import NativeLibrary, transient_c_target
 from wallspec.review.cells import fired
 from wallspec.sim.campaign import Faults, spec_ceiling
 from wallspec.sim.controllers import TargetController, robot_from_spec
@@ -27,7 +28,6 @@ from wallspec.sim.rooms import random_room_info
 from wallspec.sim.run import RunResult, simulate
 from wallspec.spec.model import Spec
 from wallspec.spec.semantics import valid_state
-from wallspec.verify.targets import NativeLibrary, transient_c_target
 
 from .space import trace_code
 

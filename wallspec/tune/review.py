@@ -6,13 +6,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from wallspec.codegen.build import cache_dir
 from wallspec.review.collect import collect
 from wallspec.review.render import write
 from wallspec.review.runs import Place
 from wallspec.sim.campaign import Faults
 from wallspec.sim.executor import Executor
 from wallspec.spec import load
-from wallspec.spec.project import build_dir, generated_dir
+from wallspec.spec.project import generated_dir
 
 
 def review(
@@ -36,7 +37,7 @@ def review(
         max_time_s=max_time_s,
         out_dir=out / "review",
         generated=generated_dir(spec_path),
-        build=build_dir(spec_path),
+        build=cache_dir(spec_path),
         executor=executor,
     )
     return write(result, out / "review")[0]

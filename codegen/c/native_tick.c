@@ -4,7 +4,7 @@
  * both behind the pinned C ABI): the float scan's millimetre codes, then <prefix>_perceive_ex,
  * <prefix>_step and <prefix>_command of the target.  The target's functions are reached through
  * pointers, so one build serves every spec.  The only arithmetic here is the float -> code
- * conversion of verify/targets.py's range_codes, in the same order (built with
+ * conversion of codegen/c/target.py's range_codes, in the same order (built with
  * -ffp-contract=off, so r * 1000 + 0.5 rounds twice, as numpy does).
  */
 #include <math.h>
