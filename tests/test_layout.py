@@ -1,11 +1,14 @@
 """One import identity per module: the design's folders (spec/, codegen/, verify/, sim/) are mapped
-into wallspec by pyproject.toml, not linked, and a second name for them is refused."""
+into wallspec by pyproject.toml, not linked, and a second name for them is refused. The import
+graph follows the data: building and loading a target is codegen's, never verify's."""
 
 from __future__ import annotations
 
+import ast
 import subprocess
 import sys
 import tomllib
+from collections.abc import Iterator
 from importlib import import_module
 from pathlib import Path
 
@@ -67,3 +70,73 @@ def test_a_folder_imported_under_a_second_name_is_refused(folder: str) -> None:
         f"ImportError: {folder}: this folder is the package wallspec.{folder} — import wallspec.{folder} instead"
         " (install the checkout with `pip install -e .`, as `make` does)"
     )
+
+
+# The layers that run targets: they build and load them through codegen, as the data flows.
+RUNNERS = ("sim", "wallspec/tune", "wallspec/commands", "wallspec/ros", "wallspec/report", "wallspec/review")
+# Where building and loading live: the cache and compiler, the protocols, load-by-name, and each
+# language's target.py beside its emitter.
+BUILD_AND_LOAD = ("codegen/build.py", "codegen/targets.py", "codegen/load.py", "codegen/*/target.py")
+
+
+def module_of(path: Path) -> str:
+    """The dotted import name of a file under a mapped folder."""
+    relative = path.relative_to(ROOT)
+    package = next(p for p, folder in PACKAGE_DIRS.items() if relative.parts[0] == folder)
+    parts = relative.with_suffix("").parts[1:]
+    return ".".join((package, *(parts[:-1] if parts[-1] == "__init__" else parts)))
+
+
+def imported(path: Path) -> Iterator[tuple[str, str | None]]:
+    """(module, name) of every import in a file, relative ones resolved; name is None for ``import m``."""
+    here = module_of(path).split(".")
+    if path.name != "__init__.py":
+        here = here[:-1]
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            yield from ((alias.name, None) for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            base = here[: len(here) - node.level + 1] if node.level else []
+            module = ".".join([*base, *([node.module] if node.module else [])])
+            yield from ((module, alias.name) for alias in node.names)
+
+
+def defined_names(path: Path) -> set[str]:
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    return {n.name for n in tree.body if isinstance(n, ast.FunctionDef | ast.ClassDef)}
+
+
+def build_and_load_names() -> set[str]:
+    return {name for glob in BUILD_AND_LOAD for path in ROOT.glob(glob) for name in defined_names(path)}
+
+
+def test_the_build_and_load_modules_are_found() -> None:
+    names = build_and_load_names()
+    assert {"load_target", "build_c", "build_rust", "load_python", "NativeLibrary", "BuildError", "Target"} <= names
+
+
+def test_verify_defines_no_build_or_load_code() -> None:
+    """Building and loading sit beside the emitters; verify only checks what they give."""
+    names = build_and_load_names()
+    again = {f"{p.relative_to(ROOT)}: {n}" for p in (ROOT / "verify").rglob("*.py") for n in defined_names(p) & names}
+    assert again == set()
+
+
+def test_the_runners_build_and_load_targets_through_codegen_not_verify() -> None:
+    names = build_and_load_names()
+    through_verify = sorted(
+        f"{path.relative_to(ROOT)}: from {module} import {name}"
+        for layer in RUNNERS
+        for path in (ROOT / layer).rglob("*.py")
+        for module, name in imported(path)
+        if module.startswith("wallspec.verify")
+        and (module == "wallspec.verify.targets" or name in names)
+    )
+    assert through_verify == []
+    assert {
+        module
+        for layer in RUNNERS
+        for path in (ROOT / layer).rglob("*.py")
+        for module, _name in imported(path)
+        if module.startswith("wallspec.codegen.")
+    } >= {"wallspec.codegen.load", "wallspec.codegen.targets", "wallspec.codegen.build"}

@@ -10,7 +10,7 @@ from typing import Any
 import pytest
 from junitparser import JUnitXml
 
-from tests.conftest import FIXTURES, PAPER, run_cli
+from tests.conftest import FIXTURES, PAPER, ROOT, run_cli
 from wallspec.spec import load
 from wallspec.verify.checks import CHECKS
 
@@ -104,7 +104,7 @@ def test_bad_options_exit_2(tmp_path: Path, bad: tuple[str, str]) -> None:
 def test_report_never_overwrites_a_generated_tree(tmp_path: Path) -> None:
     import shutil
 
-    target = shutil.copytree(Path("generated"), tmp_path / "gen")
+    target = shutil.copytree(ROOT / "generated", tmp_path / "gen")
     before = sorted(p.relative_to(target).as_posix() for p in target.rglob("*"))
     result = run_cli("report", "--out", str(target), *FAST)
     assert result.returncode == 2 and "is a generated tree" in result.stderr
