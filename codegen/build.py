@@ -22,6 +22,9 @@ from wallspec.spec.project import DEFAULT_SPEC, build_dir
 
 C_FLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
 SANITIZE = ("-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer")
+# A host library whose float arithmetic rounds as numpy's: no fused multiply-adds, so every
+# product rounds (the per-scan tick and the simulator's loops).
+NUMPY_EXACT_FLAGS = (*C_FLAGS, "-O2", "-ffp-contract=off", "-shared", "-fPIC")
 CACHE_ENV = "WALLSPEC_CACHE_DIR"
 
 

@@ -3,10 +3,11 @@
 call), and ``physics_hold.c``, the physics hold between two scans (:mod:`sim.physics`).
 
 The library is compiled on first use into the build cache (:mod:`wallspec.codegen.build`:
-``$WALLSPEC_CACHE_DIR``, else the installed package's project's ``build/``) under a key over the
-sources, the compiler and the flags, written atomically so parallel processes share it.  Without a working compiler
-:func:`native_library` returns None and the simulator keeps the numpy caster
-(:class:`sim.lidar.RayCaster`), which stays the reference the compiled one is tested against.
+``$WALLSPEC_CACHE_DIR``, else the installed package's project's ``build/``) under a key over
+the sources, the compiler and the flags, written atomically so parallel processes share it.
+Without a working compiler :func:`native_library` returns None and the simulator keeps the
+numpy caster (:class:`sim.lidar.RayCaster`), which stays the reference the compiled one is
+tested against.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from wallspec.codegen.build import BuildError, c_library, cache_dir
+from wallspec.codegen.build import NUMPY_EXACT_FLAGS, BuildError, c_library, cache_dir
 from wallspec.sim.geometry import FloatArray
 
 Float32Array = NDArray[np.float32]
@@ -28,8 +29,6 @@ if TYPE_CHECKING:
     from wallspec.sim.lidar import RayCaster
 
 SOURCES = (Path(__file__).with_name("lidar_cast.c"), Path(__file__).with_name("physics_hold.c"))
-# -ffp-contract=off: no fused multiply-adds, so every product rounds as numpy's does.
-FLAGS = ("-std=c99", "-O2", "-ffp-contract=off", "-Wall", "-Wextra", "-Werror", "-pedantic", "-shared", "-fPIC")
 
 
 class _Caster(ctypes.Structure):
@@ -59,7 +58,7 @@ class _Caster(ctypes.Structure):
 def native_library() -> ctypes.CDLL | None:
     """The loaded library, or None when it cannot be built here."""
     try:
-        lib = ctypes.CDLL(str(c_library("simnative", SOURCES, FLAGS, cache_dir())))
+        lib = ctypes.CDLL(str(c_library("simnative", SOURCES, NUMPY_EXACT_FLAGS, cache_dir())))
     except (OSError, BuildError):
         return None
     fn = lib.ls_scan

@@ -33,7 +33,12 @@ COMMANDS = {
     "diff": ("diff", PAPER, CURRENT_ONLY, "--json"),
     "sim --world": ("sim", "--world", "simple_room", "--impl", "c", "--max-time", "60", "--json"),
     "review": ("review", PAPER, CURRENT_ONLY, "--rooms", "0", "--worlds", "corners", "--max-time", "60", "--json"),
+    "sim --campaign": ("sim", "--campaign", "1", "--impl", "c", "--max-time", "30", "--executor", "local", "--json"),
+    "sim --campaign of a spec without its generated tree": (
+        "sim", "--campaign", "1", "--impl", "rust", "--spec", CURRENT_ONLY, "--max-time", "30", "--json",
+    ),
 }
+WRITES_OUT = ("review", "--campaign")
 
 
 def comparable(text: str) -> Any:
@@ -61,7 +66,7 @@ def test_a_command_gives_the_same_result_from_any_directory(
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
     outs = [tmp_path / "out-root", tmp_path / "out-elsewhere"]
-    extra = [("--out", str(out)) if args[0] == "review" else () for out in outs]
+    extra = [("--out", str(out)) if any(a in WRITES_OUT for a in args) else () for out in outs]
     here = cli.run(*args, *extra[0], cwd=ROOT)
     there = cli.run(*args, *extra[1], cwd=elsewhere)
     assert "Traceback" not in here.stderr + there.stderr

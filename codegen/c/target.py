@@ -16,13 +16,12 @@ import numpy.typing as npt
 from wallspec.spec import semantics
 from wallspec.spec.model import Spec
 
-from ..build import C_FLAGS, SANITIZE, BuildError, c_library
+from ..build import C_FLAGS, NUMPY_EXACT_FLAGS, SANITIZE, BuildError, c_library
 from ..targets import PerceptTuple, Stepper
 from ..view import build as build_view
 from . import abi, emit
 
 TICK_SOURCE = Path(__file__).with_name("native_tick.c")
-TICK_FLAGS = (*C_FLAGS, "-O2", "-ffp-contract=off", "-shared", "-fPIC")
 
 _SCALARS: dict[str, Any] = {
     "void": None,
@@ -245,7 +244,7 @@ def build_c(spec: Spec, generated: Path, build: Path, sanitize: bool = False) ->
 
 def build_tick(build: Path) -> Path:
     """Compile native_tick.c into the cache ``build``."""
-    return c_library("nativetick", [TICK_SOURCE], TICK_FLAGS, build)
+    return c_library("nativetick", [TICK_SOURCE], NUMPY_EXACT_FLAGS, build)
 
 
 def load_c(spec: Spec, generated: Path, build: Path, sanitize: bool = False) -> NativeLibrary:

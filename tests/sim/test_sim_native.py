@@ -1,5 +1,5 @@
 """The compiled per-scan paths equal the Python ones they replace, bit for bit: the physics hold
-(physics_hold.c) and a native target's one-call tick (verify/native_tick.c)."""
+(physics_hold.c) and a native target's one-call tick (codegen/c/native_tick.c)."""
 
 from __future__ import annotations
 
