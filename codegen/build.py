@@ -4,7 +4,7 @@ per-scan tick, the simulator's hot loops) and the key each is stored under.
 The cache is ``$WALLSPEC_CACHE_DIR`` when set, else the ``build/`` folder of the spec's project
 (:func:`wallspec.spec.project.build_dir`; with no spec, the installed package's project). A
 library's file name carries a key over everything that changes it: the sources' bytes, the
-tool's resolved path and its ``--version``, the flags and the target, so one cache serves any
+tool's path and its ``--version``, the flags and the target, so one cache serves any
 number of specs, compilers and sanitizer settings side by side."""
 
 from __future__ import annotations
@@ -47,22 +47,22 @@ def c_compiler() -> str:
 
 
 def tool_identity(tool: str) -> str:
-    """The resolved path of ``tool`` and what its ``--version`` prints: part of every cache key,
-    so a library built by another compiler (or another release of it) is never reused."""
+    """Where ``tool`` is found and what its ``--version`` prints: part of every cache key, so a
+    library built by another compiler (or another release of it) is never reused. Run by the
+    path found, not the link's target: rustup's cargo and rustc are links to one binary."""
     path = shutil.which(tool)
     if path is None:
         raise BuildError(f"{tool}: cannot run it (No such file or directory)", _install_fix(tool))
-    resolved = os.path.realpath(path)
-    return _identity(resolved, os.stat(resolved).st_mtime_ns)
+    return _identity(os.path.abspath(path), os.stat(path).st_mtime_ns)
 
 
 @functools.cache
-def _identity(resolved: str, _mtime_ns: int) -> str:  # the mtime: a tool upgraded in place is a new one
+def _identity(path: str, _mtime_ns: int) -> str:  # the mtime: a tool upgraded in place is a new one
     try:
-        done = subprocess.run([resolved, "--version"], capture_output=True, text=True, check=False, timeout=60)
+        done = subprocess.run([path, "--version"], capture_output=True, text=True, check=False, timeout=60)
     except (OSError, subprocess.TimeoutExpired) as e:
-        raise BuildError(f"{resolved}: cannot run it ({e})", _install_fix(resolved)) from e
-    return f"{resolved}\n{done.stdout}"
+        raise BuildError(f"{path}: cannot run it ({e})", _install_fix(path)) from e
+    return f"{path} ({os.path.realpath(path)})\n{done.stdout}"
 
 
 def cache_key(sources: Sequence[Path], *settings: str) -> str:

@@ -22,7 +22,7 @@ CURRENT_ONLY = str(ROOT / "spec" / "current_only.yaml")
 MIRROR_BROKEN = str(FIXTURES / "broken" / "mirror_broken.yaml")
 # Measured, not computed: they differ from run to run wherever they are run.
 WALL_CLOCK = re.compile(r"\b\d+\.\d{3}\b")
-WALL_CLOCK_KEYS = re.compile(r"seconds|wall_time_s|real_time_factor|time_\w+_s|elapsed\w*")
+WALL_CLOCK_KEYS = re.compile(r"seconds|wall_time_s|(median_)?real_time_factor|time_\w+_s|elapsed\w*")
 
 COMMANDS = {
     "check": ("check",),
