@@ -31,7 +31,8 @@ def generated_dir(spec_path: str | Path) -> Path:
 
 
 def build_dir(spec_path: str | Path) -> Path:
-    """The default build folder of a spec: ``build/`` in its project."""
+    """``build/`` in the spec's project: where the build cache is unless ``$WALLSPEC_CACHE_DIR``
+    names one (wallspec.codegen.build.cache_dir)."""
     return project_dir(spec_path) / "build"
 
 

@@ -43,6 +43,8 @@ def test_the_wheel_has_only_the_wallspec_import_name(tmp_path: Path) -> None:
     for package in ("spec", "codegen", "verify", "sim", "commands", "report"):
         assert f"wallspec/{package}/__init__.py" in names
     assert {"wallspec/spec/schema.json", "wallspec/spec/output.schema.json"} <= set(names)
+    # the C a loaded target is driven through, beside the emitter: built from the installed package
+    assert "wallspec/codegen/c/native_tick.c" in names
 
     # Installed, it runs from a folder holding a spec/ package of its own, which it ignores.
     target = tmp_path / "site"
