@@ -19,6 +19,8 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
+from wallspec.spec.errors import Refusal
+
 MANIFEST = "MANIFEST"
 _RENAME_EXCHANGE = 2
 _AT_FDCWD = -100
@@ -124,13 +126,8 @@ def _fsync_write(path: Path, data: bytes) -> None:
         os.fsync(f.fileno())
 
 
-class Refused(Exception):
+class Refused(Refusal):
     """The output directory is not one this writer may replace; nothing was written."""
-
-    def __init__(self, what: str, fix: str) -> None:
-        super().__init__(f"{what} — {fix}")
-        self.what = what
-        self.fix = fix
 
 
 def _check_target(out: Path, manifest_owner: bool) -> None:

@@ -33,6 +33,7 @@ from wallspec.sim.run import Blind, RunResult, SimConfig, coverage_reach, simula
 from wallspec.sim.survey import RoomRun, room_run, summarize
 from wallspec.sim.world import World, dump_world
 from wallspec.spec import Spec, load
+from wallspec.spec.errors import Refusal
 from wallspec.spec.jsonable import finite
 from wallspec.spec.project import build_dir, generated_dir
 from wallspec.verify.targets import Target, load_target
@@ -63,6 +64,10 @@ def not_written_by_a_campaign(out_dir: Path) -> list[str]:
     return found
 
 
+class FaultError(Refusal, ValueError):
+    """A sensor fault outside what the simulator models (a ValueError too, as a bad value)."""
+
+
 @dataclass(frozen=True)
 class Faults:
     """The sensor faults of a run: by default the simulator's ordinary lidar imperfections."""
@@ -74,11 +79,11 @@ class Faults:
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.noise_std_m <= 0.05:
-            raise ValueError(f"noise {self.noise_std_m} m: use 0 to 0.05 m (sigma)")
+            raise FaultError(f"--noise {self.noise_std_m} m", "use 0 to 0.05 m (sigma)")
         if not 0.0 <= self.dropout <= 0.5:
-            raise ValueError(f"dropout {self.dropout}: use a fraction from 0 to 0.5")
+            raise FaultError(f"--dropout {self.dropout}", "use a fraction from 0 to 0.5")
         if self.latency_scans not in (0, 1, 2):
-            raise ValueError(f"latency {self.latency_scans}: use 0, 1 or 2 scans")
+            raise FaultError(f"--latency {self.latency_scans}", "use 0, 1 or 2 scans")
 
     def config(self, seed: int) -> SimConfig:
         blind = Blind(self.blind_sector, at_s=10.0 + (seed * 7919) % 60) if self.blind_sector else None

@@ -19,6 +19,8 @@ from concurrent.futures import Future, ProcessPoolExecutor
 from types import TracebackType
 from typing import Any, Protocol, Self, TypeVar
 
+from wallspec.spec.errors import Refusal
+
 T = TypeVar("T")
 R = TypeVar("R")
 
@@ -123,25 +125,25 @@ class DaskExecutor(_Closing):
         self._client.close()
 
 
-class ExecutorUnreachable(OSError):
+class ExecutorUnreachable(Refusal):
     """No Dask scheduler answers at the address given."""
 
 
 def parse_address(address: str | None) -> str | None:
-    """None for the local pool, else a scheduler address; raises ValueError with the fix."""
+    """None for the local pool, else a scheduler address; refuses anything else."""
     if address is None or address in ("", "local"):
         return None
     if address.startswith(DASK_SCHEMES) and ":" in address.split("://", 1)[1]:
         return address
-    raise ValueError(
-        f"--executor {address}: not an executor — use 'local' or a Dask scheduler address such as tcp://HOST:8786"
+    raise Refusal(
+        f"--executor {address}: not an executor", "use 'local' or a Dask scheduler address such as tcp://HOST:8786"
     )
 
 
 def open_executor(address: str | None = None, workers: int | None = None) -> LocalExecutor | DaskExecutor:
     """The executor for ``--executor``: local (default) or a Dask scheduler address.
 
-    Raises ValueError for a malformed address and ExecutorUnreachable when no scheduler answers.
+    Refuses a malformed address, and raises ExecutorUnreachable when no scheduler answers.
     """
     where = parse_address(address)
     if where is None:
@@ -150,5 +152,5 @@ def open_executor(address: str | None = None, workers: int | None = None) -> Loc
         return DaskExecutor(where)
     except (OSError, TimeoutError) as e:
         raise ExecutorUnreachable(
-            f"--executor {where}: no Dask scheduler answers ({e}) — start one with `dask scheduler`"
+            f"--executor {where}: no Dask scheduler answers ({e})", "start one with `dask scheduler`"
         ) from e

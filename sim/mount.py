@@ -16,12 +16,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wallspec.spec.errors import Refusal
+
 #: A laser frame tilted more than this from the base frame's plane is refused.
 MAX_TILT_DEG = 10.0
 
 
-class MountError(Exception):
-    """One line: what is wrong with the mounting and how to fix it."""
+class MountError(Refusal):
+    """What is wrong with the lidar's mounting, and how to fix it."""
 
 
 @dataclass(frozen=True)
@@ -55,7 +57,7 @@ def _matrix(q: tuple[float, float, float, float]) -> np.ndarray:
     x, y, z, w = q
     norm = math.sqrt(x * x + y * y + z * z + w * w)
     if not math.isfinite(norm) or norm == 0.0:
-        raise MountError(f"/tf_static holds the rotation {q}, which is no quaternion — fix the transform")
+        raise MountError(f"/tf_static holds the rotation {q}, which is no quaternion", "fix the transform")
     x, y, z, w = x / norm, y / norm, z / norm, w / norm
     return np.array(
         [
@@ -79,7 +81,8 @@ def mount_from_tf(transforms: Iterable[FrameTransform], base_frame: str, laser_f
         if edge is None or frame in seen:
             raise MountError(
                 f"/tf_static has the laser frame {laser} but no chain of transforms to {base} (it stops at "
-                f"{frame}) — name the robot's frame with --base-frame, or give the yaw with --mount-yaw DEG"
+                f"{frame})",
+                "name the robot's frame with --base-frame, or give the yaw with --mount-yaw DEG",
             )
         seen.add(frame)
         rotation = _matrix(edge.rotation) @ rotation
@@ -88,6 +91,7 @@ def mount_from_tf(transforms: Iterable[FrameTransform], base_frame: str, laser_f
     if tilt > MAX_TILT_DEG:
         raise MountError(
             f"/tf_static: the laser frame {laser} is tilted {tilt:.0f}° out of {base}'s plane, more than "
-            f"{MAX_TILT_DEG:.0f}° — replay takes a lidar mounted level; give --mount-yaw DEG to override /tf_static"
+            f"{MAX_TILT_DEG:.0f}°",
+            "replay takes a lidar mounted level; give --mount-yaw DEG to override /tf_static",
         )
     return Mount(math.atan2(rotation[1, 0], rotation[0, 0]), "/tf_static")

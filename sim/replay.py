@@ -34,6 +34,7 @@ from wallspec.sim.controllers import TargetController
 from wallspec.sim.geometry import FloatArray
 from wallspec.sim.rosbag_io import Command, Recording
 from wallspec.sim.run import actions_digest
+from wallspec.spec.errors import Refusal
 from wallspec.spec.jsonable import finite
 
 IntArray = NDArray[np.int64]
@@ -43,8 +44,8 @@ STILL_MPS = 1e-3
 STILL_RADPS = 1e-3
 
 
-class ReplayError(Exception):
-    """A scan the rule base cannot be run on; one line, what and how to fix it."""
+class ReplayError(Refusal):
+    """A scan the rule base cannot be run on."""
 
 
 @dataclass(frozen=True)
@@ -78,7 +79,7 @@ class SectorStepper:
         try:
             percept = ctl.perceive(ranges, angle_min, angle_increment)
         except ValueError as e:  # C and Rust take the beam count as a uint16
-            raise ReplayError(f"{e} — replay it with --impl python, whose perception takes any length") from None
+            raise ReplayError(str(e), "replay it with --impl python, whose perception takes any length") from None
         action = ctl.step(percept[0])
         v, omega = ctl.command(action, percept)
         return ScanDecision(percept[0], k1, fx, action, v, omega)

@@ -28,6 +28,7 @@ from rosbags.typesys import Stores, get_typestore
 
 from wallspec.sim.geometry import FloatArray
 from wallspec.sim.mount import FrameTransform
+from wallspec.spec.errors import Refusal
 
 SCAN_TYPE = "sensor_msgs/msg/LaserScan"
 COMMAND_TYPES = ("geometry_msgs/msg/Twist", "geometry_msgs/msg/TwistStamped")
@@ -42,8 +43,8 @@ _DAMAGE: tuple[type[Exception], ...] = (AnyReaderError, McapError, sqlite3.Error
 _DAMAGE += (ValueError, KeyError, IndexError, AssertionError)
 
 
-class BagError(Exception):
-    """One line: what is wrong with the bag and how to fix it."""
+class BagError(Refusal):
+    """What is wrong with the bag (at its path, when the error knows it) and how to fix it."""
 
 
 @dataclass(frozen=True)
@@ -86,7 +87,7 @@ class _Source(Protocol):
 def read_bag(path: Path, scan_topic: str, command_topic: str | None) -> Recording:
     """All scans on ``scan_topic`` and, when the bag has it, all commands on ``command_topic``."""
     if not path.exists():
-        raise BagError(f"{path}: no such file or directory — {_NOT_A_BAG}")
+        raise BagError("no such file or directory", _NOT_A_BAG, file=str(path))
     if path.is_file():
         _bag_file_or_raise(path)
     opener = _mcap_file if path.is_file() and path.suffix == ".mcap" else _rosbags
@@ -105,9 +106,10 @@ def read_bag(path: Path, scan_topic: str, command_topic: str | None) -> Recordin
         raise
     except _DAMAGE as e:
         detail = str(e).splitlines()[0] if str(e) else type(e).__name__
-        raise BagError(f"{path}: not a readable bag ({detail}) — it is damaged or truncated; record it again") from None
+        raise BagError(f"not a readable bag ({detail})", "it is damaged or truncated; record it again",
+                       file=str(path)) from None
     if not scans:
-        raise BagError(f"{path}: topic {scan_topic} holds no messages — record a run with lidar scans")
+        raise BagError(f"topic {scan_topic} holds no messages", "record a run with lidar scans", file=str(path))
     t0 = scans[0].t_s
     return Recording(
         path,
@@ -124,13 +126,15 @@ def _bag_file_or_raise(path: Path) -> None:
         with path.open("rb") as f:
             head = f.read(max(len(m) for m in _MAGIC.values()))
     except OSError as e:
-        raise BagError(f"{path}: cannot read the file ({e.strerror}) — check the path and its permissions") from None
+        raise BagError(f"cannot read the file ({e.strerror})", "check the path and its permissions",
+                       file=str(path)) from None
     kinds = [suffix for suffix, magic in _MAGIC.items() if head.startswith(magic)]
     if not kinds:
-        raise BagError(f"{path}: not a bag (neither an MCAP nor a ROS 1 bag file) — {_NOT_A_BAG}")
+        raise BagError("not a bag (neither an MCAP nor a ROS 1 bag file)", _NOT_A_BAG, file=str(path))
     (kind,) = kinds
     if path.suffix != kind:  # each kind is opened by its suffix
-        raise BagError(f"{path}: {_KIND[kind]} whose name does not end in {kind} — rename it {path.stem}{kind}")
+        raise BagError(f"{_KIND[kind]} whose name does not end in {kind}", f"rename it {path.stem}{kind}",
+                       file=str(path))
 
 
 @dataclass
@@ -161,7 +165,7 @@ class _McapSource:
     def messages(self, topic: str) -> Iterator[tuple[float, Any]]:
         for schema, channel, message in self.reader.iter_messages(topics=[topic]):
             if channel.message_encoding != "cdr" or schema is None:
-                raise BagError(f"{topic} is {channel.message_encoding}-encoded, not ROS 2 CDR — record it as ROS 2")
+                raise BagError(f"{topic} is {channel.message_encoding}-encoded, not ROS 2 CDR", "record it as ROS 2")
             yield message.log_time * 1e-9, _ROS2.deserialize_cdr(message.data, schema.name)
 
 
@@ -178,10 +182,11 @@ def _mcap_file(path: Path) -> Iterator[_Source]:
 def _require(path: Path, topics: dict[str, str], topic: str, types: tuple[str, ...], option: str) -> None:
     if topic not in topics:
         listing = ", ".join(f"{name} ({kind})" for name, kind in sorted(topics.items())) or "none"
-        raise BagError(f"{path}: no topic {topic} — pick one with {option}; the bag has: {listing}")
+        raise BagError(f"no topic {topic}", f"pick one with {option}; the bag has: {listing}", file=str(path))
     if topics[topic] not in types:
         wanted = " or ".join(types)
-        raise BagError(f"{path}: topic {topic} is {topics[topic]}, not {wanted} — pick another with {option}")
+        raise BagError(f"topic {topic} is {topics[topic]}, not {wanted}", f"pick another with {option}",
+                       file=str(path))
 
 
 def _scan(t_s: float, msg: Any, frames: list[str]) -> Scan:

@@ -43,7 +43,7 @@ from wallspec.sim.geometry import (
 )
 from wallspec.sim.robot import DEFAULT_ROBOT_RADIUS_M
 from wallspec.spec import yamlsafe
-from wallspec.spec.errors import Location, Problem, SpecError
+from wallspec.spec.errors import Refusal, SpecError
 from wallspec.spec.validation import Placed, placed_errors
 from wallspec.spec.yamlsafe import Positions
 
@@ -55,14 +55,9 @@ WORLDS_DIR = Path(__file__).with_name("worlds")
 _MIN_EDGE_M = 1e-6
 
 
-class WorldError(ValueError):
-    """An invalid world.  ``str(err)`` is one line: ``file:line:col: what — how to fix``."""
-
-    def __init__(self, source: str, line: int, col: int, what: str, fix: str) -> None:
-        problem = Problem(Location(source, line, col), what, fix)  # escaped onto one short line
-        self.source, self.line, self.col = source, line, col
-        self.what, self.fix = problem.what, problem.fix
-        super().__init__(str(problem))
+class WorldError(Refusal):
+    """An invalid world, at its file, line and column.  ``str(err)`` is one line:
+    ``file:line:col: what — how to fix``."""
 
 
 @dataclass(frozen=True)
@@ -124,7 +119,7 @@ class _Marks:
 
     def error(self, loc: Sequence[int | str], what: str, fix: str, *, key: bool = False) -> WorldError:
         line, col = self.at(loc, key=key)
-        return WorldError(self.source, line, col, what, fix)
+        return WorldError(what, fix, file=self.source, line=line, col=col)
 
 
 # --------------------------------------------------------------------------------------------
@@ -182,7 +177,7 @@ def _pydantic_error(err: ValidationError, data: Any, marks: _Marks) -> WorldErro
 
     first = min(placed_errors(err, data, marks.positions), key=order)
     what, fix = _worded(first.path, first.err)
-    return WorldError(marks.source, first.where.line, first.where.col, what, fix)
+    return WorldError(what, fix, file=marks.source, line=first.where.line, col=first.where.col)
 
 
 def _worded(loc: _Loc, e: Any) -> tuple[str, str]:
@@ -392,8 +387,7 @@ def _parse(raw: bytes, source: str, robot_radius_m: float) -> World:
     try:
         document = yamlsafe.parse(raw, source, example="sim/worlds/simple_room.yaml")
     except SpecError as e:  # the reader's problems, in the world's error type
-        first = e.problems[0]
-        raise WorldError(source, first.location.line, first.location.col, first.what, first.fix) from None
+        raise _reader_problem(e, source) from None
     marks = _Marks(source, document.positions)
     data = document.data
     if not isinstance(data, dict):
@@ -415,9 +409,14 @@ def load_world(path: str | Path, *, robot_radius_m: float = DEFAULT_ROBOT_RADIUS
     try:
         raw = yamlsafe.read_capped(p, str(p))
     except SpecError as e:
-        first = e.problems[0]
-        raise WorldError(str(p), first.location.line, first.location.col, first.what, first.fix) from None
+        raise _reader_problem(e, str(p)) from None
     return _parse(raw, str(p), robot_radius_m)
+
+
+def _reader_problem(error: SpecError, source: str) -> WorldError:
+    """The shared YAML reader's first problem, in the world's error type."""
+    first = error.problems[0]
+    return WorldError(first.what, first.fix, file=source, line=first.location.line, col=first.location.col)
 
 
 def builtin_world_names() -> tuple[str, ...]:

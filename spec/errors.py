@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import re
 import unicodedata
 from dataclasses import dataclass
+from typing import Self, TypeVar
 
 # A message quotes spec text, which may hold anything; these caps keep a problem on one
 # short line (the CLI never wraps a problem, so a long one would run off an editor's pane).
@@ -33,6 +35,16 @@ def _escape(ch: str) -> str:
         return _NAMED_ESCAPES[ch]
     code = ord(ch)
     return f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}" if code < 0x10000 else f"\\U{code:08x}"
+
+
+def first_error_line(output: str) -> str:
+    """The line of a tool's output (a compiler's, cargo's) worth quoting in a one-line refusal:
+    the first that says error, else the last one; a leading directory of its path is dropped."""
+    lines = [line.strip() for line in output.splitlines() if line.strip()]
+    if not lines:
+        return "no output"
+    line = next((line for line in lines if "error" in line.lower()), lines[-1])
+    return re.sub(r"^[^\s:]*/", "", line)
 
 
 @dataclass(frozen=True)
@@ -101,14 +113,26 @@ class Refusal(Exception):
     def __str__(self) -> str:
         return f"{self.where}: {self.what} — {self.fix}" if self.where else f"{self.what} — {self.fix}"
 
+    def within(self, context: str = "", *, file: str | None = None) -> Self:
+        """This refusal as a caller that knows more says it: ``context`` (say, which target failed
+        to build) before what, and ``file`` as the place when it has none of its own."""
+        what = f"{context}: {self.what}" if context else self.what
+        wider = _refusal(type(self), what, self.fix, self.file if self.file is not None else file, self.line, self.col)
+        wider.__dict__.update({k: v for k, v in self.__dict__.items() if k not in _FIELDS})
+        return wider
+
     def __reduce__(self) -> tuple[object, ...]:
-        # Pickled across process and Dask workers with its fields, not a re-parsed string.
-        return (_refusal, (type(self), self.what, self.fix, self.file, self.line, self.col))
+        # Pickled across process and Dask workers with its fields, not a re-parsed string; a
+        # subclass's own attributes travel as the state.
+        fields = (type(self), self.what, self.fix, self.file, self.line, self.col)
+        return (_refusal, fields, {k: v for k, v in self.__dict__.items() if k not in _FIELDS})
 
 
-def _refusal(
-    cls: type[Refusal], what: str, fix: str, file: str | None, line: int | None, col: int | None
-) -> Refusal:
+_FIELDS = ("what", "fix", "file", "line", "col")
+R = TypeVar("R", bound=Refusal)
+
+
+def _refusal(cls: type[R], what: str, fix: str, file: str | None, line: int | None, col: int | None) -> R:
     error = cls.__new__(cls)
     Refusal.__init__(error, what, fix, file=file, line=line, col=col)
     return error

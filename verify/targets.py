@@ -23,6 +23,7 @@ import numpy as np
 import numpy.typing as npt
 
 from wallspec.spec import semantics
+from wallspec.spec.errors import Refusal, first_error_line
 from wallspec.spec.model import Spec
 from wallspec.spec.project import build_dir, generated_dir
 
@@ -31,8 +32,8 @@ SANITIZE = ("-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-o
 C_FLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
 
 
-class BuildError(Exception):
-    """A generated target failed to build; the message carries the compiler's output."""
+class BuildError(Refusal):
+    """A generated target that does not build or load: the tool's first error line, and the fix."""
 
 
 PerceptTuple = tuple[int, ...]
@@ -342,7 +343,8 @@ class NativeLibrary:
         self.fn("perceive_ex")(buf, n, angle_min_mdeg, angle_increment_mdeg, ctypes.byref(out))
         k = int(self.fn("perceive")(buf, n, angle_min_mdeg, angle_increment_mdeg))
         if k != out.k:
-            raise BuildError(f"{self.name}: {self._prefix}_perceive gave k={k} but _perceive_ex k={out.k}")
+            raise BuildError(f"{self.name}: {self._prefix}_perceive gave k={k} but _perceive_ex k={out.k}",
+                             "generate the target again (`wallspec generate`); if it stays, the generator is wrong")
         return tuple(int(getattr(out, field[0])) for field in out._fields_)
 
     def perceive_scan(self, ranges_m: Iterable[float], angle_min: float, angle_increment: float) -> PerceptTuple:
@@ -386,10 +388,12 @@ def _run(cmd: Sequence[str], cwd: Path | None = None, env: dict[str, str] | None
         proc = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, check=False)
     except (FileNotFoundError, PermissionError) as e:  # no such tool: a build error, not a write error
         raise BuildError(
-            f"{cmd[0]}: cannot run it ({e.strerror}) — install it (scripts/setup-system), or set CC to a C compiler"
+            f"{cmd[0]}: cannot run it ({e.strerror})", "install it (scripts/setup-system), or set CC to a C compiler"
         ) from e
     if proc.returncode != 0:
-        raise BuildError(f"{' '.join(cmd)} failed:\n{proc.stdout}{proc.stderr}".strip())
+        said = first_error_line(proc.stdout + proc.stderr)
+        raise BuildError(f"{cmd[0]} failed (exit {proc.returncode}): {said}",
+                         "fix what it names, in the generated code or the toolchain")
 
 
 def c_compiler() -> str:
@@ -439,7 +443,7 @@ def build_rust(spec: Spec, generated: Path, build: Path) -> Path:
     its sources, so a process never dlopens a stale library of the same path."""
     crate = generated / "rust"
     if shutil.which("cargo") is None:
-        raise BuildError("cargo is not installed — install Rust 1.78 or newer (scripts/setup-system, or rustup)")
+        raise BuildError("cargo is not installed", "install Rust 1.78 or newer (scripts/setup-system, or rustup)")
     sources = [crate / "Cargo.toml", crate / "src" / "lib.rs", crate / "cdylib" / "Cargo.toml"]
     out = build / f"lib{spec.name}-rust-{_digest(sources)}.so"
     if not out.exists():
@@ -460,7 +464,7 @@ def load_python(spec: Spec, generated: Path) -> ModuleType:
         return sys.modules[unique]
     loader_spec = importlib.util.spec_from_file_location(unique, init)
     if loader_spec is None or loader_spec.loader is None:
-        raise BuildError(f"cannot import {init}")
+        raise BuildError(f"cannot import {init}", "generate the Python target again (`wallspec generate`)")
     module = importlib.util.module_from_spec(loader_spec)
     sys.modules[unique] = module
     loader_spec.loader.exec_module(module)

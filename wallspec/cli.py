@@ -13,7 +13,7 @@ from typer._click.exceptions import ClickException, UsageError  # typer's own cl
 
 from wallspec import __version__
 from wallspec.commands import check, diff, generate, replay, report, review, ros, sim, table, tune, world
-from wallspec.commands.common import emit, error_json
+from wallspec.commands.common import emit, error_json, rendering_refusals
 from wallspec.console import problem
 
 # Adding a command is one line here: its name and the function typer turns into it.
@@ -39,7 +39,7 @@ app = typer.Typer(
     "generate C, Python and Rust from it, and simulate it.",
 )
 for name, command in COMMANDS.items():
-    app.command(name)(command)
+    app.command(name)(rendering_refusals(command))  # a Refusal from any layer: one line, exit 2
 
 
 def _version(value: bool) -> None:

@@ -143,14 +143,17 @@ def test_an_unreachable_scheduler_is_not_called_a_write_error(
     import typer
 
     from wallspec.commands.campaign import run_campaign_command
+    from wallspec.commands.common import rendering_refusals
     from wallspec.sim.executor import ExecutorUnreachable
 
     def unreachable(*_args: Any, **_kwargs: Any) -> None:
-        raise ExecutorUnreachable("--executor tcp://h:1: no Dask scheduler answers (refused) — start one")
+        raise ExecutorUnreachable("--executor tcp://h:1: no Dask scheduler answers (refused)", "start one")
 
     monkeypatch.setattr(campaign, "run_campaign", unreachable)
-    with pytest.raises(typer.Exit) as stop:
-        run_campaign_command(load(PAPER), 1, 0, "c", Faults(), 5.0, tmp_path / "out", "none", "tcp://h:1")
+    with pytest.raises(typer.Exit) as stop:  # rendered as the CLI renders every command's refusals
+        rendering_refusals(run_campaign_command)(
+            load(PAPER), 1, 0, "c", Faults(), 5.0, tmp_path / "out", "none", "tcp://h:1"
+        )
     assert stop.value.exit_code == 2
     err = capsys.readouterr().err  # with the progress bar's last line, when stderr is no terminal
     assert "--executor tcp://h:1: no Dask scheduler answers (refused) — start one\n" in err

@@ -76,7 +76,7 @@ def run_motion_firmware(
     """Build motion_harness + controller for the ATmega2560, run it in simavr, parse the report."""
     simavr = shutil.which("simavr") or shutil.which("run_avr")
     if (reason := runner.toolchain_missing()) is not None or simavr is None:
-        raise FirmwareError(reason or "simavr missing")
+        raise FirmwareError(reason or "simavr missing", runner.INSTALL_AVR)
     workdir.mkdir(parents=True, exist_ok=True)
     (workdir / "motion_fw.h").write_text(motion_header(vectors))
     harness = workdir / "motion_harness.c"
@@ -106,10 +106,10 @@ def run_motion_firmware(
     moves = [f for tag, f in records if tag == "M"]
     if ("D", []) not in records or len(scans) != len(vectors["perceive"]) or len(moves) != len(vectors["command"]):
         raise FirmwareError(
-            f"unexpected harness output: {len(scans)} perception and {len(moves)} command records", output
+            f"unexpected harness output: {len(scans)} perception and {len(moves)} command records", runner.HARNESS_FIX
         )
     if [f[0] for f in scans] != list(range(len(scans))) or [f[0] for f in moves] != list(range(len(moves))):
-        raise FirmwareError("unexpected harness output: records out of order", output)
+        raise FirmwareError("unexpected harness output: records out of order", runner.HARNESS_FIX)
     return MotionFirmwareResult(
         percepts=[f[3:] for f in scans],
         perceive_k=[f[2] for f in scans],

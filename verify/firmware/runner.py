@@ -14,6 +14,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from wallspec.spec.errors import Refusal, first_error_line
+
 __all__ = ["FirmwareError", "FirmwareResult", "run_firmware", "toolchain_missing"]
 
 HARNESS_C = Path(__file__).with_name("harness.c")
@@ -35,7 +37,6 @@ CFLAGS = (
 MAX_VECTOR_BYTES = 60_000
 STEP_CHUNK = 16_384
 COMPILE_TIMEOUT_S = 60.0
-TAIL_LINES = 30
 
 SECTIONS = ("-ffunction-sections", "-fdata-sections")
 # Sections of an AVR object: what occupies flash, and what occupies RAM.
@@ -51,12 +52,12 @@ _ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
 _RECORD = re.compile(r"@([A-Z])((?:[ \t]+-?\d+)*)[ \t]*;")
 
 
-class FirmwareError(RuntimeError):
-    """A compile, simulation or protocol failure; the message ends with the output's tail."""
+class FirmwareError(Refusal):
+    """A compile, simulation or protocol failure, with the tool's first error line when it gave one."""
 
-    def __init__(self, what: str, output: str = "") -> None:
-        tail = "\n".join(_ANSI.sub("", output).strip().splitlines()[-TAIL_LINES:])
-        super().__init__(f"{what}\n--- output (tail) ---\n{tail}" if tail else what)
+
+HARNESS_FIX = "run the firmware in simavr by hand and read what it printed: it crashed, or the harness is stale"
+INSTALL_AVR = "install the AVR toolchain: sudo apt-get install gcc-avr binutils-avr avr-libc simavr"
 
 
 @dataclass(frozen=True)
@@ -87,23 +88,17 @@ def toolchain_missing() -> str | None:
 
 def _run(cmd: Sequence[str | Path], timeout_s: float, what: str) -> subprocess.CompletedProcess[str]:
     argv = [str(c) for c in cmd]
-    shown = " ".join(argv)
     try:
         proc = subprocess.run(argv, capture_output=True, text=True, errors="replace", timeout=timeout_s, check=False)
     except subprocess.TimeoutExpired as exc:
-        out = _text(exc.stderr) + _text(exc.stdout)
-        raise FirmwareError(f"{what} timed out after {timeout_s:g} s: {shown}", out) from exc
+        raise FirmwareError(f"{what} timed out after {timeout_s:g} s ({argv[0]})",
+                            "fix the firmware's endless loop, or give it more time") from exc
     except OSError as exc:
-        raise FirmwareError(f"{what} could not start: {shown}: {exc}") from exc
+        raise FirmwareError(f"{what} could not start: {argv[0]} ({exc.strerror})", INSTALL_AVR) from exc
     if proc.returncode != 0:
-        raise FirmwareError(f"{what} failed (exit {proc.returncode}): {shown}", proc.stderr + proc.stdout)
+        said = first_error_line(_ANSI.sub("", proc.stderr + proc.stdout))
+        raise FirmwareError(f"{what} failed (exit {proc.returncode}): {said}", f"fix what {argv[0]} names") from None
     return proc
-
-
-def _text(data: str | bytes | None) -> str:
-    if data is None:
-        return ""
-    return data.decode(errors="replace") if isinstance(data, bytes) else data
 
 
 def _vectors_header(sequences: Sequence[Sequence[int]]) -> str:
@@ -181,7 +176,7 @@ def _parse(output: str, n_seq: int) -> tuple[dict[str, list[int]], list[list[int
     expected = -1  # steps expected in the open sequence, -1 when none is open
 
     def fail(why: str) -> FirmwareError:
-        return FirmwareError(f"unexpected harness output: {why}", output)
+        return FirmwareError(f"unexpected harness output: {why}", HARNESS_FIX)
 
     for m in _RECORD.finditer(text):
         tag, fields = m.group(1), [int(f) for f in m.group(2).split()]
@@ -224,7 +219,7 @@ def run_firmware(
     """
     simavr = _simavr()
     if (reason := toolchain_missing()) is not None or simavr is None:
-        raise FirmwareError(reason or "simavr missing")
+        raise FirmwareError(reason or "simavr missing", INSTALL_AVR)
     workdir.mkdir(parents=True, exist_ok=True)
     (workdir / "vectors_fw.h").write_text(_vectors_header(sequences))
     # A copy of the harness in workdir: its quoted includes then resolve only to

@@ -12,7 +12,7 @@ from rich.table import Table
 from wallspec.console import out, progress_bar
 from wallspec.spec import Spec
 
-from .common import out_dir_or_exit, refuse, refuse_build
+from .common import building, out_dir_or_exit, refuse
 
 if TYPE_CHECKING:
     from wallspec.sim.campaign import Faults, Plots
@@ -21,26 +21,11 @@ if TYPE_CHECKING:
 def faults_or_exit(model: Spec, noise: float, dropout: float, blind: str, latency: int) -> Faults:
     from wallspec.sim.campaign import Faults
 
-    try:
-        faults = Faults(noise_std_m=noise, dropout=dropout, blind_sector=blind or None, latency_scans=latency)
-    except ValueError as e:
-        what, _, fix = str(e).partition(": use ")
-        refuse(f"--{what}", f"use {fix}" if fix else "see `wallspec sim --help`")
+    faults = Faults(noise_std_m=noise, dropout=dropout, blind_sector=blind or None, latency_scans=latency)
     sensors = [s.name for s in model.sensors]
     if blind and blind not in sensors:
         refuse(f"--blind: no sector '{blind}'", f"use one of {', '.join(sensors)}")
     return faults
-
-
-def executor_or_exit(address: str) -> str | None:
-    """The --executor value: None for the local pool, or a Dask scheduler address."""
-    from wallspec.sim.executor import parse_address
-
-    try:
-        return parse_address(address)
-    except ValueError as e:
-        what, _, fix = str(e).partition(" — ")
-        refuse(what, fix)
 
 
 MAX_ROOMS = 100_000  # a campaign's rows are kept in memory until it ends
@@ -78,35 +63,26 @@ def run_campaign_command(
     as_json: bool = False,
 ) -> None:
     from wallspec.sim.campaign import run_campaign
-    from wallspec.sim.executor import ExecutorUnreachable
     from wallspec.spec.jsonable import finite
-    from wallspec.verify.targets import BuildError
 
     from .common import emit, envelope, writes_or_exit
 
     impls = (impl,) if impl else ("python", "c", "rust")
     with progress_bar("campaign", "{task.completed}/{task.total} runs", quiet=as_json) as bar:
         task = bar.add_task("campaign", total=count * len(impls))
-        try:
-            with writes_or_exit(out_dir):
-                try:
-                    result = run_campaign(
-                        model.path,
-                        impls,
-                        count,
-                        seed,
-                        faults,
-                        max_time_s=max_time,
-                        out_dir=out_dir,
-                        progress=lambda done, _total: bar.update(task, completed=done),
-                        plots=cast("Plots", plots),
-                        executor=executor,
-                    )
-                except ExecutorUnreachable as e:  # not a write error: nothing was written
-                    what, _, fix = str(e).partition(" — ")
-                    refuse(what, fix or "check the address")
-        except BuildError as e:
-            refuse_build(e)
+        with building(), writes_or_exit(out_dir):
+            result = run_campaign(
+                model.path,
+                impls,
+                count,
+                seed,
+                faults,
+                max_time_s=max_time,
+                out_dir=out_dir,
+                progress=lambda done, _total: bar.update(task, completed=done),
+                plots=cast("Plots", plots),
+                executor=executor,
+            )
     ok = result["identical_actions"] and all(t["collisions"] == 0 for t in result["targets"].values())
     if as_json:
         emit(envelope(model, **{k: v for k, v in finite(result).items() if k not in ("spec", "spec_sha256")}))

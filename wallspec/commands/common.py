@@ -3,15 +3,16 @@ the JSON envelope, writing an output tree, and checks run as a user's interrupt 
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import os
 import stat
 import sys
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any, NoReturn
+from typing import TYPE_CHECKING, Annotated, Any, NoReturn, ParamSpec, TypeVar
 
 import typer
 from typer._click.globals import get_current_context  # typer's own click
@@ -19,7 +20,7 @@ from typer._click.globals import get_current_context  # typer's own click
 from wallspec import __version__
 from wallspec.console import problem
 from wallspec.spec import DEFAULT_SPEC, Spec, SpecError, load
-from wallspec.spec.errors import Problem
+from wallspec.spec.errors import Problem, Refusal
 from wallspec.spec.model import Direction
 
 if TYPE_CHECKING:
@@ -63,20 +64,50 @@ def refuse_problems(problems: Sequence[Problem | tuple[dict[str, Any], str]], om
     raise typer.Exit(2)
 
 
+def render(refusal: Refusal) -> NoReturn:
+    """The one way a refusal reaches the user: ``[where: ]what — fix`` on stderr, with --json also
+    the envelope's ``error`` (``file``, ``line``, ``col``, ``message``, ``fix``) on stdout; exit 2."""
+    e = refusal
+    refuse_problems([(error_json(e.file, e.line, e.col, e.what, e.fix), str(e))])
+
+
 def refuse(
     what: str, fix: str, *, file: str | None = None, line: int | None = None, col: int | None = None
 ) -> NoReturn:
-    """Bad input with no problem object: ``[file:line:col: ]what — fix``, exit 2."""
-    where = "" if file is None else f"{file}:{line}:{col}: " if line is not None else f"{file}: "
-    refuse_problems([(error_json(file, line, col, what, fix), f"{where}{what} — {fix}")])
+    """A command's own refusal of bad input: ``[file:line:col: ]what — fix``, exit 2."""
+    render(Refusal(what, fix, file=file, line=line, col=col))
 
 
-def refuse_build(error: Exception, impl: str | None = None) -> NoReturn:
-    """A generated target that does not build: with the build's own fix when it gives one,
-    else the compiler's output, which the message carries."""
-    what, _, fix = str(error).partition(" — ")
-    target = f"{impl}: cannot build the generated target" if impl else "cannot build a generated target"
-    refuse(f"{target}: {what}", fix or "fix what the build output in this message names")
+P = ParamSpec("P")
+R = TypeVar("R")
+
+
+def rendering_refusals(command: Callable[P, R]) -> Callable[P, R]:
+    """``command`` with every Refusal a layer below it raises rendered (``render``), so the
+    command itself lets them propagate; wallspec.cli registers each command this way."""
+
+    @functools.wraps(command)
+    def run(*args: P.args, **kwargs: P.kwargs) -> R:
+        try:
+            return command(*args, **kwargs)
+        except Refusal as e:
+            render(e)
+
+    return run
+
+
+@contextmanager
+def building(impl: str | None = None) -> Iterator[None]:
+    """A block that builds generated targets: a BuildError from it says which target, as
+    ``IMPL: cannot build the generated target: ...`` (``cannot build a generated target`` when
+    the block builds several)."""
+    from wallspec.verify.targets import BuildError
+
+    try:
+        yield
+    except BuildError as e:
+        target = f"{impl}: cannot build the generated target" if impl else "cannot build a generated target"
+        raise e.within(target) from e
 
 
 def readable_file_or_exit(path: Path, what: str = "a spec YAML file") -> None:

@@ -10,7 +10,7 @@ import typer
 
 from wallspec.console import err, out
 
-from .common import DEFAULT_SPEC_PATH, emit, envelope, load_or_exit, refuse, refuse_build, writes_or_exit
+from .common import DEFAULT_SPEC_PATH, building, emit, envelope, load_or_exit, refuse, writes_or_exit
 from .sim import Impl
 
 if TYPE_CHECKING:
@@ -102,7 +102,6 @@ def replay(
     from wallspec.sim.replay import ReplayError, SectorStepper, render_files, summary
     from wallspec.sim.replay import replay as run_replay
     from wallspec.sim.rosbag_io import BagError, read_bag
-    from wallspec.verify.targets import BuildError
 
     from .common import out_dir_or_exit
 
@@ -119,14 +118,12 @@ def replay(
             mount = Mount(math.radians(math.remainder(mount_yaw, 360.0)), "--mount-yaw")  # in [-180, 180]
         else:
             mount = mount_from_tf(recording.static_transforms, base_frame, recording.laser_frame)
-        stepper = SectorStepper(controller(impl, model))  # the generated perception, step and command
+        with building(impl):
+            stepper = SectorStepper(controller(impl, model))  # the generated perception, step and command
         with err.status(f"replay: {len(recording.scans)} scans through {impl}"):
             log = run_replay(recording, stepper, impl, declared_motions(model), names, steered, mount.yaw_rad)
-    except (BagError, ReplayError, MountError) as e:
-        what, _, fix = str(e).partition(" — ")
-        refuse(what.removeprefix(f"{bag}: "), fix or "check the bag with `ros2 bag info`", file=str(bag))
-    except BuildError as e:
-        refuse_build(e, impl)
+    except (BagError, ReplayError, MountError) as e:  # the bag's, its mounting's or a scan's: all at the bag
+        raise e.within(file=str(bag)) from e
     meta: dict[str, Any] = {"bag_path": str(bag), "topic": topic, "cmd_topic": cmd_topic}
     meta["mount"] = {"yaw_deg": round(mount.yaw_deg, 9), "from": mount.source, "laser_frame": recording.laser_frame,
                      "base_frame": base_frame}

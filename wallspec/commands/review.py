@@ -17,7 +17,7 @@ from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, MAX_LAP_TIME_S
 from wallspec.spec.project import build_dir, generated_dir
 
 from .campaign import faults_or_exit
-from .common import emit, envelope, load_or_exit, refuse, refuse_build, wellformed_or_exit, writes_or_exit
+from .common import building, emit, envelope, load_or_exit, refuse, wellformed_or_exit, writes_or_exit
 from .sim import Impl, world_or_exit
 
 EXIT_STATUS = {"worse": 1, "not exercised": 3}  # any other verdict exits 0; 2 is bad input
@@ -48,9 +48,8 @@ def review(
     from wallspec.review.collect import collect
     from wallspec.review.render import verdict_line, write
     from wallspec.review.runs import Place
-    from wallspec.review.source import SourceError, spec_file
+    from wallspec.review.source import spec_file
     from wallspec.sim.world import builtin_world_names
-    from wallspec.verify.targets import BuildError
 
     from .common import out_dir_or_exit
 
@@ -65,11 +64,7 @@ def review(
             refuse(what, fix)
     out_dir_or_exit(out_dir)
     with tempfile.TemporaryDirectory(prefix="wallspec-review-") as scratch:
-        try:
-            paths = [spec_file(arg, Path(scratch) / side) for arg, side in ((old, "old"), (new, "new"))]
-        except SourceError as e:
-            what, _, fix = str(e).partition(" — ")
-            refuse(what, fix or "give a spec file or REV:PATH")
+        paths = [spec_file(arg, Path(scratch) / side) for arg, side in ((old, "old"), (new, "new"))]
         specs = (load_or_exit(paths[0]), load_or_exit(paths[1]))
         wellformed_or_exit(specs)
         faults = faults_or_exit(specs[1], noise, dropout, blind, latency)
@@ -86,7 +81,7 @@ def review(
             refuse("no worlds to run", "give --worlds or --rooms N")
         with progress_bar("review", "{task.completed}/{task.total} worlds x 2 specs", quiet=as_json) as bar:
             task = bar.add_task("review", total=len(places))
-            try:
+            with building(impl):
                 result = collect(
                     specs,
                     (old, new),
@@ -101,8 +96,6 @@ def review(
                     progress=lambda done, _total: bar.update(task, completed=done),
                     follower=follower,
                 )
-            except BuildError as e:
-                refuse_build(e, impl)
             with writes_or_exit(out_dir):
                 written = write(result, out_dir)
     if as_json:

@@ -14,7 +14,7 @@ import typer
 from wallspec.console import err
 from wallspec.spec import Spec
 
-from .common import DEFAULT_SPEC_PATH, load_or_exit, refuse, refuse_build
+from .common import DEFAULT_SPEC_PATH, building, load_or_exit, refuse
 from .sim import Impl
 
 if TYPE_CHECKING:
@@ -58,8 +58,7 @@ def ros(
         refuse(f"--watchdog {watchdog}", "use a positive number of seconds, e.g. 0.5 (five periods of a 10 Hz lidar)")
     ros_or_exit("wallspec ros")
     model = load_or_exit(spec)
-    from wallspec.ros.graph import GraphError
-    from wallspec.ros.node import NodeError, NodeSettings, run_node
+    from wallspec.ros.node import NodeSettings, run_node
 
     defaults = NodeSettings(impl, scan, cmd, decision, stamped, watchdog)
 
@@ -72,26 +71,20 @@ def ros(
             highlight=False,
         )
 
-    try:
-        run_node(defaults, lambda name: stepper_or_exit(name, model), {a.code: a.name for a in model.actions},
-                 ros_args, ready)
-    except (NodeError, GraphError) as e:
-        what, _, fix = str(e).partition(" — ")
-        refuse(what, fix)
+    run_node(defaults, lambda name: stepper_or_exit(name, model), {a.code: a.name for a in model.actions}, ros_args,
+             ready)
 
 
 def stepper_or_exit(impl: str, model: Spec) -> ScanStepper:
     """The named implementation's generated perception, step and command, built if need be."""
     from wallspec.sim.controllers import controller
     from wallspec.sim.replay import SectorStepper
-    from wallspec.verify.targets import IMPLEMENTATIONS, BuildError
+    from wallspec.verify.targets import IMPLEMENTATIONS
 
     if impl not in IMPLEMENTATIONS:
         refuse(f"parameter impl {impl!r}: no such implementation", f"use one of {', '.join(IMPLEMENTATIONS)}")
-    try:
+    with building(impl):
         return SectorStepper(controller(impl, model))
-    except BuildError as e:
-        refuse_build(e, impl)
 
 
 def simulate_over_ros(
@@ -106,20 +99,13 @@ def simulate_over_ros(
     progress: ProgressFn,
 ) -> RunResult:
     """One run of ``world`` whose controller is whatever answers on /cmd_vel."""
-    from wallspec.ros.graph import GraphError, joined
-    from wallspec.ros.robot import RosTimeout
-    from wallspec.verify.targets import BuildError, load_target
+    from wallspec.ros.graph import joined
+    from wallspec.verify.targets import load_target
 
-    try:
+    with building("python"):
         judge = load_target("python", model)  # k of each scan, for the run's log: the generated perception
-    except BuildError as e:
-        refuse_build(e, "python")
-    try:
-        with joined():
-            return _lap(model, world, config, max_time_s, seed, judge, lockstep, stamped, progress)
-    except (GraphError, RosTimeout) as e:
-        what, _, fix = str(e).partition(" — ")
-        refuse(what, fix)
+    with joined():
+        return _lap(model, world, config, max_time_s, seed, judge, lockstep, stamped, progress)
 
 
 def _lap(

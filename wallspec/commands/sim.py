@@ -18,8 +18,8 @@ from wallspec.sim.world import builtin_world_names
 from wallspec.spec import Spec
 from wallspec.verify.targets import IMPLEMENTATIONS
 
-from .campaign import MAX_ROOMS, campaign_out_or_exit, executor_or_exit, faults_or_exit, run_campaign_command
-from .common import DEFAULT_SPEC_PATH, emit, envelope, load_or_exit, readable_file_or_exit, refuse, refuse_build
+from .campaign import MAX_ROOMS, campaign_out_or_exit, faults_or_exit, run_campaign_command
+from .common import DEFAULT_SPEC_PATH, building, emit, envelope, load_or_exit, readable_file_or_exit, refuse
 from .record import record_path_or_exit, recording_or_exit
 
 if TYPE_CHECKING:
@@ -42,17 +42,14 @@ def _advance(bar: Progress, task: TaskID, sim_time_s: float, max_time_s: float) 
 
 def world_or_exit(name: str, option: str = "--world") -> Any:
     """A built-in world by name, or a world file; anything else lists the built-in worlds."""
-    from wallspec.sim.world import WorldError, resolve_world
+    from wallspec.sim.world import resolve_world
 
     if name not in WORLDS:
         if not Path(name).exists():
             refuse(f"{option} {name}: no built-in world or world file of that name",
                    f"use one of {', '.join(WORLDS)}, or the path of a world YAML file")
         readable_file_or_exit(Path(name), "a world YAML file")
-    try:
-        return resolve_world(name)
-    except WorldError as e:
-        refuse(e.what, e.fix, file=e.source, line=e.line, col=e.col)
+    return resolve_world(name)
 
 
 def sim(
@@ -97,11 +94,11 @@ def sim(
     With --ros: the robot on a ROS 2 graph, driven by whatever answers on /cmd_vel (e.g.
     `wallspec ros`); lockstep unless --real-time."""
     from wallspec.sim.controllers import controller, robot_from_spec
+    from wallspec.sim.executor import parse_address
     from wallspec.sim.follower import ACTIONS as FOLLOWER_ACTIONS
     from wallspec.sim.follower import IMPL as FOLLOWER
     from wallspec.sim.follower import WallFollower, follower_from_spec
     from wallspec.sim.run import simulate
-    from wallspec.verify.targets import BuildError
 
     if spec_opt is not None and spec != DEFAULT_SPEC_PATH and spec_opt != spec:
         refuse(f"two specs given: {spec} and --spec {spec_opt}", "give the spec once, as SPEC")
@@ -155,7 +152,7 @@ def sim(
     criteria = criteria_or_exit(lap_coverage)
     if campaign:
         campaign_out_or_exit(out_dir)
-        address = executor_or_exit(executor)
+        address = parse_address(executor)
         run_campaign_command(
             model, campaign, seed, None if run_all else impl, faults, max_time, out_dir, plots, address, as_json
         )
@@ -183,10 +180,8 @@ def sim(
                 if name == FOLLOWER:
                     driver: Controller | Ticker = WallFollower(follower_from_spec(model, robot.radius_m))
                 else:
-                    try:
+                    with building(name):
                         driver = ctl = controller(name, model)
-                    except BuildError as e:
-                        refuse_build(e, name)
                 with recording_or_exit(record, w, ctl, config.lidar, model) as on_scan:
                     result = simulate(
                         w,

@@ -32,8 +32,8 @@ def tune(
 ) -> None:
     """Search Table 1, the tie-breaks and the spec's `tunable:` parameters for a better lap
     rate on seeded rooms; every simulated candidate passed every proof. Exit 0 when done."""
-    from wallspec.sim.executor import ExecutorUnreachable, open_executor
-    from wallspec.tune.run import Settings, TuneError
+    from wallspec.sim.executor import open_executor
+    from wallspec.tune.run import Settings
     from wallspec.tune.run import tune as run_tune
 
     problems = [
@@ -77,9 +77,6 @@ def tune(
                 resume=resume,
                 log=lambda line: err.print(line, markup=False),
             )
-    except (TuneError, ValueError, ExecutorUnreachable) as e:
-        what, _, fix = str(e).partition(" — ")
-        refuse(what, fix or "see `wallspec tune --help`")
     except OSError as e:  # e.g. the disk filled up: the history written so far stays resumable
         refuse(f"cannot write {e.filename or out_dir} ({e.strerror or e})",
                "free space or fix the permissions, then add --resume", file=f"--out {out_dir}")

@@ -22,6 +22,8 @@ from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from rclpy.signals import SignalHandlerOptions
 
+from wallspec.spec.errors import Refusal
+
 #: Lidar drivers publish best effort; a reliable subscriber would never match them.
 SCAN_QOS = qos_profile_sensor_data
 #: Commands are few and each matters (the zero Twist above all).
@@ -30,7 +32,7 @@ COMMAND_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
-class GraphError(Exception):
+class GraphError(Refusal):
     """rclpy refused to start (bad ``--ros-args``, a bad ROS_DOMAIN_ID); one line, what and fix."""
 
 
@@ -42,8 +44,9 @@ def joined(args: Sequence[str] = ()) -> Iterator[None]:
     except _rclpy.RCLError as e:
         detail = str(e).split(", at ")[0]  # rcl appends its source locations
         raise GraphError(
-            f"cannot join the ROS 2 graph: {detail} — check the arguments after --ros-args (-p name:=value, "
-            "-r from:=to) and ROS_DOMAIN_ID (a number from 0 to 232)"
+            f"cannot join the ROS 2 graph: {detail}",
+            "check the arguments after --ros-args (-p name:=value, -r from:=to) and ROS_DOMAIN_ID "
+            "(a number from 0 to 232)",
         ) from None
     try:
         yield

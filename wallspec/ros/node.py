@@ -35,6 +35,7 @@ from std_msgs.msg import String
 
 from wallspec.ros.graph import COMMAND_QOS, SCAN_QOS, joined, json_text, seconds, twist
 from wallspec.sim.replay import ReplayError, ScanDecision, ScanStepper
+from wallspec.spec.errors import Refusal
 
 #: The most beams a scan may have: the generated C and Rust perception count them in a uint16.
 MAX_BEAMS = 0xFFFF
@@ -43,8 +44,8 @@ WATCH_RATE = 4
 NODE_NAME = "wallspec"
 
 
-class NodeError(Exception):
-    """A setting the node cannot run with; one line, what and how to fix it."""
+class NodeError(Refusal):
+    """A setting the node cannot run with."""
 
 
 @dataclass(frozen=True)
@@ -81,12 +82,12 @@ def declared(node: Node, defaults: NodeSettings) -> NodeSettings:
             value = getattr(defaults, f.name)
             example = str(value).lower() if isinstance(value, bool) else str(value)
             raise NodeError(
-                f"parameter {f.name}: {' '.join(str(e).split())} — give it a {type(value).__name__}, "
-                f"as in -p {f.name}:={example}"
+                f"parameter {f.name}: {' '.join(str(e).split())}",
+                f"give it a {type(value).__name__}, as in -p {f.name}:={example}",
             ) from None
     settings = replace(defaults, **values)
     if not (math.isfinite(settings.watchdog_s) and settings.watchdog_s > 0):
-        raise NodeError(f"watchdog_s {settings.watchdog_s}: not a time — use a positive number of seconds")
+        raise NodeError(f"watchdog_s {settings.watchdog_s}: not a time", "use a positive number of seconds")
     return settings
 
 
@@ -124,7 +125,7 @@ class RuleBaseNode:
             self._decisions = node.create_publisher(String, settings.decision_topic, COMMAND_QOS)
             node.create_subscription(LaserScan, settings.scan_topic, self.on_scan, SCAN_QOS)
         except InvalidTopicNameException as e:
-            raise NodeError(f"{' '.join(str(e).split())} — give a ROS topic name such as /scan") from None
+            raise NodeError(" ".join(str(e).split()), "give a ROS topic name such as /scan") from None
         node.create_timer(settings.watchdog_s / WATCH_RATE, self._watch)
 
     def on_scan(self, msg: LaserScan) -> None:
@@ -137,7 +138,7 @@ class RuleBaseNode:
             try:
                 decision = self._stepper.step(ranges, float(msg.angle_min), float(msg.angle_increment))
             except ReplayError as e:
-                problem = str(e).partition(" — ")[0]
+                problem = e.what
         if decision is None:
             self.node.get_logger().warning(
                 f"bad scan on {self.settings.scan_topic} ({problem}): sent a zero Twist on {self.settings.cmd_topic}"

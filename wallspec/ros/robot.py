@@ -47,6 +47,7 @@ from wallspec.sim.rosbag_io import Command
 from wallspec.sim.run import ScanSample
 from wallspec.sim.world import WALL_RADIUS_M, World
 from wallspec.spec import semantics
+from wallspec.spec.errors import Refusal
 from wallspec.verify.targets import Target, range_codes
 
 ODOM_FRAME = "odom"
@@ -56,7 +57,7 @@ UNKNOWN_ACTION = -128
 NODE_NAME = "wallspec_sim"
 
 
-class RosTimeout(Exception):
+class RosTimeout(Refusal):
     """No controller answered in time; one line, what and how to fix it."""
 
 
@@ -149,7 +150,8 @@ class RosRobot:
         if not found:
             raise RosTimeout(
                 f"no controller on the graph after {timeout_s:.0f} s (nothing subscribes to /scan and publishes "
-                "/cmd_vel) — start one on the same ROS_DOMAIN_ID, e.g. `wallspec ros --impl c`"
+                "/cmd_vel)",
+                "start one on the same ROS_DOMAIN_ID, e.g. `wallspec ros --impl c`",
             )
         self._spin_until(lambda: False, time.monotonic() + settle_s)
         self._received = 0
@@ -167,8 +169,8 @@ class RosRobot:
         if self.lockstep:
             if not self._spin_until(lambda: self._received > before, time.monotonic() + self._timeout_s):
                 raise RosTimeout(
-                    f"no command on /cmd_vel within {self._timeout_s:.0f} s of scan {self._index} — is the "
-                    "controller still running? In lockstep run it with use_sim_time, so its watchdog waits too"
+                    f"no command on /cmd_vel within {self._timeout_s:.0f} s of scan {self._index}",
+                    "is the controller still running? In lockstep run it with use_sim_time, so its watchdog waits too",
                 )
         else:
             assert self._wall0 is not None

@@ -21,6 +21,7 @@ from typing import Any
 from wallspec.sim.campaign import Faults
 from wallspec.sim.executor import Executor
 from wallspec.spec import load
+from wallspec.spec.errors import Refusal
 from wallspec.spec.jsonable import finite
 from wallspec.spec.model import Spec
 from wallspec.verify.checks import run_checks
@@ -36,7 +37,7 @@ from .space import Candidate, Entry, Space
 HOLDOUT_OFFSET = 1_000_000  # held-out rooms: seeds from seed + this, never a training seed
 
 
-class TuneError(Exception):
+class TuneError(Refusal):
     """Bad settings or a DIR that does not match them: one line, exit 2."""
 
 
@@ -62,13 +63,15 @@ class Settings:
 
     def validate(self) -> None:
         if self.rooms < 1 or self.holdout_rooms < 0:
-            raise TuneError(f"--rooms {self.rooms} --holdout-rooms {self.holdout_rooms} — use at least 1 training room")
+            raise TuneError(
+                f"--rooms {self.rooms} --holdout-rooms {self.holdout_rooms}", "use at least 1 training room"
+            )
         if set(self.train_seeds) & set(self.holdout_seeds):
             train, held = self.train_seeds, self.holdout_seeds
             raise TuneError(
                 f"the held-out rooms (seeds {held[0]}..{held[-1]}) overlap the training rooms (seeds "
-                f"{train[0]}..{train[-1]}) — give --holdout-seed {train[-1] + 1} or more, "
-                f"or at most {train[0] - len(held)}"
+                f"{train[0]}..{train[-1]})",
+                f"give --holdout-seed {train[-1] + 1} or more, or at most {train[0] - len(held)}",
             )
 
 
@@ -83,12 +86,12 @@ def _settings_file(out: Path, settings: Settings, spec: Spec, resume: bool) -> N
     mine = {**asdict(settings), "spec_sha256": spec.sha256}
     if path.exists() or (out / "history.jsonl").exists():
         if not resume:
-            raise TuneError(f"{out} already holds a tune — add --resume to go on with it, or choose another --out")
+            raise TuneError(f"{out} already holds a tune", "add --resume to go on with it, or choose another --out")
         theirs = json.loads(path.read_text(encoding="utf-8"))
         differ = sorted(k for k in mine if theirs.get(k) != mine[k])
         if differ:
             raise TuneError(
-                f"{path}: the tune there used other settings ({', '.join(differ)}) — resume with the same ones"
+                f"the tune there used other settings ({', '.join(differ)})", "resume with the same ones", file=str(path)
             )
         return
     out.mkdir(parents=True, exist_ok=True)

@@ -21,6 +21,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
+from wallspec.spec.errors import Refusal
 from wallspec.spec.model import Spec
 from wallspec.verify.checks import TUNE_GATE, run_checks
 
@@ -201,7 +202,7 @@ class Search:
         """Search until the budget or deadline; returns (the spec itself, the best found)."""
         paper = self.evaluate(self.origin, None, 0)
         if paper is None:
-            raise ValueError("the spec itself fails its proofs — fix it before tuning (see `wallspec check`)")
+            raise Refusal("the spec itself fails its proofs", "fix it before tuning (see `wallspec check`)")
         best = incumbent = paper
         self.stats.best_curve.append((1, paper.evaluation.score[0]))
         stale = misses = 0
