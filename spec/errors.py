@@ -117,18 +117,13 @@ class Refusal(Exception):
         """This refusal as a caller that knows more says it: ``context`` (say, which target failed
         to build) before what, and ``file`` as the place when it has none of its own."""
         what = f"{context}: {self.what}" if context else self.what
-        wider = _refusal(type(self), what, self.fix, self.file if self.file is not None else file, self.line, self.col)
-        wider.__dict__.update({k: v for k, v in self.__dict__.items() if k not in _FIELDS})
-        return wider
+        return _refusal(type(self), what, self.fix, self.file if self.file is not None else file, self.line, self.col)
 
     def __reduce__(self) -> tuple[object, ...]:
-        # Pickled across process and Dask workers with its fields, not a re-parsed string; a
-        # subclass's own attributes travel as the state.
-        fields = (type(self), self.what, self.fix, self.file, self.line, self.col)
-        return (_refusal, fields, {k: v for k, v in self.__dict__.items() if k not in _FIELDS})
+        # Pickled across process and Dask workers with its fields, not a re-parsed string.
+        return (_refusal, (type(self), self.what, self.fix, self.file, self.line, self.col))
 
 
-_FIELDS = ("what", "fix", "file", "line", "col")
 R = TypeVar("R", bound=Refusal)
 
 

@@ -41,8 +41,9 @@ def joined(args: Sequence[str] = ()) -> Iterator[None]:
     """rclpy initialised for the block (``args``: a launch file's ``--ros-args ...``)."""
     try:
         rclpy.init(args=["wallspec", *args], signal_handler_options=SignalHandlerOptions.NO)
-    except _rclpy.RCLError as e:
-        detail = str(e).split(", at ")[0]  # rcl appends its source locations
+    except (_rclpy.RCLError, _rclpy.UnknownROSArgsError) as e:
+        # rcl appends its source locations; an unknown argument's message is the list alone
+        detail = f"unknown arguments {e}" if isinstance(e, _rclpy.UnknownROSArgsError) else str(e).split(", at ")[0]
         raise GraphError(
             f"cannot join the ROS 2 graph: {detail}",
             "check the arguments after --ros-args (-p name:=value, -r from:=to) and ROS_DOMAIN_ID "
