@@ -86,6 +86,10 @@ class SpecError(Exception):
         self.omitted = omitted  # further problems that were counted but not collected
         super().__init__("\n".join(str(p) for p in ordered))
 
+    def __reduce__(self) -> tuple[object, ...]:
+        # Sent back from a worker (a job that loads a spec) as its problems, not as their text.
+        return (SpecError, (self.problems, self.omitted))
+
 
 class Refusal(Exception):
     """Any layer's refusal of bad input or an impossible request: what is wrong, how to fix it,

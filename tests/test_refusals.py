@@ -24,7 +24,7 @@ from hypothesis import strategies as st
 
 from tests.conftest import PAPER, ROOT, WALLSPEC
 from tests.support.cli_server import CliServer
-from wallspec.spec.errors import MAX_FIX, MAX_WHAT, Refusal, first_error_line
+from wallspec.spec.errors import MAX_FIX, MAX_WHAT, Location, Problem, Refusal, SpecError, first_error_line
 
 # Every module that defines a Refusal subclass, so that __subclasses__ sees them all.
 DEFINING = (
@@ -304,6 +304,32 @@ def test_a_refusal_raised_in_a_worker_arrives_with_its_class_and_fields(tmp_path
     e = caught.value
     assert (e.file, e.line, e.col, e.what) == (str(world), 1, 1, "missing key 'start' in the document")
     assert e.fix == "add `start:` (required keys here: name, walls, segments, start)"
+
+
+def test_a_spec_error_pickles_with_its_problems() -> None:
+    problems = [Problem(Location("b.yaml", 7, 3), "unknown action 'forwrd'", "use one of forward or stop"),
+                Problem(Location("b.yaml", 2, 1), "missing key 'name'", "add `name:`")]
+    back = pickle.loads(pickle.dumps(SpecError(problems, omitted=4)))
+    assert back.problems == sorted(problems, key=lambda p: p.location.line) and back.omitted == 4
+    assert str(back).startswith("b.yaml:2:1: missing key 'name' — add `name:`\n")
+
+
+def test_a_spec_a_layer_loads_itself_is_refused_as_the_loader_refuses_it(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """As a worker's job that names a spec the worker cannot read: one line, exit 2."""
+    import typer
+
+    from wallspec.commands.common import rendering_refusals
+    from wallspec.spec import load
+
+    gone = tmp_path / "my.yaml"
+    with pytest.raises(typer.Exit) as stop:
+        rendering_refusals(load)(gone)
+    assert stop.value.exit_code == 2
+    assert capsys.readouterr().err == (
+        f"{gone}:1:1: cannot read the file (No such file or directory) — check the path and its permissions\n"
+    )
 
 
 def test_within_adds_the_context_and_a_place_it_lacked() -> None:

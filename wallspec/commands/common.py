@@ -67,8 +67,8 @@ def refuse_problems(problems: Sequence[Problem | tuple[dict[str, Any], str]], om
 def render(refusal: Refusal) -> NoReturn:
     """The one way a refusal reaches the user: ``[where: ]what — fix`` on stderr, with --json also
     the envelope's ``error`` (``file``, ``line``, ``col``, ``message``, ``fix``) on stdout; exit 2."""
-    e = refusal
-    refuse_problems([(error_json(e.file, e.line, e.col, e.what, e.fix), str(e))])
+    error = error_json(refusal.file, refusal.line, refusal.col, refusal.what, refusal.fix)
+    refuse_problems([(error, str(refusal))])
 
 
 def refuse(
@@ -84,7 +84,8 @@ R = TypeVar("R")
 
 def rendering_refusals(command: Callable[P, R]) -> Callable[P, R]:
     """``command`` with every Refusal a layer below it raises rendered (``render``), so the
-    command itself lets them propagate; wallspec.cli registers each command this way."""
+    command itself lets them propagate; wallspec.cli registers each command this way. A spec
+    that a layer loads itself (a worker's job) is refused as load_or_exit refuses it."""
 
     @functools.wraps(command)
     def run(*args: P.args, **kwargs: P.kwargs) -> R:
@@ -92,6 +93,8 @@ def rendering_refusals(command: Callable[P, R]) -> Callable[P, R]:
             return command(*args, **kwargs)
         except Refusal as e:
             render(e)
+        except SpecError as e:
+            refuse_problems(e.problems, e.omitted)
 
     return run
 
