@@ -39,12 +39,16 @@ def _escape(ch: str) -> str:
 
 def first_error_line(output: str) -> str:
     """The line of a tool's output (a compiler's, cargo's) worth quoting in a one-line refusal:
-    the first that says error, else the last one; a leading directory of its path is dropped."""
+    the first diagnostic that says ``error:`` (``error[E0425]:`` for rustc), else the last line;
+    a leading directory of its path is dropped."""
     lines = [line.strip() for line in output.splitlines() if line.strip()]
     if not lines:
         return "no output"
-    line = next((line for line in lines if "error" in line.lower()), lines[-1])
+    line = next((line for line in lines if _ERROR.search(line)), lines[-1])
     return re.sub(r"^[^\s:]*/", "", line)
+
+
+_ERROR = re.compile(r"\berror(\[\w+\])?:", re.IGNORECASE)  # not a path's "compile_error/"
 
 
 @dataclass(frozen=True)

@@ -351,8 +351,10 @@ def test_within_adds_the_context_and_a_place_it_lacked() -> None:
         ("warning: unused\n   Compiling wf v0.1.0\nfailed to get `x` as a dependency\n",
          "failed to get `x` as a dependency"),
         ("error[E0425]: cannot find value `k1` in this scope\n", "error[E0425]: cannot find value `k1` in this scope"),
+        ("/tmp/compile_error/h.c: In function 'main':\n/tmp/compile_error/h.c:5:8: error: no member named 'k1'\n",
+         "h.c:5:8: error: no member named 'k1'"),
     ],
-    ids=["empty", "gcc", "no error line", "rustc"],
+    ids=["empty", "gcc", "no error line", "rustc", "error in the path"],
 )
 def test_the_first_error_line_of_a_tool_is_quoted(output: str, line: str) -> None:
     assert first_error_line(output) == line
