@@ -17,7 +17,7 @@ import subprocess
 from collections.abc import Sequence
 from pathlib import Path
 
-from wallspec.spec.errors import Refusal
+from wallspec.spec.errors import Refusal, first_error_line
 from wallspec.spec.project import DEFAULT_SPEC, build_dir
 
 C_FLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
@@ -90,11 +90,8 @@ def run_tool(cmd: Sequence[str], cwd: Path | None = None, env: dict[str, str] | 
     except (FileNotFoundError, PermissionError) as e:  # no such tool: a build error, not a write error
         raise BuildError(f"{cmd[0]}: cannot run it ({e.strerror})", _install_fix(cmd[0])) from e
     if proc.returncode != 0:
-        output = f"{proc.stdout}{proc.stderr}".strip()
-        lines = output.splitlines()
-        first = next((line for line in lines if "error" in line.lower()), lines[0] if lines else "no output")
         raise BuildError(
-            f"{Path(cmd[0]).name} failed (exit {proc.returncode}): {first.strip()}",
+            f"{Path(cmd[0]).name} failed (exit {proc.returncode}): {first_error_line(proc.stdout + proc.stderr)}",
             "check the toolchain (scripts/setup-system); generated code must build, so report the spec if it is sound",
         )
 

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import re
 import unicodedata
 from dataclasses import dataclass
+from typing import Self, TypeVar
 
 # A message quotes spec text, which may hold anything; these caps keep a problem on one
 # short line (the CLI never wraps a problem, so a long one would run off an editor's pane).
@@ -33,6 +35,20 @@ def _escape(ch: str) -> str:
         return _NAMED_ESCAPES[ch]
     code = ord(ch)
     return f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}" if code < 0x10000 else f"\\U{code:08x}"
+
+
+def first_error_line(output: str) -> str:
+    """The line of a tool's output (a compiler's, cargo's) worth quoting in a one-line refusal:
+    the first diagnostic that says ``error:`` (``error[E0425]:`` for rustc), else the last line;
+    a leading directory of its path is dropped."""
+    lines = [line.strip() for line in output.splitlines() if line.strip()]
+    if not lines:
+        return "no output"
+    line = next((line for line in lines if _ERROR.search(line)), lines[-1])
+    return re.sub(r"^[^\s:]*/", "", line)
+
+
+_ERROR = re.compile(r"\berror(\[\w+\])?:", re.IGNORECASE)  # not a path's "compile_error/"
 
 
 @dataclass(frozen=True)
@@ -74,6 +90,10 @@ class SpecError(Exception):
         self.omitted = omitted  # further problems that were counted but not collected
         super().__init__("\n".join(str(p) for p in ordered))
 
+    def __reduce__(self) -> tuple[object, ...]:
+        # Sent back from a worker (a job that loads a spec) as its problems, not as their text.
+        return (SpecError, (self.problems, self.omitted))
+
 
 class Refusal(Exception):
     """Any layer's refusal of bad input or an impossible request: what is wrong, how to fix it,
@@ -101,14 +121,21 @@ class Refusal(Exception):
     def __str__(self) -> str:
         return f"{self.where}: {self.what} — {self.fix}" if self.where else f"{self.what} — {self.fix}"
 
+    def within(self, context: str = "", *, file: str | None = None) -> Self:
+        """This refusal as a caller that knows more says it: ``context`` (say, which target failed
+        to build) before what, and ``file`` as the place when it has none of its own."""
+        what = f"{context}: {self.what}" if context else self.what
+        return _refusal(type(self), what, self.fix, self.file if self.file is not None else file, self.line, self.col)
+
     def __reduce__(self) -> tuple[object, ...]:
         # Pickled across process and Dask workers with its fields, not a re-parsed string.
         return (_refusal, (type(self), self.what, self.fix, self.file, self.line, self.col))
 
 
-def _refusal(
-    cls: type[Refusal], what: str, fix: str, file: str | None, line: int | None, col: int | None
-) -> Refusal:
+R = TypeVar("R", bound=Refusal)
+
+
+def _refusal(cls: type[R], what: str, fix: str, file: str | None, line: int | None, col: int | None) -> R:
     error = cls.__new__(cls)
     Refusal.__init__(error, what, fix, file=file, line=line, col=col)
     return error
