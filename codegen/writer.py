@@ -29,7 +29,8 @@ def manifest(files: dict[str, bytes], header: str) -> bytes:
     return ("\n".join(lines) + "\n").encode()
 
 
-def _owned(out: Path) -> set[str]:
+def owned(out: Path) -> set[str]:
+    """The paths MANIFEST in ``out`` lists (empty without one)."""
     try:
         text = (out / MANIFEST).read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError):
@@ -46,7 +47,7 @@ def stale(out: Path, files: dict[str, bytes]) -> list[str]:
                 wrong.append(rel)
         except OSError:
             wrong.append(rel)
-    wrong += sorted(p for p in _owned(out) - set(files) if (out / p).exists())
+    wrong += sorted(p for p in owned(out) - set(files) if (out / p).exists())
     return wrong
 
 
@@ -209,7 +210,7 @@ def write_tree(out: Path, files: dict[str, bytes], *, keep_foreign: bool = True)
             for rel, data in files.items():
                 _fsync_write(staging / rel, data)
             if out.exists():
-                for rel in _foreign(out, _owned(out) | set(files)) if keep_foreign else ():
+                for rel in _foreign(out, owned(out) | set(files)) if keep_foreign else ():
                     _carry_over(out / rel, staging / rel)
                 _exchange(staging, out)
             else:

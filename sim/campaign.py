@@ -1,12 +1,13 @@
 """Campaigns: many seeded random rooms, each run by every target under sensor faults.
 
-Both cores are used (one process per core); each worker loads the spec and the targets once
-and reuses them for all its jobs. Failing runs are saved as world files with a replay command,
-so each one can be replayed with ``wallspec sim --world FILE``; their plots are drawn only when
-asked (``plots``: ``none``, the default, ``failed``, or ``all``, which also plots every lap),
-because drawing them costs about half as much as simulating. The output directory is written
-all at once when the campaign ends (staged, then swapped in), so an interrupted campaign leaves
-the previous one intact and rooms of two campaigns never mix.
+The rooms run on the executor the caller opened (sim.executor); each job carries the spec and
+its target's code (sim.jobs), and a worker builds each target once. Failing runs are saved as
+world files with a replay command, so each one can be replayed with ``wallspec sim --world
+FILE``; their plots are drawn only when asked (``plots``: ``none``, the default, ``failed``, or
+``all``, which also plots every lap), because drawing them costs about half as much as
+simulating. The output directory is written all at once when the campaign ends (staged, then
+swapped in), so an interrupted campaign leaves the previous one intact and rooms of two
+campaigns never mix.
 """
 
 from __future__ import annotations
@@ -16,26 +17,24 @@ import math
 import tempfile
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, replace
-from functools import cache
+from functools import cache, partial
 from pathlib import Path
 from typing import Any, Literal
 
 from wallspec.codegen.writer import write_tree
-from wallspec.sim.controllers import TargetController, controller, follow_distance, robot_from_spec
-from wallspec.sim.executor import open_executor
-from wallspec.sim.follower import IMPL as FOLLOWER
-from wallspec.sim.follower import WallFollower, follower_from_spec
+from wallspec.sim.controllers import follow_distance, robot_from_spec
+from wallspec.sim.executor import Executor
+from wallspec.sim.jobs import Place, RoomJob, prepared, run_room, target_code
 from wallspec.sim.lidar import LidarConfig
 from wallspec.sim.oracle import Lappability, lappability
-from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, Controller, Ticker
+from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M
 from wallspec.sim.rooms import random_room_info
-from wallspec.sim.run import Blind, RunResult, SimConfig, coverage_reach, simulate
+from wallspec.sim.run import Blind, RunResult, SimConfig, coverage_reach
 from wallspec.sim.survey import RoomRun, room_run, summarize
 from wallspec.sim.world import World, dump_world
 from wallspec.spec import Spec, load
 from wallspec.spec.jsonable import finite
 from wallspec.spec.project import build_dir, generated_dir
-from wallspec.verify.targets import Target, load_target
 
 Plots = Literal["none", "failed", "all"]
 PLOTS: tuple[Plots, ...] = ("none", "failed", "all")
@@ -95,32 +94,6 @@ class Faults:
         )
 
 
-@dataclass(frozen=True)
-class Job:
-    spec_path: str
-    impl: str
-    seed: int
-    faults: Faults
-    max_time_s: float
-    failures_dir: str | None  # where a failing room's world file will be, or None to keep none
-    generated: str
-    build: str
-    plots: Plots = "none"
-    caster: Literal["compiled", "numpy"] = "compiled"  # "numpy": the reference lidar (bench baseline)
-
-
-@cache
-def _worker_spec(path: str) -> Spec:
-    """The spec, loaded once per worker process."""
-    return load(path)
-
-
-@cache
-def _worker_target(impl: str, spec_path: str, generated: str, build: str) -> Target:
-    """A target, loaded once per worker process; each job steps a fresh controller of it."""
-    return load_target(impl, _worker_spec(spec_path), Path(generated), Path(build))
-
-
 @cache
 def room_ceiling(seed: int, distance_m: float, reach_m: float, radius_m: float) -> Lappability:
     """The oracle's verdict on a random room (computed once per worker and room)."""
@@ -134,15 +107,6 @@ def spec_ceiling(spec: Spec, seed: int) -> Lappability:
     return room_ceiling(seed, follow_distance(spec), coverage_reach(robot), robot.radius_m)
 
 
-def worker_controller(impl: str, spec_path: str, generated: str, build: str) -> Controller | Ticker:
-    """A fresh controller: the built-in follower, or an implementation of the spec."""
-    spec = _worker_spec(spec_path)
-    if impl == FOLLOWER:
-        return WallFollower(follower_from_spec(spec, robot_from_spec(spec).radius_m))
-    target = _worker_target(impl, spec_path, generated, build)
-    return TargetController(target, target.controller())
-
-
 def _plot(result: RunResult, world: World, folder: str, spec: Spec) -> dict[str, bytes]:
     """The run's plots as files under ``folder`` (relative), drawn in a scratch directory of
     this worker: a worker on another machine returns them instead of writing them."""
@@ -153,35 +117,44 @@ def _plot(result: RunResult, world: World, folder: str, spec: Spec) -> dict[str,
         return {f"{folder}/{p.name}": p.read_bytes() for p in paths}
 
 
-def run_job(job: Job) -> dict[str, Any]:
-    """One room with one target (runs in a worker process)."""
-    spec = _worker_spec(job.spec_path)
-    robot = robot_from_spec(spec)
-    world, info = random_room_info(job.seed, robot_radius_m=robot.radius_m)
-    config = job.faults.config(job.seed)
-    config = replace(config, lidar=replace(config.lidar, caster=job.caster))
-    result = simulate(
-        world,
-        robot,
-        worker_controller(job.impl, job.spec_path, job.generated, job.build),
-        impl=job.impl,
-        seed=job.seed,
-        max_time_s=job.max_time_s,
-        config=config,
-    )
-    row = room_run(info, result, spec_ceiling(spec, job.seed))
+def run_job(job: RoomJob, *, keep_failures: bool = False, plots: Plots = "none") -> dict[str, Any]:
+    """One random room with one target (runs in a worker process). ``keep_failures``: a failing
+    room's world file comes back with the record, and its plots unless ``plots`` is none."""
+    ran = run_room(job)
+    result, world, spec = ran.result, ran.world, job.spec
+    assert ran.info is not None and job.place.room is not None  # a campaign's places are random rooms
+    row = room_run(ran.info, result, spec_ceiling(spec, job.place.room))
     # Files travel back with the record (FILES), so the parent writes them wherever the worker ran.
-    record: dict[str, Any] = {"impl": job.impl, **asdict(row), FILES: {}}
-    if result.lap_completed and job.plots == "all" and job.failures_dir is not None:
+    record: dict[str, Any] = {"impl": job.target.impl, **asdict(row), FILES: {}}
+    if result.lap_completed and plots == "all" and keep_failures:
         record[FILES] |= _plot(result, world, LAPS, spec)
-    if not result.lap_completed and job.failures_dir is not None:
+    if not result.lap_completed and keep_failures:
         record[FILES][f"{FAILURES}/{world.name}.yaml"] = dump_world(world).encode()
-        if job.plots != "none":
+        if plots != "none":
             record[FILES] |= _plot(result, world, FAILURES, spec)
-        shown = Path(job.failures_dir) / f"{world.name}.yaml"
-        record["world_file"] = str(shown)
-        record["replay"] = job.faults.replay_command(job.spec_path, str(shown), job.impl, job.seed, job.max_time_s)
     return record
+
+
+def campaign_jobs(
+    spec: Spec,
+    impls: Sequence[str],
+    count: int,
+    seed: int,
+    faults: Faults,
+    max_time_s: float,
+    *,
+    generated: Path,
+    build: Path,
+    caster: Literal["compiled", "numpy"] = "compiled",
+) -> list[RoomJob]:
+    """Every room x target, room by room, each target's code read once."""
+    codes = {impl: target_code(impl, spec, generated, build) for impl in impls}
+    jobs = []
+    for s in range(seed, seed + count):
+        config = faults.config(s)
+        config = replace(config, lidar=replace(config.lidar, caster=caster))
+        jobs += [RoomJob(spec, codes[impl], Place(room=s), s, max_time_s, config) for impl in impls]
+    return jobs
 
 
 def run_campaign(
@@ -191,56 +164,44 @@ def run_campaign(
     seed: int,
     faults: Faults,
     *,
+    executor: Executor,
     max_time_s: float = 1200.0,
     out_dir: Path | None = None,
-    workers: int | None = None,
-    executor: str | None = None,
     generated: Path | None = None,
     build: Path | None = None,
     progress: Callable[[int, int], None] | None = None,
     plots: Plots = "none",
     caster: Literal["compiled", "numpy"] = "compiled",
 ) -> dict[str, Any]:
-    """Every room x target; returns the per-target summary and every run's row.  ``plots``:
-    which runs get their plots drawn (into ``out_dir/failures`` and, for laps, ``out_dir/laps``).
-    ``executor``: None for a local pool of ``workers`` processes (all cores by default), or a
-    Dask scheduler address (see :mod:`sim.executor`)."""
+    """Every room x target on ``executor`` (see :mod:`sim.executor`); returns the per-target
+    summary and every run's row.  ``plots``: which runs get their plots drawn (into
+    ``out_dir/failures`` and, for laps, ``out_dir/laps``)."""
     if plots not in PLOTS:
         raise ValueError(f"plots {plots!r}: use one of {', '.join(PLOTS)}")
     spec = load(spec_path)
     generated = generated_dir(spec_path) if generated is None else generated  # the spec's project's
     build = build_dir(spec_path) if build is None else build
-    for impl in impls:  # build the native targets once, before the workers start
-        if impl != FOLLOWER:
-            controller(impl, spec, generated, build)
-    failures = str(out_dir / FAILURES) if out_dir is not None else None
-    jobs = [
-        Job(spec_path, impl, seed + i, faults, max_time_s, failures, str(generated), str(build), plots, caster)
-        for i in range(count)
-        for impl in impls
-    ]
-    records = _run_jobs(jobs, executor, workers, progress)
+    jobs = prepared(campaign_jobs(spec, impls, count, seed, faults, max_time_s, generated=generated, build=build,
+                                  caster=caster))
+    work = partial(run_job, keep_failures=out_dir is not None, plots=plots)
+    records: list[dict[str, Any]] = []
+    for done, record in enumerate(executor.map(work, jobs), start=1):
+        records.append(record)
+        if progress is not None:
+            progress(done, len(jobs))
     files: dict[str, bytes] = {}
     for r in records:
         files |= r.pop(FILES)
+        if out_dir is not None and not r["lap_completed"]:
+            shown = out_dir / FAILURES / f"room-{r['seed']}.yaml"
+            r["world_file"] = str(shown)
+            r["replay"] = faults.replay_command(spec_path, str(shown), r["impl"], r["seed"], max_time_s)
     result = _summary(spec.path, spec.sha256, impls, count, seed, faults, records)
     if out_dir is not None:  # written all at once: an interrupted campaign leaves the last one intact
         text = json.dumps(finite(result), indent=2, default=str, allow_nan=False)
         files[SUMMARY] = (text + "\n").encode()
         write_tree(out_dir, files, keep_foreign=False)
     return result
-
-
-def _run_jobs(
-    jobs: list[Job], executor: str | None, workers: int | None, progress: Callable[[int, int], None] | None
-) -> list[dict[str, Any]]:
-    records: list[dict[str, Any]] = []
-    with open_executor(executor, workers) as pool:
-        for done, record in enumerate(pool.map(run_job, jobs), start=1):
-            records.append(record)
-            if progress is not None:
-                progress(done, len(jobs))
-    return records
 
 
 def _summary(

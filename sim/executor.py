@@ -1,4 +1,4 @@
-"""One executor interface for every batch of simulations (campaigns, review, tune).
+"""One executor interface for every batch of simulations (campaign, review, report, tune).
 
 ``open_executor(None)`` is a local process pool on all cores, with nothing to start;
 ``open_executor("tcp://HOST:8786")`` sends the same jobs to a running Dask distributed
@@ -18,6 +18,8 @@ from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor
 from types import TracebackType
 from typing import Any, Protocol, Self, TypeVar
+
+from wallspec.spec.errors import Refusal
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -123,32 +125,33 @@ class DaskExecutor(_Closing):
         self._client.close()
 
 
-class ExecutorUnreachable(OSError):
+class ExecutorUnreachable(Refusal):
     """No Dask scheduler answers at the address given."""
 
 
-def parse_address(address: str | None) -> str | None:
-    """None for the local pool, else a scheduler address; raises ValueError with the fix."""
+def _scheduler(address: str | None) -> str | None:
+    """None for the local pool, else a scheduler address; refuses anything else."""
     if address is None or address in ("", "local"):
         return None
     if address.startswith(DASK_SCHEMES) and ":" in address.split("://", 1)[1]:
         return address
-    raise ValueError(
-        f"--executor {address}: not an executor — use 'local' or a Dask scheduler address such as tcp://HOST:8786"
+    raise Refusal(
+        f"--executor {address}: not an executor", "use 'local' or a Dask scheduler address such as tcp://HOST:8786"
     )
 
 
 def open_executor(address: str | None = None, workers: int | None = None) -> LocalExecutor | DaskExecutor:
-    """The executor for ``--executor``: local (default) or a Dask scheduler address.
+    """The executor for ``--executor``: local (default) or a Dask scheduler address. Commands
+    open it and pass it down; nothing below them reads an address.
 
-    Raises ValueError for a malformed address and ExecutorUnreachable when no scheduler answers.
+    Raises Refusal for a malformed address and ExecutorUnreachable when no scheduler answers.
     """
-    where = parse_address(address)
+    where = _scheduler(address)
     if where is None:
         return LocalExecutor(workers)
     try:
         return DaskExecutor(where)
     except (OSError, TimeoutError) as e:
         raise ExecutorUnreachable(
-            f"--executor {where}: no Dask scheduler answers ({e}) — start one with `dask scheduler`"
+            f"--executor {where}: no Dask scheduler answers ({e})", "start one with `dask scheduler`"
         ) from e

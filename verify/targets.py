@@ -12,7 +12,6 @@ import os
 import shutil
 import subprocess
 import sys
-import tempfile
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -481,21 +480,6 @@ def generated_for(spec: Spec, generated: Path, build: Path) -> Path:
     return tree
 
 
-def transient_c_target(spec: Spec) -> NativeLibrary:
-    """The spec's generated C as a loaded library, built in a scratch directory that is gone
-    when this returns (the loaded library stays mapped): for the many candidate specs of a
-    tune, which need no tree of their own."""
-    from wallspec.codegen import c
-    from wallspec.codegen.view import build
-
-    with tempfile.TemporaryDirectory(prefix="wallspec-c-") as scratch:
-        tree = Path(scratch)
-        for rel, text in c.emit(build(spec)).items():
-            (tree / rel).parent.mkdir(parents=True, exist_ok=True)
-            (tree / rel).write_text(text, encoding="utf-8")
-        return NativeLibrary("c", build_c(spec, tree, tree), spec)
-
-
 def load_target(
     impl: str, spec: Spec, generated: Path | None = None, build: Path | None = None, sanitize: bool = False
 ) -> Target:
@@ -505,7 +489,14 @@ def load_target(
         return Reference(spec)
     generated = generated_dir(spec.path) if generated is None else generated
     build = build_dir(spec.path) if build is None else build
-    tree = generated_for(spec, generated, build)
+    return load_built(impl, spec, generated_for(spec, generated, build), build, sanitize)
+
+
+def load_built(impl: str, spec: Spec, tree: Path, build: Path, sanitize: bool = False) -> Target:
+    """One implementation of the spec from ``tree``, a generated tree the caller knows was made
+    from it (a simulation worker's copy of the files its job carried), built into ``build``."""
+    if impl == "reference":
+        return Reference(spec)
     if impl == "python":
         return PythonModule(load_python(spec, tree))
     if impl == "c":

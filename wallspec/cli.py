@@ -12,9 +12,10 @@ import typer
 from typer._click.exceptions import ClickException, UsageError  # typer's own click
 
 from wallspec import __version__
-from wallspec.commands import check, diff, generate, replay, report, review, ros, sim, table, tune, world
+from wallspec.commands import campaign, check, diff, generate, replay, report, review, ros, sim, table, tune, world
 from wallspec.commands.common import emit, error_json
 from wallspec.console import problem
+from wallspec.spec.errors import Refusal
 
 # Adding a command is one line here: its name and the function typer turns into it.
 COMMANDS: dict[str, Callable[..., Any]] = {
@@ -23,6 +24,7 @@ COMMANDS: dict[str, Callable[..., Any]] = {
     "generate": generate.generate,
     "diff": diff.diff,
     "sim": sim.sim,
+    "campaign": campaign.campaign,
     "report": report.report,
     "replay": replay.replay,
     "review": review.review,
@@ -83,8 +85,24 @@ def _usage_error(e: UsageError, args: list[str]) -> int:
     return 2
 
 
+def _refused(e: Refusal, args: list[str]) -> int:
+    """A refusal no command caught (one raised in a worker, say): its one line, exit 2."""
+    problem(str(e))
+    if "--json" in args:
+        emit({"error": error_json(e.file, e.line, e.col, e.what, e.fix)})
+    return 2
+
+
+def _aliased(args: list[str]) -> list[str]:
+    """`wallspec sim --campaign N ...` is `wallspec campaign ...`, the room count given as --campaign."""
+    flag = campaign.ALIAS
+    if args[:1] == ["sim"] and any(a == flag or a.startswith(f"{flag}=") for a in args):
+        return ["campaign", *args[1:]]
+    return args
+
+
 def main() -> None:
-    args = sys.argv[1:]
+    args = _aliased(sys.argv[1:])
     command = typer.main.get_command(app)
     ros_args: list[str] = []  # `wallspec ros ... --ros-args ...`, as a launch file runs it: rclpy's
     if args[:1] == ["ros"] and "--ros-args" in args:
@@ -93,6 +111,8 @@ def main() -> None:
         code = command.main(args=args, prog_name="wallspec", standalone_mode=False, obj=ros_args)
     except UsageError as e:
         code = _usage_error(e, args)
+    except Refusal as e:
+        code = _refused(e, args)
     except ClickException as e:
         problem(f"wallspec: {' '.join(e.format_message().split())} — see `wallspec --help`")
         code = 2

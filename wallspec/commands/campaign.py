@@ -1,21 +1,27 @@
-"""`wallspec sim --campaign N`: random rooms per target; the faults and the output checks."""
+"""`wallspec campaign SPEC --rooms N`: seeded random rooms per target; the faults and the output
+checks. `wallspec sim --campaign N ...` is its alias (wallspec.cli turns it into this command)."""
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 from pathlib import Path
-from typing import TYPE_CHECKING, cast
+from typing import TYPE_CHECKING, Annotated, Literal
 
 import typer
 from rich.table import Table
 
 from wallspec.console import out, progress_bar
+from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, MAX_LAP_TIME_S
 from wallspec.spec import Spec
 
-from .common import out_dir_or_exit, refuse, refuse_build
+from .common import DEFAULT_SPEC_PATH, Impl, load_or_exit, out_dir_or_exit, refuse, refuse_build
 
 if TYPE_CHECKING:
     from wallspec.sim.campaign import Faults, Plots
+    from wallspec.sim.executor import Executor
+
+ALIAS = "--campaign"  # `wallspec sim --campaign N` is `wallspec campaign --rooms N`
 
 
 def faults_or_exit(model: Spec, noise: float, dropout: float, blind: str, latency: int) -> Faults:
@@ -30,17 +36,6 @@ def faults_or_exit(model: Spec, noise: float, dropout: float, blind: str, latenc
     if blind and blind not in sensors:
         refuse(f"--blind: no sector '{blind}'", f"use one of {', '.join(sensors)}")
     return faults
-
-
-def executor_or_exit(address: str) -> str | None:
-    """The --executor value: None for the local pool, or a Dask scheduler address."""
-    from wallspec.sim.executor import parse_address
-
-    try:
-        return parse_address(address)
-    except ValueError as e:
-        what, _, fix = str(e).partition(" — ")
-        refuse(what, fix)
 
 
 MAX_ROOMS = 100_000  # a campaign's rows are kept in memory until it ends
@@ -65,6 +60,58 @@ def campaign_out_or_exit(out_dir: Path) -> None:
                    file=where)
 
 
+def campaign(
+    spec: Annotated[Path, typer.Argument(help="the spec file (or --spec)", metavar="SPEC")] = DEFAULT_SPEC_PATH,
+    rooms: Annotated[int, typer.Option("--rooms", help="seeded random rooms per target")] = 100,
+    rooms_alias: Annotated[int | None, typer.Option(ALIAS, hidden=True, help="--rooms, as `sim --campaign`")] = None,
+    impl: Annotated[
+        Impl | None, typer.Option("--impl", help="the one target to run [default: python, c and rust]")
+    ] = None,
+    run_all: Annotated[bool, typer.Option("--all", help="python, c and rust (the default)")] = False,
+    spec_opt: Annotated[Path | None, typer.Option("--spec", help="the spec file (as SPEC)")] = None,
+    seed: Annotated[int, typer.Option("--seed", help="the first room's seed")] = 0,
+    max_time: Annotated[float, typer.Option("--max-time", help="simulated seconds per run")] = MAX_LAP_TIME_S,
+    noise: Annotated[float, typer.Option("--noise", help="lidar range noise sigma, metres")] = LIDAR_NOISE_M,
+    dropout: Annotated[float, typer.Option("--dropout", help="share of beams reading 0, NaN or inf")] = LIDAR_DROPOUT,
+    blind: Annotated[str, typer.Option("--blind", help="blind this sector for 1 s per run")] = "",
+    latency: Annotated[int, typer.Option("--latency", help="lidar latency, in scans")] = 0,
+    out_dir: Annotated[Path, typer.Option("--out", help="campaign.json and the failing rooms")] = Path(
+        "reports/campaign"
+    ),
+    plots: Annotated[
+        Literal["none", "failed", "all"], typer.Option("--plots", help="plot none | failed | all rooms")
+    ] = "none",
+    executor: Annotated[
+        str, typer.Option("--executor", help="'local' (a process pool) or tcp://SCHEDULER:8786 (Dask)")
+    ] = "local",
+    as_json: Annotated[bool, typer.Option("--json", help="machine-readable output on stdout")] = False,
+) -> None:
+    """Seeded random rooms for each target (--impl, or python, c and rust), under the given
+    faults; failing rooms are saved as world files with the command that replays them.
+    Exit 0, 1 on any collision or disagreement between targets, 2 on bad input.
+    `wallspec sim --campaign N ...` is an alias of `wallspec campaign --rooms N ...`."""
+    count, option = (rooms, "--rooms") if rooms_alias is None else (rooms_alias, ALIAS)
+    if spec_opt is not None and spec != DEFAULT_SPEC_PATH and spec_opt != spec:
+        refuse(f"two specs given: {spec} and --spec {spec_opt}", "give the spec once, as SPEC")
+    model = load_or_exit(spec_opt or spec)
+    for bad, what, fix in (
+        (count < 1, f"{option} {count}: a campaign needs rooms", "use a number of rooms >= 1"),
+        (count > MAX_ROOMS, f"{option} {count}: at most {MAX_ROOMS} rooms",
+         "run several campaigns, each from its own --seed"),
+        (not (math.isfinite(max_time) and max_time > 0), f"--max-time {max_time}", "use a positive number of seconds"),
+        (seed < 0, f"--seed {seed}", "use a whole number >= 0"),
+        (run_all and impl is not None, "--all runs every implementation", "drop --impl, or --all"),
+    ):
+        if bad:
+            refuse(what, fix)
+    faults = faults_or_exit(model, noise, dropout, blind, latency)
+    campaign_out_or_exit(out_dir)
+    from wallspec.sim.executor import open_executor
+
+    with open_executor(executor) as pool:
+        run_campaign_command(model, count, seed, impl, faults, max_time, out_dir, plots, pool, as_json)
+
+
 def run_campaign_command(
     model: Spec,
     count: int,
@@ -73,12 +120,11 @@ def run_campaign_command(
     faults: Faults,
     max_time: float,
     out_dir: Path,
-    plots: str,
-    executor: str | None,
+    plots: Plots,
+    executor: Executor,
     as_json: bool = False,
 ) -> None:
     from wallspec.sim.campaign import run_campaign
-    from wallspec.sim.executor import ExecutorUnreachable
     from wallspec.spec.jsonable import finite
     from wallspec.verify.targets import BuildError
 
@@ -89,22 +135,18 @@ def run_campaign_command(
         task = bar.add_task("campaign", total=count * len(impls))
         try:
             with writes_or_exit(out_dir):
-                try:
-                    result = run_campaign(
-                        model.path,
-                        impls,
-                        count,
-                        seed,
-                        faults,
-                        max_time_s=max_time,
-                        out_dir=out_dir,
-                        progress=lambda done, _total: bar.update(task, completed=done),
-                        plots=cast("Plots", plots),
-                        executor=executor,
-                    )
-                except ExecutorUnreachable as e:  # not a write error: nothing was written
-                    what, _, fix = str(e).partition(" — ")
-                    refuse(what, fix or "check the address")
+                result = run_campaign(
+                    model.path,
+                    impls,
+                    count,
+                    seed,
+                    faults,
+                    executor=executor,
+                    max_time_s=max_time,
+                    out_dir=out_dir,
+                    progress=lambda done, _total: bar.update(task, completed=done),
+                    plots=plots,
+                )
         except BuildError as e:
             refuse_build(e)
     ok = result["identical_actions"] and all(t["collisions"] == 0 for t in result["targets"].values())

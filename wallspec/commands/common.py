@@ -11,7 +11,7 @@ import sys
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any, NoReturn
+from typing import TYPE_CHECKING, Annotated, Any, Literal, NoReturn
 
 import typer
 from typer._click.globals import get_current_context  # typer's own click
@@ -25,6 +25,8 @@ from wallspec.spec.model import Direction
 if TYPE_CHECKING:
     from wallspec.verify.checks import CheckResult
 
+# IMPLEMENTATIONS and the built-in wall follower (sim.follower, not generated), as choices typer lists and checks
+Impl = Literal["reference", "python", "c", "rust", "follower"]
 SpecArg = Annotated[Path, typer.Argument(help="the spec file", show_default=True, metavar="SPEC")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="machine-readable output on stdout")]
 DEFAULT_SPEC_PATH = Path(DEFAULT_SPEC)

@@ -10,8 +10,7 @@ import typer
 
 from wallspec.console import err, out
 
-from .common import DEFAULT_SPEC_PATH, emit, envelope, load_or_exit, refuse, refuse_build, writes_or_exit
-from .sim import Impl
+from .common import DEFAULT_SPEC_PATH, Impl, emit, envelope, load_or_exit, refuse, refuse_build, writes_or_exit
 
 if TYPE_CHECKING:
     from wallspec.sim.replay import Disagreement, ReplayLog

@@ -32,6 +32,7 @@ def report(
 
     from wallspec.report.collect import Options, collect, junit_counts
     from wallspec.report.render import write
+    from wallspec.sim.executor import open_executor
     from wallspec.sim.world import builtin_world_names
 
     model = load_or_exit(spec)
@@ -48,11 +49,11 @@ def report(
     z3.set_param("ctrl_c", False)  # Ctrl-C is the user's: exit 130, never a failed proof
     generated = Path(display_path(generated_dir(model.path)))  # the spec's project's, shown as before
     options = Options(generated=generated, build=build_dir(model.path), worlds=chosen, max_time_s=max_time)
-    with Progress(
+    with open_executor() as pool, Progress(
         SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(), console=err, transient=False
     ) as bar:
         task = bar.add_task("report", total=None)
-        result = collect(model, options, lambda what: bar.update(task, description=f"report: {what}"))
+        result = collect(model, options, lambda what: bar.update(task, description=f"report: {what}"), pool)
         bar.update(task, description="report: writing")
     with writes_or_exit(out_dir):
         paths = write(result, out_dir)

@@ -17,8 +17,8 @@ from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M, MAX_LAP_TIME_S
 from wallspec.spec.project import build_dir, generated_dir
 
 from .campaign import faults_or_exit
-from .common import emit, envelope, load_or_exit, refuse, refuse_build, wellformed_or_exit, writes_or_exit
-from .sim import Impl, world_or_exit
+from .common import Impl, emit, envelope, load_or_exit, refuse, refuse_build, wellformed_or_exit, writes_or_exit
+from .sim import world_or_exit
 
 EXIT_STATUS = {"worse": 1, "not exercised": 3}  # any other verdict exits 0; 2 is bad input
 
@@ -39,6 +39,9 @@ def review(
     follower: Annotated[
         bool, typer.Option("--follower", help="also run the built-in wall follower in every world, as a baseline")
     ] = False,
+    executor: Annotated[
+        str, typer.Option("--executor", help="'local' (a process pool) or tcp://SCHEDULER:8786 (Dask)")
+    ] = "local",
     as_json: Annotated[bool, typer.Option("--json", help="print review.json on stdout")] = False,
 ) -> None:
     """Review a rule edit by what it does: semantic diff, rule grid with firing counts, paired
@@ -47,8 +50,9 @@ def review(
     exercised (the review cannot judge the edit)."""
     from wallspec.review.collect import collect
     from wallspec.review.render import verdict_line, write
-    from wallspec.review.runs import Place
     from wallspec.review.source import SourceError, spec_file
+    from wallspec.sim.executor import open_executor
+    from wallspec.sim.jobs import Place, place_of
     from wallspec.sim.world import builtin_world_names
     from wallspec.verify.targets import BuildError
 
@@ -80,11 +84,14 @@ def review(
         )
         for name in names:
             world_or_exit(name, "--worlds")
-        places = [Place(world=n) for n in names] + [Place(room=seed + i) for i in range(rooms)]
+        places = [place_of(n) for n in names] + [Place(room=seed + i) for i in range(rooms)]
         seeds = [seed] * len(names) + [seed + i for i in range(rooms)]
         if not places:
             refuse("no worlds to run", "give --worlds or --rooms N")
-        with progress_bar("review", "{task.completed}/{task.total} worlds x 2 specs", quiet=as_json) as bar:
+        with (
+            open_executor(executor) as pool,
+            progress_bar("review", "{task.completed}/{task.total} worlds x 2 specs", quiet=as_json) as bar,
+        ):
             task = bar.add_task("review", total=len(places))
             try:
                 result = collect(
@@ -98,6 +105,7 @@ def review(
                     out_dir=out_dir,
                     generated=generated_dir(specs[1].path),  # NEW's project's
                     build=build_dir(specs[1].path),
+                    executor=pool,
                     progress=lambda done, _total: bar.update(task, completed=done),
                     follower=follower,
                 )

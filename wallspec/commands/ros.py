@@ -14,8 +14,7 @@ import typer
 from wallspec.console import err
 from wallspec.spec import Spec
 
-from .common import DEFAULT_SPEC_PATH, load_or_exit, refuse, refuse_build
-from .sim import Impl
+from .common import DEFAULT_SPEC_PATH, Impl, load_or_exit, refuse, refuse_build
 
 if TYPE_CHECKING:
     from wallspec.sim.replay import ScanStepper

@@ -6,7 +6,7 @@ import math
 from dataclasses import replace
 from functools import partial
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.progress import Progress, TaskID
@@ -18,8 +18,8 @@ from wallspec.sim.world import builtin_world_names
 from wallspec.spec import Spec
 from wallspec.verify.targets import IMPLEMENTATIONS
 
-from .campaign import MAX_ROOMS, campaign_out_or_exit, executor_or_exit, faults_or_exit, run_campaign_command
-from .common import DEFAULT_SPEC_PATH, emit, envelope, load_or_exit, readable_file_or_exit, refuse, refuse_build
+from .campaign import faults_or_exit
+from .common import DEFAULT_SPEC_PATH, Impl, emit, envelope, load_or_exit, readable_file_or_exit, refuse, refuse_build
 from .record import record_path_or_exit, recording_or_exit
 
 if TYPE_CHECKING:
@@ -28,8 +28,6 @@ if TYPE_CHECKING:
     from wallspec.sim.robot import Controller, Ticker
 
 WORLDS = builtin_world_names()
-# IMPLEMENTATIONS and the built-in wall follower (sim.follower, not generated), as choices typer lists and checks
-Impl = Literal["reference", "python", "c", "rust", "follower"]
 ImplOpt = Annotated[
     Impl | None, typer.Option("--impl", help="the implementation to run, or the built-in wall follower (a baseline)")
 ]
@@ -56,7 +54,6 @@ def world_or_exit(name: str, option: str = "--world") -> Any:
 
 
 def sim(
-    ctx: typer.Context,
     spec: Annotated[Path, typer.Argument(help="the spec file (or --spec)", metavar="SPEC")] = DEFAULT_SPEC_PATH,
     world: WorldOpt = "",
     impl: ImplOpt = None,
@@ -66,7 +63,6 @@ def sim(
     plot: Annotated[Path | None, typer.Option("--plot", help="write PNG and SVG plots into DIR")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="machine-readable output on stdout")] = False,
     run_all: Annotated[bool, typer.Option("--all", help="every built-in world x implementation")] = False,
-    campaign: Annotated[int, typer.Option("--campaign", help="run N seeded random rooms per target")] = 0,
     noise: Annotated[float, typer.Option("--noise", help="lidar range noise sigma, metres")] = LIDAR_NOISE_M,
     dropout: Annotated[float, typer.Option("--dropout", help="share of beams reading 0, NaN or inf")] = LIDAR_DROPOUT,
     blind: Annotated[str, typer.Option("--blind", help="blind this sector for 1 s per run")] = "",
@@ -74,16 +70,7 @@ def sim(
     lap_coverage: Annotated[
         float | None, typer.Option("--lap-coverage", help="share of the outer wall a lap must pass [default: 0.9]")
     ] = None,
-    out_dir: Annotated[Path, typer.Option("--out", help="campaign: campaign.json and failing rooms")] = Path(
-        "reports/campaign"
-    ),
-    plots: Annotated[
-        Literal["none", "failed", "all"], typer.Option("--plots", help="campaign: plot none | failed | all rooms")
-    ] = "none",
     record: Annotated[Path | None, typer.Option("--record", help="write the run as MCAP (opens in Foxglove)")] = None,
-    executor: Annotated[
-        str, typer.Option("--executor", help="campaign: 'local' (a process pool) or tcp://SCHEDULER:8786 (Dask)")
-    ] = "local",
     ros: Annotated[bool, typer.Option("--ros", help="be a ROS 2 robot: /scan, /odom, /clock out; /cmd_vel in")] = False,
     real_time: Annotated[
         bool, typer.Option("--real-time", help="--ros: keep to the wall clock instead of waiting for each command")
@@ -92,8 +79,7 @@ def sim(
 ) -> None:
     """Closed loop in pymunk: lidar -> classify -> step -> motion, until a strict lap.
     Exit 0 on a strict lap (all of them with --all), 1 otherwise, 2 on bad input.
-    With --campaign N: N random rooms for each target (--impl, or python, c and rust with
-    --all or by default), with the given faults; exit 1 on any collision or disagreement.
+    `wallspec sim --campaign N ...` is an alias of `wallspec campaign --rooms N ...` (random rooms).
     With --ros: the robot on a ROS 2 graph, driven by whatever answers on /cmd_vel (e.g.
     `wallspec ros`); lockstep unless --real-time."""
     from wallspec.sim.controllers import controller, robot_from_spec
@@ -107,34 +93,12 @@ def sim(
         refuse(f"two specs given: {spec} and --spec {spec_opt}", "give the spec once, as SPEC")
     model = load_or_exit(spec_opt or spec)
 
-    def given(name: str) -> bool:
-        """Was the option on the command line (not merely at its default)?"""
-        source = ctx.get_parameter_source(name)
-        return source is not None and source.name == "COMMANDLINE"
-
     for bad, message, fix in (
         (not (math.isfinite(max_time) and max_time > 0), f"--max-time {max_time}", "use a positive number of seconds"),
         (seed < 0, f"--seed {seed}", "use a whole number >= 0"),
-        (campaign < 0 or (given("campaign") and campaign == 0), f"--campaign {campaign}: a campaign needs rooms",
-         "use a number of rooms >= 1"),
-        (campaign > MAX_ROOMS, f"--campaign {campaign}: at most {MAX_ROOMS} rooms",
-         "run several campaigns, each from its own --seed"),
         (run_all and impl is not None, "--all runs every implementation", "drop --impl, or --all"),
-        (bool(campaign) and plot is not None, "--plot does not go with --campaign",
-         "use --plots failed or --plots all: a campaign draws into --out"),
-        (not campaign and given("plots"), f"--plots {plots} is a campaign option",
-         "add --campaign N, or give --plot DIR for this run"),
-        (not campaign and given("executor"), "--executor is a campaign option", "add --campaign N, or drop it"),
-        (not campaign and given("out_dir"), "--out is a campaign option",
-         "add --campaign N, or give --plot DIR or --record FILE for this run"),
-        (bool(campaign) and bool(world), "--world does not go with --campaign", "drop --world: a campaign draws rooms"),
-        (
-            bool(campaign) and lap_coverage is not None,
-            "--lap-coverage does not go with --campaign",
-            "drop --lap-coverage: a campaign uses 0.9",
-        ),
-        (ros and (run_all or bool(campaign) or impl is not None or record is not None),
-         "--ros drives the robot from /cmd_vel", "drop --impl, --all, --campaign and --record; start "
+        (ros and (run_all or impl is not None or record is not None),
+         "--ros drives the robot from /cmd_vel", "drop --impl, --all and --record; start "
          "`wallspec ros --impl c` beside it"),
         (not ros and (real_time or stamped), f"--{'real-time' if real_time else 'stamped'} is a --ros option",
          "add --ros, or drop it"),
@@ -146,19 +110,13 @@ def sim(
 
         ros_or_exit("wallspec sim --ros")
     if record is not None:
-        if run_all or campaign:
-            refuse("--record takes one run", "give --world and --impl, without --all or --campaign")
+        if run_all:
+            refuse("--record takes one run", "give --world and --impl, without --all")
         if impl == "follower":
             refuse("--record records a generated controller", "give --impl reference, python, c or rust")
         record_path_or_exit(record)
     faults = faults_or_exit(model, noise, dropout, blind, latency)
     criteria = criteria_or_exit(lap_coverage)
-    if campaign:
-        campaign_out_or_exit(out_dir)
-        address = executor_or_exit(executor)
-        run_campaign_command(
-            model, campaign, seed, None if run_all else impl, faults, max_time, out_dir, plots, address, as_json
-        )
     if not run_all and not impl and not ros:
         refuse("--impl is required", f"use one of {', '.join(IMPLEMENTATIONS)} (or --all)")
     if not run_all and not world:

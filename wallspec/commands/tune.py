@@ -32,7 +32,7 @@ def tune(
 ) -> None:
     """Search Table 1, the tie-breaks and the spec's `tunable:` parameters for a better lap
     rate on seeded rooms; every simulated candidate passed every proof. Exit 0 when done."""
-    from wallspec.sim.executor import ExecutorUnreachable, open_executor
+    from wallspec.sim.executor import open_executor
     from wallspec.tune.run import Settings, TuneError
     from wallspec.tune.run import tune as run_tune
 
@@ -77,7 +77,7 @@ def tune(
                 resume=resume,
                 log=lambda line: err.print(line, markup=False),
             )
-    except (TuneError, ValueError, ExecutorUnreachable) as e:
+    except (TuneError, ValueError) as e:
         what, _, fix = str(e).partition(" — ")
         refuse(what, fix or "see `wallspec tune --help`")
     except OSError as e:  # e.g. the disk filled up: the history written so far stays resumable

@@ -14,8 +14,8 @@ import tempfile
 import time
 from collections import Counter
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -25,6 +25,8 @@ from wallspec.codegen.vectors import expand, vectors
 from wallspec.codegen.writer import stale
 from wallspec.review.cells import Cell, from_rows, grid, lcov
 from wallspec.review.stats import mcnemar_exact
+from wallspec.sim.executor import Executor
+from wallspec.sim.jobs import Place, RoomJob, prepared, run_room, target_code
 from wallspec.sim.robot import MAX_LAP_TIME_S
 from wallspec.spec import Spec, load
 from wallspec.spec.jsonable import finite
@@ -227,41 +229,28 @@ def firmware_conformance(spec: Spec, generated: Path, build: Path, data: dict[st
     return item
 
 
-@dataclass(frozen=True)
-class LapJob:
-    spec_path: str
-    world: str
-    impl: str
-    generated: str
-    build: str
-    max_time_s: float
-    plot: bool
-
-
-def _lap_job(job: LapJob) -> tuple[dict[str, Any], dict[str, str]]:
+def _lap_job(job: RoomJob, *, plotted: str | None = None) -> tuple[dict[str, Any], dict[str, str]]:
     """One closed-loop run (in a worker process): its summary with the failure reason and the
-    cells that fired, and, if asked, its trajectory, k(t), decision and f_x plots as PNG."""
+    cells that fired, and for the ``plotted`` target its trajectory, k(t), decision and f_x
+    plots as PNG."""
     from wallspec.review.cells import as_rows, fired
-    from wallspec.sim.controllers import controller, declared_motions, robot_from_spec
+    from wallspec.sim.controllers import declared_motions
     from wallspec.sim.diagnose import diagnose
     from wallspec.sim.plots import plot_decisions, plot_fx, plot_k, plot_trajectory
-    from wallspec.sim.run import simulate
-    from wallspec.sim.world import builtin_world
 
-    spec = load(job.spec_path)
-    world = builtin_world(job.world)
+    spec, name, impl = job.spec, job.place.label, job.target.impl
     try:
-        ctl = controller(job.impl, spec, Path(job.generated), Path(job.build))
-        result = simulate(world, robot_from_spec(spec), ctl, impl=job.impl, seed=0, max_time_s=job.max_time_s)
+        ran = run_room(job)
     except (BuildError, OSError, ValueError) as e:
-        return {"world": job.world, "impl": job.impl, "verdict": "fail", "error": str(e)}, {}
+        return {"world": name, "impl": impl, "verdict": "fail", "error": str(e)}, {}
+    result, world = ran.result, ran.world
     summary = {**result.summary(), "spec_sha256": spec.sha256, "spec": spec.path}
     summary["verdict"] = "pass" if result.lap_completed else "fail"
     why = diagnose(result, world, declared_motions(spec))
     summary["failure"] = why.as_json() if why else None
     summary["cells"] = as_rows(fired(result, spec))
     pngs = {}
-    if job.plot:
+    if impl == plotted:
         names = {a.code: a.name for a in spec.actions}
         with tempfile.TemporaryDirectory() as tmp:
             figures = {
@@ -270,31 +259,34 @@ def _lap_job(job: LapJob) -> tuple[dict[str, Any], dict[str, str]]:
                 "decisions": plot_decisions(result, Path(tmp) / "decisions", action_names=names),
                 "f_x(t)": plot_fx(result, Path(tmp) / "fx"),
             }
-            for name, paths in figures.items():
+            for figure, paths in figures.items():
                 png = next(p for p in paths if p.suffix == ".png")
-                pngs[f"{name} {job.world}"] = base64.b64encode(png.read_bytes()).decode()
+                pngs[f"{figure} {name}"] = base64.b64encode(png.read_bytes()).decode()
     return summary, pngs
 
 
-def lap_stage(spec: Spec, options: Options, report: Report, progress: Progress) -> dict[str, Any]:
-    for impl in LAP_IMPLS:  # build each native target once here, not in every worker
-        with contextlib.suppress(BuildError):  # the lap job reports it
-            load_target(impl, spec, options.generated, options.build)
-    jobs = [
-        LapJob(spec.path, w, impl, str(options.generated), str(options.build), options.max_time_s, impl == LAP_IMPLS[0])
-        for w in options.worlds
-        for impl in LAP_IMPLS
-    ]
+def _lap_jobs(spec: Spec, impls: tuple[str, ...], options: Options) -> list[RoomJob]:
+    """Every built-in world x target, seed 0, the simulator's default faults; each target built
+    here once (one that does not build fails in its lap jobs)."""
+    codes = [target_code(impl, spec, options.generated, options.build) for impl in impls]
+    jobs = [RoomJob(spec, code, Place(world=w), 0, options.max_time_s) for w in options.worlds for code in codes]
+    for job in jobs[: len(codes)]:
+        with contextlib.suppress(BuildError):
+            prepared([job])
+    return jobs
+
+
+def lap_stage(spec: Spec, options: Options, report: Report, progress: Progress, executor: Executor) -> dict[str, Any]:
     items = []
     counts: Counter[Cell] = Counter()
-    with ProcessPoolExecutor(max_workers=2) as pool:
-        for summary, pngs in pool.map(_lap_job, jobs):
-            progress(f"lap {summary['world']} x {summary['impl']}: {summary['verdict']}")
-            cells = summary.pop("cells", [])
-            if summary["impl"] == LAP_IMPLS[0]:  # the targets act alike: count one target's laps
-                counts.update(from_rows(cells))
-            items.append(summary)
-            report.plots.update(pngs)
+    work = partial(_lap_job, plotted=LAP_IMPLS[0])
+    for summary, pngs in executor.map(work, _lap_jobs(spec, LAP_IMPLS, options)):
+        progress(f"lap {summary['world']} x {summary['impl']}: {summary['verdict']}")
+        cells = summary.pop("cells", [])
+        if summary["impl"] == LAP_IMPLS[0]:  # the targets act alike: count one target's laps
+            counts.update(from_rows(cells))
+        items.append(summary)
+        report.plots.update(pngs)
     report.grid = grid(spec, spec, counts, counts, set())
     report.lcov = lcov(spec, counts, spec.path, "report")
     hashes = {
@@ -305,19 +297,14 @@ def lap_stage(spec: Spec, options: Options, report: Report, progress: Progress) 
     return {"verdict": "pass" if ok else "fail", "items": items, "identical_actions": identical}
 
 
-def baseline_stage(spec: Spec, options: Options, progress: Progress) -> dict[str, Any]:
+def baseline_stage(spec: Spec, options: Options, progress: Progress, executor: Executor) -> dict[str, Any]:
     keys = ("lap_completed", "lap_time_s", "path_length_m", "wall_coverage", "repeated_path", "collisions")
-    jobs = [
-        LapJob(path, w, "reference", str(options.generated), str(options.build), options.max_time_s, False)
-        for path in (spec.path, str(BASELINE_SPEC))
-        for w in options.worlds
-    ]
+    jobs = [job for s in (spec, load(BASELINE_SPEC)) for job in _lap_jobs(s, ("reference",), options)]
     items = []
-    with ProcessPoolExecutor(max_workers=2) as pool:
-        for job, (summary, _) in zip(jobs, pool.map(_lap_job, jobs), strict=True):
-            label = "history (this spec)" if job.spec_path == spec.path else "current only"
-            progress(f"baseline {summary['world']} with {label}")
-            items.append({"world": summary["world"], "rule_base": label, **{k: summary.get(k) for k in keys}})
+    for job, (summary, _) in zip(jobs, executor.map(_lap_job, jobs), strict=True):
+        label = "history (this spec)" if job.spec is spec else "current only"
+        progress(f"baseline {summary['world']} with {label}")
+        items.append({"world": summary["world"], "rule_base": label, **{k: summary.get(k) for k in keys}})
     items.sort(key=lambda i: i["world"])  # each world's two rule bases side by side
     errors = [i for i in items if i.get("error")]
     return {
@@ -364,8 +351,9 @@ class Options:
     laps: bool = True
 
 
-def collect(spec: Spec, options: Options, progress: Progress) -> Report:
-    """Every stage, in order; a stage that cannot run on this spec says why and fails."""
+def collect(spec: Spec, options: Options, progress: Progress, executor: Executor) -> Report:
+    """Every stage, in order, the laps on ``executor``; a stage that cannot run on this spec
+    says why and fails."""
     generated, build, laps = options.generated, options.build, options.laps
     report = Report(spec.path, spec.sha256)
     progress("checks")
@@ -385,6 +373,6 @@ def collect(spec: Spec, options: Options, progress: Progress) -> Report:
     progress("conformance and firmware in the loop")
     report.sections["conformance"] = conformance_stage(spec, generated, build)
     if laps:
-        report.sections["laps"] = lap_stage(spec, options, report, progress)
-        report.sections["baseline"] = baseline_stage(spec, options, progress)
+        report.sections["laps"] = lap_stage(spec, options, report, progress, executor)
+        report.sections["baseline"] = baseline_stage(spec, options, progress, executor)
     return report

@@ -12,6 +12,7 @@ from typing import Any
 
 from wallspec.sim.campaign import Faults
 from wallspec.sim.executor import Executor
+from wallspec.sim.jobs import Place
 from wallspec.sim.world import parse_world
 from wallspec.spec import Spec
 from wallspec.verify.diff import diff, render
@@ -19,7 +20,7 @@ from wallspec.verify.diff import diff, render
 from . import figures
 from .cells import Cell, from_rows, grid
 from .outcome import judged, not_exercised, paired, parameters_not_exercised, verdict
-from .runs import Place, run_pairs
+from .runs import run_pairs
 
 MAX_FLIPS_SHOWN = 12
 
@@ -45,7 +46,7 @@ def collect(
     out_dir: Path,
     generated: Path,
     build: Path,
-    executor: Executor | None = None,
+    executor: Executor,
     progress: Callable[[int, int], None] | None = None,
     follower: bool = False,
 ) -> Review:

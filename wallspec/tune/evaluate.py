@@ -20,37 +20,25 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from wallspec.review.cells import fired
+from wallspec.sim import jobs
 from wallspec.sim.campaign import Faults, spec_ceiling
-from wallspec.sim.controllers import TargetController, robot_from_spec
 from wallspec.sim.executor import Executor
-from wallspec.sim.rooms import random_room_info
-from wallspec.sim.run import RunResult, simulate
+from wallspec.sim.jobs import Place, RoomJob, TargetCode, rendered_code
+from wallspec.sim.run import RunResult
 from wallspec.spec.model import Spec
 from wallspec.spec.semantics import valid_state
-from wallspec.verify.targets import NativeLibrary, transient_c_target
 
 from .space import trace_code
 
 IMPL = "c"  # the generated C of each candidate: a tenth of the reference semantics' time per room
-TARGETS_KEPT = 8  # candidates' libraries a worker keeps loaded (a racing candidate comes back)
-_targets: dict[str, NativeLibrary] = {}
 
 
-def _target(spec: Spec) -> NativeLibrary:
-    """The candidate's generated C, built once per worker process."""
-    lib = _targets.pop(spec.sha256, None) or transient_c_target(spec)
-    _targets[spec.sha256] = lib  # most recent last
-    while len(_targets) > TARGETS_KEPT:
-        del _targets[next(iter(_targets))]
-    return lib
-
-
-@dataclass(frozen=True)
-class RoomTask:
-    spec: Spec
-    seed: int
-    max_time_s: float
-    faults: Faults
+def room_job(
+    spec: Spec, seed: int, max_time_s: float, faults: Faults, code: TargetCode | None = None
+) -> RoomJob:
+    """The candidate in the random room ``seed``; ``code``: its C, if rendered already."""
+    code = rendered_code(IMPL, spec) if code is None else code
+    return RoomJob(spec, code, Place(room=seed), seed, max_time_s, faults.config(seed))
 
 
 @dataclass(frozen=True)
@@ -81,25 +69,19 @@ def fired_codes(spec: Spec, result: RunResult) -> tuple[int, ...]:
     return tuple(sorted(trace_code(k, k1, way) for k, k1, way in looked_up))
 
 
-def run_room(task: RoomTask) -> RoomOutcome:
+def run_room(job: RoomJob) -> RoomOutcome:
     """One room with the candidate (runs in a worker)."""
-    robot = robot_from_spec(task.spec)
-    world, _ = random_room_info(task.seed, robot_radius_m=robot.radius_m)
-    target = _target(task.spec)
-    ctl = TargetController(target, target.controller())
-    r = simulate(
-        world, robot, ctl, impl=IMPL, seed=task.seed, max_time_s=task.max_time_s, config=task.faults.config(task.seed)
-    )
+    r = jobs.run_room(job).result
     return RoomOutcome(
-        seed=task.seed,
+        seed=job.seed,
         lap=bool(r.lap_completed and r.collisions == 0),
         collisions=r.collisions,
         lap_time_s=r.lap_time_s,
         repeated_path=r.repeated_path,
         wall_coverage=r.wall_coverage,
         actions_sha256=r.actions_sha256,
-        fired=fired_codes(task.spec, r),
-        lappable=spec_ceiling(task.spec, task.seed).lappable,
+        fired=fired_codes(job.spec, r),
+        lappable=spec_ceiling(job.spec, job.seed).lappable,
     )
 
 
@@ -160,14 +142,15 @@ class Evaluator:
             size = max(1, len(todo))
         simulated = 0
         complete = True
+        code = rendered_code(IMPL, spec)
         while todo:
             laps = sum(o.lap for o in results.values())
             if self.racing and laps + len(todo) < best_laps:
                 complete = False
                 break
             batch, todo = todo[:size], todo[size:]
-            tasks = [RoomTask(spec, s, self.max_time_s, self.faults) for s in batch]
-            for o in self.executor.map(run_room, tasks):
+            batch_jobs = [room_job(spec, s, self.max_time_s, self.faults, code) for s in batch]
+            for o in self.executor.map(run_room, batch_jobs):
                 results[o.seed] = o
                 simulated += 1
         outcomes = [results[s] for s in self.seeds if s in results]

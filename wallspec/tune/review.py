@@ -8,9 +8,9 @@ from pathlib import Path
 
 from wallspec.review.collect import collect
 from wallspec.review.render import write
-from wallspec.review.runs import Place
 from wallspec.sim.campaign import Faults
 from wallspec.sim.executor import Executor
+from wallspec.sim.jobs import Place
 from wallspec.spec import load
 from wallspec.spec.project import build_dir, generated_dir
 
