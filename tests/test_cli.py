@@ -20,7 +20,7 @@ import pytest
 from tests.conftest import PAPER, ROOT, WALLSPEC, run_cli
 from tests.support.cli_server import CliServer
 from wallspec import __version__
-from wallspec.commands.sim import Impl
+from wallspec.commands.common import Impl
 from wallspec.sim.follower import IMPL as FOLLOWER
 from wallspec.sim.world import builtin_world_names
 from wallspec.verify.targets import IMPLEMENTATIONS

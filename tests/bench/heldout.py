@@ -30,6 +30,7 @@ from rich.progress import Progress, TaskID
 
 from wallspec.sim.campaign import Faults, run_campaign
 from wallspec.sim.controllers import follow_distance
+from wallspec.sim.executor import LocalExecutor
 from wallspec.sim.follower import IMPL as FOLLOWER
 from wallspec.spec import load
 
@@ -103,7 +104,7 @@ def main(argv: list[str] | None = None) -> int:
     results: dict[str, dict[str, dict[str, Any]]] = {}
     # The follower runs with the first spec's follow distance and limits, beside the specs.
     runs = [(args.specs[0], FOLLOWER, f"the built-in follower ({FOLLOWER})"), *((p, "c", f"`{p}`") for p in args.specs)]
-    with Progress() as progress:
+    with Progress() as progress, LocalExecutor() as pool:
         for spec, impl, name in runs:
             for setting, faults in SETTINGS.items():
                 task = progress.add_task(f"{name}, {setting}", total=args.rooms)
@@ -114,8 +115,8 @@ def main(argv: list[str] | None = None) -> int:
                 stem = FOLLOWER if impl == FOLLOWER else spec.stem
                 folder = args.out / f"{stem}-{'clean' if faults.noise_std_m == 0 else 'noisy'}"
                 campaign = run_campaign(
-                    str(spec), (impl,), args.rooms, args.seed, faults, max_time_s=args.max_time, out_dir=folder,
-                    progress=advance,
+                    str(spec), (impl,), args.rooms, args.seed, faults, executor=pool, max_time_s=args.max_time,
+                    out_dir=folder, progress=advance,
                 )
                 results.setdefault(name, {})[setting] = row(campaign["runs"])
     distance = f"{follow_distance(load(str(args.specs[0]))):g} m"

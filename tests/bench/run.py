@@ -485,17 +485,17 @@ def _simulate_before(world: Any, robot: Any, ctl: Any, **kwargs: Any) -> Any:
     return simulate(world, robot, _ThreeCalls(ctl), config=replace(config, physics="python"), **kwargs)
 
 
-def _job_before(job: Any) -> dict[str, Any]:
+def _job_before(job: Any, plots: Any) -> dict[str, Any]:
     """One room x target of the campaign as it ran when issue 13 was measured (in a worker):
     the spec read again for every job, then the loop above, with the job's numpy lidar and
     failed-room plots."""
     from unittest import mock
 
-    from wallspec.sim import campaign
+    from wallspec.sim import campaign, jobs
 
-    campaign._worker_spec.cache_clear()
-    with mock.patch.object(campaign, "simulate", _simulate_before):
-        return campaign.run_job(job)
+    load(job.spec.path)
+    with mock.patch.object(jobs, "simulate", _simulate_before):
+        return campaign.run_job(job, keep_failures=True, plots=plots)
 
 
 def bench_campaign() -> None:
@@ -506,8 +506,9 @@ def bench_campaign() -> None:
     and today's grid path metrics; the same rooms and targets, in one run, on the same pool.
     BENCH_CAMPAIGN_ROOMS sets the rooms (default 10)."""
     import os
+    from functools import partial
 
-    from wallspec.sim.campaign import Faults, Job, Plots, run_campaign
+    from wallspec.sim.campaign import Faults, Plots, campaign_jobs, run_campaign
     from wallspec.sim.executor import open_executor
 
     def cpu() -> float:
@@ -522,18 +523,16 @@ def bench_campaign() -> None:
         before: tuple[tuple[str, Plots], ...] = (("before", "failed"), ("before, no plots", "none"))
         for label, plots in before:
             start = cpu()
-            jobs = [
-                Job(spec, impl, i, Faults(), 1200.0, f"{tmp}/failures", str(GENERATED), str(BUILD), plots, "numpy")
-                for i in range(rooms)
-                for impl in impls
-            ]
+            jobs = campaign_jobs(load(spec), impls, rooms, 0, Faults(), 1200.0, generated=GENERATED, build=BUILD,
+                                 caster="numpy")
             with open_executor(None) as pool:
-                rows = list(pool.map(_job_before, jobs))
+                rows = list(pool.map(partial(_job_before, plots=plots), jobs))
             rates[label] = len(rows) / ((cpu() - start) / 60.0)
             drove[label] = [(r["impl"], r["seed"], r["actions_sha256"]) for r in rows]
         start = cpu()
-        result = run_campaign(spec, impls, rooms, 0, Faults(), out_dir=Path(tmp) / "now", generated=GENERATED,
-                              build=BUILD)
+        with open_executor(None) as pool:
+            result = run_campaign(spec, impls, rooms, 0, Faults(), executor=pool, out_dir=Path(tmp) / "now",
+                                  generated=GENERATED, build=BUILD)
         rates["now"] = len(result["runs"]) / ((cpu() - start) / 60.0)
         drove["now"] = [(r["impl"], r["seed"], r["actions_sha256"]) for r in result["runs"]]
     assert drove["now"] == drove["before"] == drove["before, no plots"], "the loops drove differently"
@@ -672,12 +671,14 @@ def bench_ceiling() -> None:
     the rule base and the follower beside it. BENCH_CEILING_ROOMS sets the rooms (default 20)."""
     import os
 
-    from wallspec.sim.campaign import Faults, run_campaign, worker_controller
-    from wallspec.sim.controllers import follow_distance, robot_from_spec
+    from wallspec.sim.campaign import Faults, run_campaign
+    from wallspec.sim.controllers import TargetController, follow_distance, robot_from_spec
+    from wallspec.sim.executor import LocalExecutor
     from wallspec.sim.follower import IMPL as FOLLOWER
     from wallspec.sim.oracle import lappability
     from wallspec.sim.rooms import random_room
     from wallspec.sim.run import coverage_reach, simulate
+    from wallspec.verify.targets import load_target
 
     rooms, seed = int(os.environ.get("BENCH_CEILING_ROOMS", "20")), 3_000_000
     spec_path = str(ROOT / "spec" / "wall_following.yaml")
@@ -689,9 +690,10 @@ def bench_ceiling() -> None:
     ceilings = [lappability(w, distance, reach, robot_radius_m=robot.radius_m) for w in worlds]
     oracle_s = (time.process_time() - start) / rooms
     again = [lappability(w, distance, reach, robot_radius_m=robot.radius_m).summary() for w in worlds]
+    target = load_target("c", spec, GENERATED, BUILD)  # once, as a worker does
     start = time.process_time()
     for i, world in enumerate(worlds):
-        ctl = worker_controller("c", spec_path, str(GENERATED), str(BUILD))
+        ctl = TargetController(target, target.controller())
         simulate(world, robot, ctl, impl="c", seed=seed + i, max_time_s=600.0, config=Faults(0.0, 0.0).config(seed + i))
     run_s = (time.process_time() - start) / rooms
     record("ceiling", "oracle CPU a room (strict and motion-law paths, judged)", oracle_s, "s", run_s,
@@ -699,9 +701,9 @@ def bench_ceiling() -> None:
     record("ceiling", "oracle deterministic (the same verdicts twice)", float(again == [c.summary() for c in ceilings]),
            "", target="1", met=again == [c.summary() for c in ceilings])
     lappable = sum(c.lappable for c in ceilings)
-    with tempfile.TemporaryDirectory() as tmp:
-        result = run_campaign(spec_path, ("c", FOLLOWER), rooms, seed, Faults(0.0, 0.0), max_time_s=600.0,
-                              out_dir=Path(tmp) / "ceiling", generated=GENERATED, build=BUILD)
+    with tempfile.TemporaryDirectory() as tmp, LocalExecutor() as pool:
+        result = run_campaign(spec_path, ("c", FOLLOWER), rooms, seed, Faults(0.0, 0.0), executor=pool,
+                              max_time_s=600.0, out_dir=Path(tmp) / "ceiling", generated=GENERATED, build=BUILD)
     t = result["targets"]
     record("ceiling", f"rooms lappable at 0.7 m with the motion law (of {rooms}; strictly: "
            f"{sum(c.strict.laps for c in ceilings)})", lappable, "rooms")

@@ -25,6 +25,7 @@ from ruamel.yaml import YAML
 
 from wallspec.sim.campaign import Faults, run_campaign
 from wallspec.sim.controllers import controller, robot_from_spec
+from wallspec.sim.executor import LocalExecutor
 from wallspec.sim.run import simulate
 from wallspec.sim.world import builtin_world, builtin_world_names
 from wallspec.spec import load
@@ -72,7 +73,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--max-time", type=float, default=900.0)
     args = parser.parse_args(argv)
     rows: list[dict[str, Any]] = []
-    with tempfile.TemporaryDirectory(prefix="wallspec-sweep-") as scratch:
+    with tempfile.TemporaryDirectory(prefix="wallspec-sweep-") as scratch, LocalExecutor() as pool:
         for end in SIDE_ENDS:
             for front in FRONT_HALF:
                 for gain in GAIN_BEARING:
@@ -85,6 +86,7 @@ def main(argv: list[str] | None = None) -> int:
                         args.rooms,
                         args.seed,
                         Faults(noise_std_m=0.0, dropout=0.0),
+                        executor=pool,
                         max_time_s=args.max_time,
                         build=ROOT / "build" / "sweep",
                     )

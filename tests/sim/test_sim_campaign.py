@@ -1,4 +1,4 @@
-"""Campaign jobs: plots only when asked, one spec and target load per worker."""
+"""Campaign jobs: plots only when asked, one target build and load per worker."""
 
 from __future__ import annotations
 
@@ -8,14 +8,16 @@ from typing import Any
 import pytest
 
 from tests.conftest import PAPER, ROOT, run_cli
-from wallspec.sim import campaign
-from wallspec.sim.campaign import Faults, Job, run_campaign
-from wallspec.spec import Spec, load
-from wallspec.verify.targets import Target, load_target
+from wallspec.sim import campaign, jobs
+from wallspec.sim.campaign import Faults, campaign_jobs, run_campaign
+from wallspec.sim.executor import LocalExecutor
+from wallspec.spec import Spec
+from wallspec.verify.targets import Target, load_built
 
 
 def test_by_default_failures_are_saved_without_plots(tmp_path: Path) -> None:
-    result = run_campaign(str(PAPER), ["python"], 2, 5, Faults(), max_time_s=20.0, out_dir=tmp_path, workers=1)
+    with LocalExecutor(1) as pool:
+        result = run_campaign(str(PAPER), ["python"], 2, 5, Faults(), max_time_s=20.0, out_dir=tmp_path, executor=pool)
     assert [r["lap_completed"] for r in result["runs"]] == [False, False]  # 20 s is too short for a lap
     failures = tmp_path / "failures"
     assert sorted(p.name for p in failures.iterdir()) == ["room-5.yaml", "room-6.yaml"]
@@ -24,9 +26,10 @@ def test_by_default_failures_are_saved_without_plots(tmp_path: Path) -> None:
 
 def test_plots_all_draws_laps_too(tmp_path: Path) -> None:
     # Room 1009 is lapped in about 69 s; room 1010 is not lapped within 100 s.
-    result = run_campaign(
-        str(PAPER), ["python"], 2, 1009, Faults(), max_time_s=100.0, out_dir=tmp_path, workers=1, plots="all"
-    )
+    with LocalExecutor(1) as pool:
+        result = run_campaign(
+            str(PAPER), ["python"], 2, 1009, Faults(), max_time_s=100.0, out_dir=tmp_path, executor=pool, plots="all"
+        )
     laps = {r["seed"]: r["lap_completed"] for r in result["runs"]}
     assert laps == {1009: True, 1010: False}
     assert (tmp_path / "laps" / "room-1009_python_trajectory.png").exists()
@@ -35,36 +38,37 @@ def test_plots_all_draws_laps_too(tmp_path: Path) -> None:
     assert not (tmp_path / "failures" / "room-1009.yaml").exists()
 
 
-def test_a_worker_loads_the_spec_and_target_once(monkeypatch: pytest.MonkeyPatch) -> None:
-    loads: list[str] = []
+def test_a_worker_builds_and_loads_each_target_once(monkeypatch: pytest.MonkeyPatch, paper: Spec) -> None:
     targets: list[str] = []
-
-    def counted_load(path: str) -> Spec:
-        loads.append(path)
-        return load(path)
 
     def counted_target(impl: str, *args: Any) -> Target:
         targets.append(impl)
-        return load_target(impl, *args)
+        return load_built(impl, *args)
 
-    monkeypatch.setattr(campaign, "load", counted_load)
-    monkeypatch.setattr(campaign, "load_target", counted_target)
-    campaign._worker_spec.cache_clear()
-    campaign._worker_target.cache_clear()
-    try:
-        records = [
-            campaign.run_job(Job(str(PAPER), impl, seed, Faults(), 3.0, None, "generated", "build"))
-            for seed in (1, 2, 3)
-            for impl in ("python", "reference")
-        ]
-    finally:
-        campaign._worker_spec.cache_clear()
-        campaign._worker_target.cache_clear()
-    assert loads == [str(PAPER)]
+    monkeypatch.setattr(jobs, "load_built", counted_target)
+    monkeypatch.setattr(jobs, "_loaded", type(jobs._loaded)())  # a worker that has loaded nothing yet
+    batch = campaign_jobs(paper, ("python", "reference"), 3, 1, Faults(), 3.0, generated=ROOT / "generated",
+                          build=ROOT / "build")
+    records = [campaign.run_job(job) for job in batch]
     assert targets == ["python", "reference"]
     # Each job still starts from the initial history: the same room gives the same actions.
     by_seed = {(r["seed"], r["impl"]): r["actions_sha256"] for r in records}
+    assert sorted(by_seed) == [(s, impl) for s in (1, 2, 3) for impl in ("python", "reference")]
     assert all(by_seed[(s, "python")] == by_seed[(s, "reference")] for s in (1, 2, 3))
+
+
+def test_a_job_carries_the_generated_code_not_its_path(paper: Spec) -> None:
+    """What a worker on another machine needs is in the job: the files of the target, byte for
+    byte as generated/ holds them, and no path of this checkout."""
+    import pickle
+
+    (job,) = campaign_jobs(paper, ("c",), 1, 0, Faults(), 3.0, generated=ROOT / "generated", build=ROOT / "build")
+    assert dict(job.target.files) == {
+        rel: (ROOT / "generated" / rel).read_bytes()
+        for rel in ("c/examples/WallFollow/WallFollow.ino", "c/library.json", "c/library.properties",
+                    "c/wallfollow.c", "c/wallfollow.h")
+    }
+    assert str(ROOT).encode() not in pickle.dumps(job)
 
 
 def test_unknown_plots_choice_exits_2(tmp_path: Path) -> None:
@@ -77,12 +81,11 @@ def test_unknown_plots_choice_exits_2(tmp_path: Path) -> None:
     [
         (["--campaign", "99999999999999", "--impl", "c"], "--campaign 99999999999999: at most 100000 rooms"),
         (["--campaign", "1", "--all", "--impl", "c"], "--all runs every implementation — drop --impl, or --all"),
-        (["--campaign", "2", "--plot", "PLOTS"], "--plot does not go with --campaign — use --plots failed"),
-        (["--world", "corners", "--impl", "c", "--plots", "all"], "--plots all is a campaign option"),
-        (["--world", "corners", "--impl", "c", "--executor", "tcp://h:1"], "--executor is a campaign option"),
-        (["--world", "corners", "--impl", "c", "--out", "OUT"], "--out is a campaign option"),
-        (["--world", "corners", "--impl", "c", "--out", "reports/campaign"], "--out is a campaign option"),
-        (["--world", "corners", "--impl", "c", "--plots", "none"], "--plots none is a campaign option"),
+        # `sim` and `campaign` are two commands: each refuses the other's options as unknown
+        (["--campaign", "2", "--plot", "PLOTS"], "wallspec campaign: No such option: --plot"),
+        (["--world", "corners", "--impl", "c", "--plots", "all"], "wallspec sim: No such option: --plots"),
+        (["--world", "corners", "--impl", "c", "--executor", "tcp://h:1"], "wallspec sim: No such option: --executor"),
+        (["--world", "corners", "--impl", "c", "--out", "OUT"], "wallspec sim: No such option: --out"),
         (["--campaign", "0", "--impl", "c"], "--campaign 0: a campaign needs rooms — use a number of rooms >= 1"),
     ],
 )
@@ -137,25 +140,26 @@ def test_campaign_json_is_the_envelope_with_the_campaign(cli: Any, tmp_path: Pat
     }
 
 
-def test_an_unreachable_scheduler_is_not_called_a_write_error(
+def test_an_unreachable_scheduler_is_one_line_and_nothing_is_written(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    import typer
+    from wallspec import cli
+    from wallspec.sim import executor
 
-    from wallspec.commands.campaign import run_campaign_command
-    from wallspec.sim.executor import ExecutorUnreachable
+    def unreachable(_self: object, _address: str) -> None:
+        raise OSError("refused")
 
-    def unreachable(*_args: Any, **_kwargs: Any) -> None:
-        raise ExecutorUnreachable("--executor tcp://h:1: no Dask scheduler answers (refused) — start one")
-
-    monkeypatch.setattr(campaign, "run_campaign", unreachable)
-    with pytest.raises(typer.Exit) as stop:
-        run_campaign_command(load(PAPER), 1, 0, "c", Faults(), 5.0, tmp_path / "out", "none", "tcp://h:1")
-    assert stop.value.exit_code == 2
-    err = capsys.readouterr().err  # with the progress bar's last line, when stderr is no terminal
-    assert "--executor tcp://h:1: no Dask scheduler answers (refused) — start one\n" in err
-    assert "cannot write" not in err
-    assert not (tmp_path / "out").exists()
+    monkeypatch.setattr(executor.DaskExecutor, "__init__", unreachable)
+    out = tmp_path / "out"
+    monkeypatch.setattr("sys.argv", ["wallspec", "campaign", "--rooms", "1", "--impl", "c", "--executor", "tcp://h:1",
+                                     "--out", str(out)])
+    with pytest.raises(SystemExit) as stop:
+        cli.main()
+    assert stop.value.code == 2
+    assert capsys.readouterr().err.splitlines() == [
+        "--executor tcp://h:1: no Dask scheduler answers (refused) — start one with `dask scheduler`"
+    ]
+    assert not out.exists()
 
 
 def _refusal(out: Path, capsys: pytest.CaptureFixture[str]) -> str:

@@ -5,11 +5,13 @@ from __future__ import annotations
 
 from tests.conftest import PAPER
 from wallspec.sim.campaign import Faults, run_campaign
+from wallspec.sim.executor import LocalExecutor
 from wallspec.sim.survey import FAILURE_MODES
 
 
 def test_campaign_rows_are_classified_and_summarized() -> None:
-    result = run_campaign(str(PAPER), ["reference"], 3, 1000, Faults(), max_time_s=120.0, workers=1)
+    with LocalExecutor(1) as pool:
+        result = run_campaign(str(PAPER), ["reference"], 3, 1000, Faults(), max_time_s=120.0, executor=pool)
     runs = result["runs"]
     assert len(runs) == 3 and all(r["mode"] == "lap" or r["mode"] in FAILURE_MODES for r in runs)
     assert all(r["lap_completed"] == (r["mode"] == "lap") for r in runs)
@@ -19,7 +21,8 @@ def test_campaign_rows_are_classified_and_summarized() -> None:
 
 
 def test_campaign_rows_say_where_the_guard_fired() -> None:
-    result = run_campaign(str(PAPER), ["reference"], 2, 1000, Faults(), max_time_s=40.0, workers=1)
+    with LocalExecutor(1) as pool:
+        result = run_campaign(str(PAPER), ["reference"], 2, 1000, Faults(), max_time_s=40.0, executor=pool)
     runs, target = result["runs"], result["targets"]["reference"]
     assert all(isinstance(r["guard_scans"], int) and r["guard_scans"] >= 0 for r in runs)
     assert target["guard_rooms"] == [r["seed"] for r in runs if r["guard_scans"] > 0]

@@ -78,10 +78,10 @@ def test_sim_without_a_lap_exits_1() -> None:
         (("--world", "corners", "--impl", "c", "--max-time", "-1"), "--max-time"),
         (("--world", "corners", "--impl", "c", "--seed", "-1"), "--seed"),
         (("--campaign", "-3"), "--campaign"),
-        (("--campaign", "2", "--world", "corners"), "--world does not go"),
+        (("--campaign", "2", "--world", "corners"), "No such option: --world"),  # a campaign draws its rooms
         (("--world", "corners", "--impl", "c", "--lap-coverage", "0"), "--lap-coverage"),
         (("--world", "corners", "--impl", "c", "--lap-coverage", "1.01"), "--lap-coverage"),
-        (("--campaign", "2", "--lap-coverage", "0.8"), "--lap-coverage does not go"),
+        (("--campaign", "2", "--lap-coverage", "0.8"), "No such option: --lap-coverage"),  # it uses 0.9
     ],
 )
 def test_sim_bad_input_exits_2(args: tuple[str, ...], words: str) -> None:

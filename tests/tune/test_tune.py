@@ -19,12 +19,13 @@ from tests.conftest import PAPER, ROOT, WALLSPEC, run_cli
 from wallspec.sim.campaign import Faults, run_campaign
 from wallspec.sim.controllers import controller, robot_from_spec
 from wallspec.sim.executor import DaskExecutor, LocalExecutor
+from wallspec.sim.jobs import RoomJob
 from wallspec.sim.rooms import random_room_info
 from wallspec.sim.run import simulate
 from wallspec.spec import Spec, load
 from wallspec.spec.semantics import Controller as SemanticsController
 from wallspec.spec.semantics import direction
-from wallspec.tune.evaluate import Evaluator, RoomTask, run_room
+from wallspec.tune.evaluate import Evaluator, room_job, run_room
 from wallspec.tune.history import History
 from wallspec.tune.run import Settings, tune
 from wallspec.tune.search import Search, prove
@@ -49,7 +50,7 @@ class Recording(LocalExecutor):
 
     def map(self, fn: Callable[[T], R], items: Iterable[T]) -> Iterator[R]:
         batch = list(items)
-        self.specs += [t.spec for t in batch if isinstance(t, RoomTask)]
+        self.specs += [t.spec for t in batch if isinstance(t, RoomJob)]
         return super().map(fn, batch)
 
 
@@ -156,10 +157,10 @@ def test_real_dask_cluster_equals_local(reference: Path, tmp_path: Path) -> None
         with DaskExecutor(c.scheduler_address) as pool:
             assert "2 workers" in pool.description
             tune(PAPER, tmp_path / "dask", SMALL, pool, budget=BUDGET, time_s=None)
-        remote = run_campaign(
-            str(PAPER), ["reference"], 3, 40, Faults(), max_time_s=150.0, executor=c.scheduler_address
-        )
-    local = run_campaign(str(PAPER), ["reference"], 3, 40, Faults(), max_time_s=150.0)
+        with DaskExecutor(c.scheduler_address) as pool:
+            remote = run_campaign(str(PAPER), ["reference"], 3, 40, Faults(), max_time_s=150.0, executor=pool)
+    with LocalExecutor() as here:
+        local = run_campaign(str(PAPER), ["reference"], 3, 40, Faults(), max_time_s=150.0, executor=here)
     assert (tmp_path / "dask" / "history.jsonl").read_bytes() == (reference / "history.jsonl").read_bytes()
 
     def stable(runs: list[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -276,7 +277,7 @@ def test_bad_options_exit_2(tmp_path: Path) -> None:
 
 
 def test_run_room_is_deterministic(paper: Spec) -> None:
-    task = RoomTask(paper, 11, 60.0, Faults())
+    task = room_job(paper, 11, 60.0, Faults())
     assert run_room(task) == run_room(task)
 
 
@@ -291,7 +292,7 @@ def test_fired_codes_and_the_c_run_equal_the_reference_semantics(paper: Spec) ->
     candidate = space.materialize(Candidate(tuple(actions), origin.values))
     robot = robot_from_spec(candidate)
     for seed in (11, 12):
-        outcome = run_room(RoomTask(candidate, seed, 150.0, Faults()))
+        outcome = run_room(room_job(candidate, seed, 150.0, Faults()))
         world, _ = random_room_info(seed, robot_radius_m=robot.radius_m)
         ref = simulate(world, robot, controller("reference", candidate), impl="reference", seed=seed,
                        max_time_s=150.0, config=Faults().config(seed))
