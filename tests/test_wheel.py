@@ -28,13 +28,19 @@ def tracked_copy(dest: Path) -> Path:
     return dest
 
 
-def test_the_wheel_has_only_the_wallspec_import_name(tmp_path: Path) -> None:
+def built_wheel(tmp_path: Path) -> Path:
+    """The wheel of the committed files, built in ``tmp_path``."""
     source = tracked_copy(tmp_path / "src")
     subprocess.run(
         [sys.executable, "-m", "pip", "wheel", "-qq", "--no-deps", "--no-build-isolation", "-w", str(tmp_path), "."],
         cwd=source, check=True, capture_output=True, timeout=300,
     )
     (wheel,) = tmp_path.glob("wallspec-*.whl")
+    return wheel
+
+
+def test_the_wheel_has_only_the_wallspec_import_name(tmp_path: Path) -> None:
+    wheel = built_wheel(tmp_path)
     names = zipfile.ZipFile(wheel).namelist()
     top = {n.split("/")[0] for n in names if not n.split("/")[0].endswith(".dist-info")}
     assert top == {"wallspec"}
