@@ -5,9 +5,10 @@ installed package alone: the wheel of the committed files, unpacked there, with 
 other packages on PYTHONPATH but not its site folder (``python -S``: the editable install's
 import hook, which maps ``wallspec`` into the checkout, never runs), no current folder on
 sys.path (``-P``), and an audit hook that fails any open, listing or dlopen of a path in the
-checkout. Their temporary and cache folders are their own, so they build every target from the
-code the jobs carry. The scheduler is a ``LocalCluster`` without workers of its own: those
-would be started by this process, with its sys.path.
+checkout (but in the venv, when it lies there: the interpreter and the third-party packages).
+Their temporary and cache folders are their own, so they build every target from the code the
+jobs carry. The scheduler is a ``LocalCluster`` without workers of its own: those would be
+started by this process, with its sys.path.
 """
 
 from __future__ import annotations
@@ -43,13 +44,17 @@ ROOMS, SEED, MAX_TIME_S = 4, 20, 20.0
 LAUNCHER = """
 import os, sys
 
-CHECKOUT = sys.argv.pop(1)
+CHECKOUT, VENV = sys.argv.pop(1), sys.argv.pop(1)
+
+
+def under(path, folder):
+    return path == folder or path.startswith(folder + os.sep)
 
 
 def unreadable(event, args):
     if event in ("open", "os.listdir", "os.scandir", "ctypes.dlopen") and args and isinstance(args[0], (str, bytes)):
         path = os.path.abspath(os.fsdecode(args[0]))
-        if path == CHECKOUT or path.startswith(CHECKOUT + os.sep):
+        if under(path, CHECKOUT) and not under(path, VENV):
             raise PermissionError(f"this worker may not read the checkout: {path}")
 
 
@@ -84,22 +89,22 @@ def scheduler(tmp_path: Path) -> Iterator[str]:
 
     home, env = _worker_home(tmp_path)
     with LocalCluster(n_workers=0, host="127.0.0.1", dashboard_address=None) as cluster:  # type: ignore[no-untyped-call]
-        command = [sys.executable, "-S", "-P", str(tmp_path / "launch.py"), str(ROOT), cluster.scheduler_address,
-                   "--nthreads", "1", "--no-nanny", "--no-dashboard"]
+        command = [sys.executable, "-S", "-P", str(tmp_path / "launch.py"), str(ROOT), sys.prefix,
+                   cluster.scheduler_address, "--nthreads", "1", "--no-nanny", "--no-dashboard"]
         workers = [subprocess.Popen(command, cwd=home, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
                    for _ in range(2)]
         try:
             with Client(cluster.scheduler_address, set_as_default=False) as client:  # type: ignore[no-untyped-call]
                 deadline = time.monotonic() + 60
                 while len(client.scheduler_info()["workers"]) < 2:
-                    assert time.monotonic() < deadline, [w.stderr.read() if w.poll() is not None and w.stderr
-                                                         else b"" for w in workers]
+                    dead = [w.stderr.read().decode()[-2000:] for w in workers if w.poll() is not None and w.stderr]
+                    assert not dead and time.monotonic() < deadline, dead
                     time.sleep(0.2)
                 where = client.run(_where_am_i)
             assert len(where) == 2
             for found in where.values():
                 assert found["cwd"] == str(home) and found["wallspec"].startswith(str(tmp_path / "site"))
-                assert not [p for p in found["sys_path"] if p.startswith(str(ROOT))]
+                assert not [p for p in found["sys_path"] if p.startswith(str(ROOT)) and not p.startswith(sys.prefix)]
             yield cluster.scheduler_address
         finally:
             for w in workers:
