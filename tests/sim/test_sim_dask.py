@@ -91,16 +91,24 @@ def scheduler(tmp_path: Path) -> Iterator[str]:
     with LocalCluster(n_workers=0, host="127.0.0.1", dashboard_address=None) as cluster:  # type: ignore[no-untyped-call]
         command = [sys.executable, "-S", "-P", str(tmp_path / "launch.py"), str(ROOT), sys.prefix,
                    cluster.scheduler_address, "--nthreads", "1", "--no-nanny", "--no-dashboard"]
-        workers = [subprocess.Popen(command, cwd=home, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-                   for _ in range(2)]
+        logs = [tmp_path / f"worker-{i}.log" for i in range(2)]
+        workers = [subprocess.Popen(command, cwd=home, env=env, stdout=subprocess.DEVNULL, stderr=log.open("wb"))
+                   for log in logs]
+
+        def where_am_i() -> dict[str, Any]:  # sent by value: the workers cannot import the tests
+            import wallspec
+
+            return {"cwd": os.getcwd(), "wallspec": wallspec.__file__, "sys_path": list(sys.path)}
+
         try:
             with Client(cluster.scheduler_address, set_as_default=False) as client:  # type: ignore[no-untyped-call]
                 deadline = time.monotonic() + 60
                 while len(client.scheduler_info()["workers"]) < 2:
-                    dead = [w.stderr.read().decode()[-2000:] for w in workers if w.poll() is not None and w.stderr]
+                    dead = [log.read_text()[-2000:] for w, log in zip(workers, logs, strict=True)
+                            if w.poll() is not None]
                     assert not dead and time.monotonic() < deadline, dead
                     time.sleep(0.2)
-                where = client.run(_where_am_i)
+                where = client.run(where_am_i)
             assert len(where) == 2
             for found in where.values():
                 assert found["cwd"] == str(home) and found["wallspec"].startswith(str(tmp_path / "site"))
@@ -111,12 +119,6 @@ def scheduler(tmp_path: Path) -> Iterator[str]:
                 w.terminate()
             for w in workers:
                 w.wait(timeout=30)
-
-
-def _where_am_i() -> dict[str, Any]:
-    import wallspec
-
-    return {"cwd": os.getcwd(), "wallspec": wallspec.__file__, "sys_path": list(sys.path)}
 
 
 def test_a_campaign_on_workers_outside_the_checkout_equals_the_local_one(scheduler: str, tmp_path: Path) -> None:
