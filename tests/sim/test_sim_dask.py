@@ -22,6 +22,7 @@ import textwrap
 import time
 import zipfile
 from collections.abc import Iterator
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -83,14 +84,21 @@ def _worker_home(tmp_path: Path) -> tuple[Path, dict[str, str]]:
     return home, env
 
 
-@pytest.fixture
-def scheduler(tmp_path: Path) -> Iterator[str]:
+@dataclass(frozen=True)
+class Cluster:
+    address: str
+    home: Path  # where the workers run
+
+
+@pytest.fixture(scope="module")
+def cluster(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Cluster]:
     from distributed import Client, LocalCluster
 
+    tmp_path = tmp_path_factory.mktemp("dask")
     home, env = _worker_home(tmp_path)
-    with LocalCluster(n_workers=0, host="127.0.0.1", dashboard_address=None) as cluster:  # type: ignore[no-untyped-call]
+    with LocalCluster(n_workers=0, host="127.0.0.1", dashboard_address=None) as local:  # type: ignore[no-untyped-call]
         command = [sys.executable, "-S", "-P", str(tmp_path / "launch.py"), str(ROOT), sys.prefix,
-                   cluster.scheduler_address, "--nthreads", "1", "--no-nanny", "--no-dashboard"]
+                   local.scheduler_address, "--nthreads", "1", "--no-nanny", "--no-dashboard"]
         logs = [tmp_path / f"worker-{i}.log" for i in range(2)]
         workers = [subprocess.Popen(command, cwd=home, env=env, stdout=subprocess.DEVNULL, stderr=log.open("wb"))
                    for log in logs]
@@ -101,7 +109,7 @@ def scheduler(tmp_path: Path) -> Iterator[str]:
             return {"cwd": os.getcwd(), "wallspec": wallspec.__file__, "sys_path": list(sys.path)}
 
         try:
-            with Client(cluster.scheduler_address, set_as_default=False) as client:  # type: ignore[no-untyped-call]
+            with Client(local.scheduler_address, set_as_default=False) as client:  # type: ignore[no-untyped-call]
                 deadline = time.monotonic() + 60
                 while len(client.scheduler_info()["workers"]) < 2:
                     dead = [log.read_text()[-2000:] for w, log in zip(workers, logs, strict=True)
@@ -113,7 +121,7 @@ def scheduler(tmp_path: Path) -> Iterator[str]:
             for found in where.values():
                 assert found["cwd"] == str(home) and found["wallspec"].startswith(str(tmp_path / "site"))
                 assert not [p for p in found["sys_path"] if p.startswith(str(ROOT)) and not p.startswith(sys.prefix)]
-            yield cluster.scheduler_address
+            yield Cluster(local.scheduler_address, home)
         finally:
             for w in workers:
                 w.terminate()
@@ -121,7 +129,7 @@ def scheduler(tmp_path: Path) -> Iterator[str]:
                 w.wait(timeout=30)
 
 
-def test_a_campaign_on_workers_outside_the_checkout_equals_the_local_one(scheduler: str, tmp_path: Path) -> None:
+def test_a_campaign_on_workers_outside_the_checkout_equals_the_local_one(cluster: Cluster, tmp_path: Path) -> None:
     # The spec in a folder of its own, named by an absolute path, as in the issue's trial by hand.
     spec = tmp_path / "elsewhere" / "my.yaml"
     spec.parent.mkdir()
@@ -130,8 +138,10 @@ def test_a_campaign_on_workers_outside_the_checkout_equals_the_local_one(schedul
                          build=ROOT / "build")
     assert [str(ROOT).encode() in pickle.dumps(job) for job in jobs] == [False] * len(jobs)
 
-    with DaskExecutor(scheduler) as pool:
+    with DaskExecutor(cluster.address) as pool:
         remote = run_campaign(str(spec), IMPLS, ROOMS, SEED, Faults(), executor=pool, max_time_s=MAX_TIME_S)
+    # The workers built the C target themselves, in their own scratch cache, from the jobs' code.
+    assert list((cluster.home / "tmp").glob("wallspec-rooms-*/c-*/build/libwallfollow-c-*.so"))
     with LocalExecutor(2) as pool:
         local = run_campaign(str(spec), IMPLS, ROOMS, SEED, Faults(), executor=pool, max_time_s=MAX_TIME_S)
 
@@ -149,7 +159,7 @@ def test_a_campaign_on_workers_outside_the_checkout_equals_the_local_one(schedul
 
 
 def test_a_refusal_on_a_worker_reaches_the_cli_as_its_one_line(
-    scheduler: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+    cluster: Cluster, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     from wallspec import cli
 
@@ -160,7 +170,7 @@ def test_a_refusal_on_a_worker_reaches_the_cli_as_its_one_line(
     monkeypatch.setattr(campaign, "run_job", refusing_job)
     out = tmp_path / "out"
     monkeypatch.setattr("sys.argv", ["wallspec", "sim", "--campaign", "1", "--seed", "7", "--impl", "python",
-                                     "--executor", scheduler, "--out", str(out)])
+                                     "--executor", cluster.address, "--out", str(out)])
     with pytest.raises(SystemExit) as stop:
         cli.main()
     assert stop.value.code == 2
