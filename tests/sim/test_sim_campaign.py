@@ -162,6 +162,28 @@ def test_an_unreachable_scheduler_is_one_line_and_nothing_is_written(
     assert not out.exists()
 
 
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["campaign", "--rooms", "1", "--impl", "c"],
+        ["sim", "--campaign", "1", "--impl", "c"],
+        ["review", str(PAPER), str(PAPER), "--rooms", "0", "--worlds", "corners"],
+        ["tune", str(PAPER), "--budget", "1"],
+    ],
+    ids=["campaign", "sim --campaign", "review", "tune"],
+)
+def test_a_malformed_executor_is_one_line_from_every_command_that_takes_one(
+    cli: Any, tmp_path: Path, args: list[str]
+) -> None:
+    out = tmp_path / "out"
+    r = cli.run(*args, "--executor", "ftp://h:1", "--out", str(out), cwd=ROOT)
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.strip().splitlines() == [
+        "--executor ftp://h:1: not an executor — use 'local' or a Dask scheduler address such as tcp://HOST:8786"
+    ]
+    assert not out.exists()
+
+
 def _refusal(out: Path, capsys: pytest.CaptureFixture[str]) -> str:
     import typer
 
