@@ -31,7 +31,7 @@ from .follower import WallFollower, follower_from_spec
 from .robot import Controller, Ticker
 from .rooms import RoomInfo, random_room_info
 from .run import RunResult, SimConfig, simulate
-from .world import World, builtin_world_names, parse_world, resolve_world
+from .world import World, builtin_world, builtin_world_names, parse_world
 
 EMITTERS = {"c": c, "python": python, "rust": rust}  # the targets built from generated files
 TARGETS_KEPT = 8  # targets a worker keeps loaded (a tune's racing candidate comes back)
@@ -97,7 +97,7 @@ class Place:
         assert self.world is not None
         if self.world_yaml is not None:
             return parse_world(self.world_yaml, self.world, robot_radius_m=robot_radius_m), None
-        return resolve_world(self.world, robot_radius_m=robot_radius_m), None
+        return builtin_world(self.world, robot_radius_m=robot_radius_m), None  # a worker reads no file
 
 
 def place_of(world: str) -> Place:

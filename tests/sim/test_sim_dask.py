@@ -142,8 +142,8 @@ def test_a_campaign_on_workers_outside_the_checkout_equals_the_local_one(cluster
         remote = run_campaign(str(spec), IMPLS, ROOMS, SEED, Faults(), executor=pool, max_time_s=MAX_TIME_S)
     # The workers built the C target themselves, in their own scratch cache, from the jobs' code.
     assert list((cluster.home / "tmp").glob("wallspec-rooms-*/c-*/build/libwallfollow-c-*.so"))
-    with LocalExecutor(2) as pool:
-        local = run_campaign(str(spec), IMPLS, ROOMS, SEED, Faults(), executor=pool, max_time_s=MAX_TIME_S)
+    with LocalExecutor(2) as here:
+        local = run_campaign(str(spec), IMPLS, ROOMS, SEED, Faults(), executor=here, max_time_s=MAX_TIME_S)
 
     def actions(result: dict[str, Any]) -> dict[tuple[int, str], str]:
         return {(r["seed"], r["impl"]): r["actions_sha256"] for r in result["runs"]}

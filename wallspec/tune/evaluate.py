@@ -142,7 +142,7 @@ class Evaluator:
             size = max(1, len(todo))
         simulated = 0
         complete = True
-        code = rendered_code(IMPL, spec)
+        code = rendered_code(IMPL, spec) if todo else None
         while todo:
             laps = sum(o.lap for o in results.values())
             if self.racing and laps + len(todo) < best_laps:
