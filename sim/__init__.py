@@ -12,6 +12,9 @@ Modules, one job each:
 * :mod:`sim.laps` -- lap criteria and path metrics as pure functions of a trajectory;
 * :mod:`sim.run` -- ``simulate(...) -> RunResult``, the closed loop;
 * :mod:`sim.rooms` -- seeded random rooms; :mod:`sim.survey` -- lap statistics over them;
+* :mod:`sim.jobs` -- ``RoomJob``, the one job of every batch of rooms, carrying the spec and its
+  target's code, and the worker's cache of built targets; :mod:`sim.executor` -- where a batch
+  runs (a local pool or a Dask cluster); :mod:`sim.campaign` -- random rooms per target;
 * :mod:`sim.plots` -- the paper-style figures.
 """
 
