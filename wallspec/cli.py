@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import ctypes
+import functools
 import sys
 from collections.abc import Callable
 from typing import Annotated, Any
@@ -13,7 +14,7 @@ from typer._click.exceptions import ClickException, UsageError  # typer's own cl
 
 from wallspec import __version__
 from wallspec.commands import campaign, check, diff, generate, replay, report, review, ros, sim, table, tune, world
-from wallspec.commands.common import emit, error_json
+from wallspec.commands.common import emit, error_json, refuse
 from wallspec.console import problem
 from wallspec.spec.errors import Refusal
 
@@ -40,8 +41,24 @@ app = typer.Typer(
     help="Keep a wall-following rule base in one checked YAML spec; prove it, "
     "generate C, Python and Rust from it, and simulate it.",
 )
+
+
+def _refusing(command: Callable[..., Any]) -> Callable[..., Any]:
+    """The command, with a refusal it did not catch (one raised in a worker, say) rendered as
+    every refusal is: one line, the JSON error with --json, exit 2."""
+
+    @functools.wraps(command)  # typer reads the options from the wrapped signature
+    def run(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return command(*args, **kwargs)
+        except Refusal as e:
+            refuse(e.what, e.fix, file=e.file, line=e.line, col=e.col)
+
+    return run
+
+
 for name, command in COMMANDS.items():
-    app.command(name)(command)
+    app.command(name)(_refusing(command))
 
 
 def _version(value: bool) -> None:
@@ -85,14 +102,6 @@ def _usage_error(e: UsageError, args: list[str]) -> int:
     return 2
 
 
-def _refused(e: Refusal, args: list[str]) -> int:
-    """A refusal no command caught (one raised in a worker, say): its one line, exit 2."""
-    problem(str(e))
-    if "--json" in args:
-        emit({"error": error_json(e.file, e.line, e.col, e.what, e.fix)})
-    return 2
-
-
 def _aliased(args: list[str]) -> list[str]:
     """`wallspec sim --campaign N ...` is `wallspec campaign ...`, the room count given as --campaign."""
     flag = campaign.ALIAS
@@ -111,8 +120,6 @@ def main() -> None:
         code = command.main(args=args, prog_name="wallspec", standalone_mode=False, obj=ros_args)
     except UsageError as e:
         code = _usage_error(e, args)
-    except Refusal as e:
-        code = _refused(e, args)
     except ClickException as e:
         problem(f"wallspec: {' '.join(e.format_message().split())} — see `wallspec --help`")
         code = 2
