@@ -38,7 +38,14 @@ def load_target(
         return Reference(spec)
     generated = generated_dir(spec.path) if generated is None else generated
     build = cache_dir(spec.path) if build is None else build
-    tree = generated_for(spec, generated, build)
+    return load_built(impl, spec, generated_for(spec, generated, build), build, sanitize)
+
+
+def load_built(impl: str, spec: Spec, tree: Path, build: Path, sanitize: bool = False) -> Target:
+    """One implementation of the spec from ``tree``, a generated tree the caller knows was made
+    from it (a simulation worker's copy of the files its job carried), built into ``build``."""
+    if impl == "reference":
+        return Reference(spec)
     if impl == "python":
         return PythonModule(load_python(spec, tree))
     if impl == "c":

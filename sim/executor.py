@@ -1,4 +1,4 @@
-"""One executor interface for every batch of simulations (campaigns, review, tune).
+"""One executor interface for every batch of simulations (campaign, review, report, tune).
 
 ``open_executor(None)`` is a local process pool on all cores, with nothing to start;
 ``open_executor("tcp://HOST:8786")`` sends the same jobs to a running Dask distributed
@@ -129,7 +129,7 @@ class ExecutorUnreachable(Refusal):
     """No Dask scheduler answers at the address given."""
 
 
-def parse_address(address: str | None) -> str | None:
+def _scheduler(address: str | None) -> str | None:
     """None for the local pool, else a scheduler address; refuses anything else."""
     if address is None or address in ("", "local"):
         return None
@@ -141,11 +141,12 @@ def parse_address(address: str | None) -> str | None:
 
 
 def open_executor(address: str | None = None, workers: int | None = None) -> LocalExecutor | DaskExecutor:
-    """The executor for ``--executor``: local (default) or a Dask scheduler address.
+    """The executor for ``--executor``: local (default) or a Dask scheduler address. Commands
+    open it and pass it down; nothing below them reads an address.
 
-    Refuses a malformed address, and raises ExecutorUnreachable when no scheduler answers.
+    Raises Refusal for a malformed address and ExecutorUnreachable when no scheduler answers.
     """
-    where = parse_address(address)
+    where = _scheduler(address)
     if where is None:
         return LocalExecutor(workers)
     try:

@@ -12,7 +12,7 @@ import typer
 from typer._click.exceptions import ClickException, UsageError  # typer's own click
 
 from wallspec import __version__
-from wallspec.commands import check, diff, generate, replay, report, review, ros, sim, table, tune, world
+from wallspec.commands import campaign, check, diff, generate, replay, report, review, ros, sim, table, tune, world
 from wallspec.commands.common import emit, error_json, rendering_refusals
 from wallspec.console import problem
 
@@ -23,6 +23,7 @@ COMMANDS: dict[str, Callable[..., Any]] = {
     "generate": generate.generate,
     "diff": diff.diff,
     "sim": sim.sim,
+    "campaign": campaign.campaign,
     "report": report.report,
     "replay": replay.replay,
     "review": review.review,
@@ -83,8 +84,16 @@ def _usage_error(e: UsageError, args: list[str]) -> int:
     return 2
 
 
+def _aliased(args: list[str]) -> list[str]:
+    """`wallspec sim --campaign N ...` is `wallspec campaign ...`, the room count given as --campaign."""
+    flag = campaign.ALIAS
+    if args[:1] == ["sim"] and any(a == flag or a.startswith(f"{flag}=") for a in args):
+        return ["campaign", *args[1:]]
+    return args
+
+
 def main() -> None:
-    args = sys.argv[1:]
+    args = _aliased(sys.argv[1:])
     command = typer.main.get_command(app)
     ros_args: list[str] = []  # `wallspec ros ... --ros-args ...`, as a launch file runs it: rclpy's
     if args[:1] == ["ros"] and "--ros-args" in args:

@@ -5,7 +5,6 @@ Rust cdylib exports the same ABI and loads the same way (:class:`NativeLibrary`)
 from __future__ import annotations
 
 import ctypes
-import tempfile
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
@@ -18,8 +17,7 @@ from wallspec.spec.model import Spec
 
 from ..build import C_FLAGS, NUMPY_EXACT_FLAGS, SANITIZE, BuildError, c_library
 from ..targets import PerceptTuple, Stepper
-from ..view import build as build_view
-from . import abi, emit
+from . import abi
 
 TICK_SOURCE = Path(__file__).with_name("native_tick.c")
 
@@ -249,15 +247,3 @@ def build_tick(build: Path) -> Path:
 
 def load_c(spec: Spec, generated: Path, build: Path, sanitize: bool = False) -> NativeLibrary:
     return NativeLibrary("c", build_c(spec, generated, build, sanitize), spec)
-
-
-def transient_c_target(spec: Spec) -> NativeLibrary:
-    """The spec's generated C as a loaded library, built in a scratch directory that is gone
-    when this returns (the loaded library stays mapped): for the many candidate specs of a
-    tune, which need no tree of their own."""
-    with tempfile.TemporaryDirectory(prefix="wallspec-c-") as scratch:
-        tree = Path(scratch)
-        for rel, text in emit(build_view(spec)).items():
-            (tree / rel).parent.mkdir(parents=True, exist_ok=True)
-            (tree / rel).write_text(text, encoding="utf-8")
-        return load_c(spec, tree, tree)

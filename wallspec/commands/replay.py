@@ -10,8 +10,7 @@ import typer
 
 from wallspec.console import err, out
 
-from .common import DEFAULT_SPEC_PATH, building, emit, envelope, load_or_exit, refuse, writes_or_exit
-from .sim import Impl
+from .common import DEFAULT_SPEC_PATH, Impl, building, emit, envelope, load_or_exit, refuse, writes_or_exit
 
 if TYPE_CHECKING:
     from wallspec.sim.replay import Disagreement, ReplayLog
@@ -96,7 +95,6 @@ def replay(
     Exit 0 when every recorded command agrees (or none is recorded), 1 when some disagree,
     2 on bad input (no bag, a file that is no bag, a damaged bag, a missing topic, a topic of
     the wrong type, a /tf_static with no chain to the lidar or a tilted one)."""
-    from wallspec.codegen.build import BuildError
     from wallspec.codegen.writer import write_tree
     from wallspec.sim.controllers import controller, declared_motions
     from wallspec.sim.mount import Mount, MountError, mount_from_tf

@@ -14,8 +14,7 @@ import typer
 from wallspec.console import err
 from wallspec.spec import Spec
 
-from .common import DEFAULT_SPEC_PATH, building, load_or_exit, refuse
-from .sim import Impl
+from .common import DEFAULT_SPEC_PATH, Impl, building, load_or_exit, refuse
 
 if TYPE_CHECKING:
     from wallspec.codegen.targets import Target
