@@ -238,10 +238,18 @@ class Example(_Strict):
 
 
 # -- tunable parameters (read by `wallspec tune`) ------------------------------------------
+# The motion law's fields a tune may move (motion.FIELD); spec/parameters.py says what each is.
+TUNABLE_MOTION_FIELDS = ("follow_distance_m", "engage_below_m", "centre_below_m", "gain_distance", "gain_bearing")
+TUNABLE_PARAM = (
+    r"^(sensing\.threshold_m|motion\.(" + "|".join(TUNABLE_MOTION_FIELDS) + r")|[a-z][a-z0-9_]*\.(from_deg|to_deg))$"
+)
+
+
 class Tunable(_Strict):
     param: str = Field(
-        pattern=r"^(threshold_m|[a-z][a-z0-9_]*\.(from_deg|to_deg))$",
-        description="'threshold_m' or 'SENSOR.from_deg' / 'SENSOR.to_deg'",
+        pattern=TUNABLE_PARAM,
+        description="'sensing.threshold_m', 'motion.FIELD' (" + ", ".join(TUNABLE_MOTION_FIELDS) + ") or "
+        "'SENSOR.from_deg' / 'SENSOR.to_deg'",
     )
     min: Finite = Field(description="smallest value the search may try")
     max: Finite = Field(description="largest value the search may try")

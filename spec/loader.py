@@ -13,6 +13,7 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 
 from . import document as doc
+from . import parameters
 from .errors import Location, Problem, SpecError
 from .model import (
     DIRECTIONS,
@@ -152,6 +153,10 @@ def _problem(data: Any, path: Path_, where: Location, err: Any) -> Problem:
     elif kind in _TYPE_WORDS:
         what = f"'{name}' must be {_TYPE_WORDS[kind]}, not {_describe(value)}"
         fix = f"write {_TYPE_WORDS[kind]}"
+    elif kind == "string_pattern_mismatch" and path[:1] == ("tunable",):
+        what = f"{_describe(value)} is not a tunable parameter"
+        motion = ", ".join(doc.TUNABLE_MOTION_FIELDS)
+        fix = f"use {parameters.THRESHOLD}, motion.FIELD ({motion}), SENSOR.from_deg or SENSOR.to_deg"
     elif kind == "string_pattern_mismatch":
         what, fix = (
             f"{_describe(value)} is not a valid name{_first_odd_character(value)}",
@@ -591,22 +596,84 @@ class _Resolver:
                 )
         return tuple(examples)
 
-    def tunable(self) -> tuple[Tunable, ...]:
+    def tunable(self, safety: Safety) -> tuple[Tunable, ...]:
+        """Each entry names a parameter the spec has, within the format's limits and above the
+        robot's clearance for a distance, on a grid of whole steps that holds the spec's value."""
         found: list[Tunable] = []
+        sensors = [s.name for s in self.d.sensing.sensors]
+        clearance = parameters.clearance_mm(safety)
         for i, t in enumerate(self.d.tunable):
             path: Path_ = ("tunable", i)
-            sensor, _, _ = t.param.partition(".")
-            if t.param != "threshold_m" and sensor not in self.sensor_names:
+            param = parameters.describe(t.param, sensors)
+            if param is None:
+                sensor = t.param.partition(".")[0]
+                self.bad((*path, "param"), f"unknown sensor '{sensor}'", f"use one of {', '.join(sorted(sensors))}")
+            elif param.path[0] == "motion" and self.d.motion is None:
                 self.bad(
-                    (*path, "param"), f"unknown sensor '{sensor}'", f"use one of {', '.join(sorted(self.sensor_names))}"
+                    (*path, "param"), f"'{t.param}' is tunable but the spec has no motion block", "add one or drop it"
                 )
-            elif not t.min < t.max:
-                self.bad((*path, "max"), f"range {t.min}..{t.max} is empty", "give a 'max' above 'min'")
             elif any(u.param == t.param for u in found):
                 self.bad((*path, "param"), f"'{t.param}' is listed twice", "list each parameter once")
+            elif self._bounds_bad(path, t, param, clearance, self._written(param.path)):
+                pass
             else:
                 found.append(Tunable(t.param, t.min, t.max, t.step, self.pos.of(path)))
         return tuple(found)
+
+    def _written(self, path: Path_) -> float:
+        """The value the document writes at ``path`` (a parameter's place)."""
+        node: Any = self.d
+        for part in path:
+            node = node[part] if isinstance(part, int) else getattr(node, part)
+        return float(node)
+
+    def _bounds_bad(
+        self, path: Path_, t: doc.Tunable, param: parameters.Parameter, clearance: int, value: float
+    ) -> bool:
+        """Reports the first thing wrong with an entry's range; False when there is none."""
+        unit = f" {param.unit}" if param.unit else ""
+        for end in ("min", "max"):
+            bound = getattr(t, end)
+            if not param.limits.holds(bound):
+                self.bad(
+                    (*path, end),
+                    f"'{end}' {bound:g} of {t.param} lies outside the format's limits {param.limits}",
+                    f"use a value in {param.limits}",
+                )
+                return True
+        if not t.min < t.max:
+            self.bad((*path, "max"), f"range {t.min:g}..{t.max:g} is empty", "give a 'max' above 'min'")
+            return True
+        lowest = param.clearances * clearance
+        if param.clearances and milli(t.min) < lowest:
+            self.bad(
+                (*path, "min"),
+                f"'min' {t.min:g}{unit} of {t.param} is below {parameters.clearance_text(param.clearances, clearance)}:"
+                " the search would try a distance at which the body nears a wall",
+                f"raise 'min' to at least {lowest / 1000:g}",
+            )
+            return True
+        steps = parameters.whole_steps(t.min, t.max, t.step)
+        if t.step < parameters.RESOLUTION or steps is None or not 1 <= steps <= parameters.MAX_STEPS:
+            span = t.max - t.min
+            suggest = span / min(parameters.MAX_STEPS, max(1, round(span / t.step)))
+            self.bad(
+                (*path, "step"),
+                f"'step' {t.step:g} does not divide the range {t.min:g}..{t.max:g} into 1 to "
+                f"{parameters.MAX_STEPS} whole steps of at least {parameters.RESOLUTION:g}",
+                f"use a step such as {max(suggest, parameters.RESOLUTION):.6g}",
+            )
+            return True
+        if not t.min <= value <= t.max:
+            end = "min" if value < t.min else "max"
+            line = self.pos.of(param.path).line
+            self.bad(
+                (*path, end),
+                f"{t.param} is {value:g}{unit} (line {line}), outside its tunable range {t.min:g}..{t.max:g}",
+                "widen the range to hold it, or change the value",
+            )
+            return True
+        return False
 
     def resolve(self, file: str, raw: bytes) -> Spec:
         d = self.d
@@ -617,8 +684,8 @@ class _Resolver:
         invariants, mirror, examples = self.invariants(), self.mirror(), self.examples()
         motion = self.motion()
         self.identifiers()
-        tunable = self.tunable()
         safety = self.safety()
+        tunable = self.tunable(safety)
         if self.problems:
             raise SpecError(self.problems, self.omitted)
         return Spec(

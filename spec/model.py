@@ -177,7 +177,7 @@ class Safety:
 
 @dataclass(frozen=True)
 class Tunable:
-    """A continuous parameter `wallspec tune` may change: ``threshold_m`` or ``SENSOR.from_deg|to_deg``."""
+    """A continuous parameter `wallspec tune` may change (the names are spec/parameters.py's)."""
 
     param: str
     min: float

@@ -31,6 +31,7 @@ FAILING: dict[str, Path] = {
     "sectors_disjoint": BROKEN / "sectors_overlap.yaml",
     "sectors_cover_circle": BROKEN / "sectors_gap.yaml",
     "blind_sector_blocked": BROKEN / "blind_sector_clear.yaml",
+    "motion_distances": BROKEN / "motion_distances.yaml",
     "no_opposite_turn_cycles": BROKEN / "opposite_turn_cycles.yaml",
 }
 # Checks that no valid spec can fail, each with the test that breaks the generated logic itself

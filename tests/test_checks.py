@@ -42,6 +42,11 @@ BROKEN: dict[str, tuple[str, dict[str, Any], list[int]]] = {
     "sectors_overlap": ("sectors_disjoint", {"sectors": ["front", "left"]}, [21]),
     "blind_sector_clear": ("blind_sector_blocked", {"sector": "front"}, [21]),
     "sectors_gap": ("sectors_cover_circle", {}, [26, 156]),
+    "motion_distances": (
+        "motion_distances",
+        {"parameter": "motion.centre_below_m", "below": "motion.follow_distance_m", "clearance_mm": 230, "short_mm": 130},
+        [120],
+    ),
     "opposite_turn_cycles": (
         "no_opposite_turn_cycles",
         {

@@ -15,7 +15,7 @@ from typing import Any, Literal
 
 import z3
 
-from wallspec.spec import semantics
+from wallspec.spec import parameters, semantics
 from wallspec.spec.errors import Location
 from wallspec.spec.model import DIRECTIONS, Direction, Spec
 from wallspec.spec.semantics import direction
@@ -531,6 +531,16 @@ CHECKS: tuple[CheckDef, ...] = (
         applies=lambda spec: spec.safety.guard,
     ),
     CheckDef(
+        "motion_distances",
+        "the follow distance keeps the clearance, the law steers at it, and following keeps the other wall clear",
+        "keep motion.follow_distance_m at least radius + margin, engage_below_m above it and centre_below_m at "
+        "least follow_distance_m + radius + margin",
+        TUNE,
+        lambda checker: _motion_distances(checker.spec),
+        reads_tables=False,
+        applies=lambda spec: spec.motion is not None,
+    ),
+    CheckDef(
         "no_opposite_turn_cycles",
         "no two cells k -> k' -> k turn opposite ways (findings; fails only when declared)",
         "make one cell of each pair go forward or turn the same way, or drop the declaration",
@@ -567,6 +577,27 @@ def _guard(spec: Spec) -> list[str]:
         f"swept area: ahead within {g.width_mm} mm (radius {g.radius_mm} + margin {g.margin_mm} + arc bend"
         f" {g.bend_mm}) of {g.lookahead_mm} mm along the heading; stops, turns and reverse pass unchanged"
     ]
+
+
+def _motion_distances(spec: Spec) -> None:
+    values = parameters.values(spec)
+    clearance = parameters.clearance_mm(spec.safety)
+    broken = parameters.broken_spacing(values, clearance)
+    if broken is None:
+        return
+    assert spec.motion is not None  # the check applies only with a motion block
+    where = [spec.motion.location] + ([spec.safety.location] if broken.clearances and spec.safety.location else [])
+    raise _Failed(
+        broken.describe(values, clearance),
+        {
+            "parameter": broken.upper,
+            "value_m": values[broken.upper],
+            "below": broken.lower,
+            "clearance_mm": clearance,
+            "short_mm": broken.shortfall_mm(values, clearance),
+        },
+        [str(w) for w in where if w is not None],
+    )
 
 
 def _dithering(checker: Checker) -> Found:
