@@ -655,13 +655,11 @@ class _Resolver:
             return True
         steps = parameters.whole_steps(t.min, t.max, t.step)
         if t.step < parameters.RESOLUTION or steps is None or not 1 <= steps <= parameters.MAX_STEPS:
-            span = t.max - t.min
-            suggest = span / min(parameters.MAX_STEPS, max(1, round(span / t.step)))
             self.bad(
                 (*path, "step"),
                 f"'step' {t.step:g} does not divide the range {t.min:g}..{t.max:g} into 1 to "
                 f"{parameters.MAX_STEPS} whole steps of at least {parameters.RESOLUTION:g}",
-                f"use a step such as {max(suggest, parameters.RESOLUTION):.6g}",
+                f"use a step that does, such as {parameters.round_step(t.min, t.max, t.step):g}",
             )
             return True
         if not t.min <= value <= t.max:

@@ -125,6 +125,17 @@ def whole_steps(low: float, high: float, step: float) -> int | None:
     return round(n) if abs(n - round(n)) <= 1e-6 * max(1.0, n) else None
 
 
+def round_step(low: float, high: float, step: float) -> float:
+    """A round step (1, 2, 2.5 or 5 times a power of ten) near ``step`` that divides ``low..high``."""
+    for exponent in range(6, -4, -1):
+        for mantissa in (5, 2.5, 2, 1):
+            guess = mantissa * 10.0**exponent
+            steps = whole_steps(low, high, guess)
+            if RESOLUTION <= guess <= max(step, RESOLUTION) and steps is not None and 1 <= steps <= MAX_STEPS:
+                return guess
+    return high - low
+
+
 @dataclass(frozen=True)
 class Spacing:
     """The motion law's ``upper`` lies at least ``clearances`` robot clearances above ``lower``

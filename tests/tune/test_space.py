@@ -96,28 +96,30 @@ def _with_tunable(tmp_path: Path, block: str) -> Path:
     return path
 
 
-def test_tunable_parameters_move_with_their_mirror(tmp_path: Path) -> None:
+def test_a_sector_edge_moves_with_its_neighbour_and_its_mirror(tmp_path: Path) -> None:
     spec = load(_with_tunable(tmp_path, (
-        "  - {param: threshold_m, min: 0.5, max: 0.9, step: 0.1}\n"
+        "  - {param: sensing.threshold_m, min: 0.5, max: 0.9, step: 0.1}\n"
         "  - {param: left.from_deg, min: 15, max: 35, step: 10}\n"
-        "  - {param: right.to_deg, min: -35, max: -15, step: 10}\n"
+        "  - {param: right.to_deg, min: -35, max: -15, step: 10}\n"  # left.from_deg's mirror: one axis
     )))
     space = Space(spec)
-    assert [(a.param, a.partner, a.values) for a in space.axes] == [
-        ("threshold_m", None, (0.5, 0.6, 0.7, 0.8, 0.9)),
-        ("left.from_deg", "right.to_deg", (15.0, 25.0, 35.0)),
+    assert [(a.param, a.ties, a.values) for a in space.axes] == [
+        ("sensing.threshold_m", (), (0.5, 0.6, 0.7, 0.8, 0.9)),
+        ("left.from_deg", (("front.from_deg", -1), ("front.to_deg", 1), ("right.to_deg", -1)), (15.0, 25.0, 35.0)),
     ]
     assert space.origin().values == (2, 1)  # the spec's 0.7 m and 25 deg
     moved = Candidate(space.origin().actions, (0, 2))
     tuned = space.materialize(moved)
     assert tuned.threshold_m == 0.5
     assert [(s.name, s.from_deg, s.to_deg) for s in tuned.sensors] == [
-        ("front", -25, 25), ("left", 35.0, 180), ("right", -180, -35.0)
+        ("front", -35.0, 35.0), ("left", 35.0, 180), ("right", -180, -35.0)
     ]
     assert space.changed_codes(space.origin(), moved) is None  # a parameter: no run can be reused
-    # The front stays at ±25 deg, so the sides from ±35 deg leave gaps the paper declares it has not.
-    assert prove(tuned) == ["sectors_cover_circle"]
-    assert prove(space.materialize(Candidate(space.origin().actions, (0, 1)))) == []
+    assert prove(tuned) == []  # the front widens with the sides: no gap, no overlap
+    # Unencoded, the edge moves alone and leaves the gaps the paper declares it has not.
+    loose = Space(spec, encode=False)
+    assert [a.ties for a in loose.axes] == [(), (), ()]
+    assert prove(loose.materialize(Candidate(loose.origin().actions, (0, 2, 1)))) == ["sectors_cover_circle"]
 
 
 def test_bad_tunable_is_one_line_with_position(tmp_path: Path) -> None:
@@ -125,7 +127,9 @@ def test_bad_tunable_is_one_line_with_position(tmp_path: Path) -> None:
 
     for block, what in (
         ("  - {param: middle.from_deg, min: 0, max: 1, step: 1}\n", "unknown sensor 'middle'"),
-        ("  - {param: threshold_m, min: 0.9, max: 0.5, step: 0.1}\n", "range 0.9..0.5 is empty"),
+        ("  - {param: sensing.threshold_m, min: 0.9, max: 0.5, step: 0.1}\n", "range 0.9..0.5 is empty"),
+        ("  - {param: sensing.threshold_m, min: 0.1, max: 0.9, step: 0.1}\n", "below the robot's clearance 0.23 m"),
+        ("  - {param: sensing.threshold_m, min: 0.3, max: 0.6, step: 0.1}\n", "is 0.7 m (line 27), outside"),
     ):
         try:
             load(_with_tunable(tmp_path, block))

@@ -11,6 +11,7 @@ from typing import Any
 from ruamel.yaml import YAML
 from ruamel.yaml.scalarstring import DoubleQuotedScalarString
 
+from wallspec.spec import parameters as params_
 from wallspec.spec.model import DIRECTIONS, Direction, Spec
 from wallspec.spec.semantics import resolve
 
@@ -63,17 +64,20 @@ def write_spec(
         section = data["table"] if place == ("table",) else data["tiebreak"][place[1]]
         for k, texts in rows.items():
             _note(section["rows"], k, "tuned: " + "; ".join(texts))
-    sensing = data["sensing"]
+    sensors = [s.name for s in tuned.sensors]
     for param, (old_value, new_value) in parameters.items():
         text = f"tuned: was {old_value:g} ({evidence[param]})"
-        if param == "threshold_m":
-            sensing["threshold_m"] = new_value
-            _note(sensing, "threshold_m", text)
-            continue
-        name, _, field = param.partition(".")
-        i = next(i for i, s in enumerate(sensing["sensors"]) if s["name"] == name)
-        sensing["sensors"][i][field] = new_value
-        _note(sensing["sensors"], i, f"{field} {text}")
+        place = params_.describe(param, sensors)
+        assert place is not None  # the loader admitted the name
+        *outer, index, key = place.path
+        parent = data
+        for part in outer:
+            parent = parent[part]
+        parent[index][key] = new_value
+        if isinstance(index, int):  # a sector, written on one line: the note goes on its line
+            _note(parent, index, f"{key} {text}")
+        else:
+            _note(parent[index], key, text)
     _mark_examples(data.get("examples") or [], tuned)
     buf = io.StringIO()
     y.dump(data, buf)

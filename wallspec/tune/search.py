@@ -176,9 +176,7 @@ class Search:
         axes = self.space.axes
         if axes and (not active or self.rng.random() < len(axes) / (len(axes) + active + 4)):
             a = self.rng.randrange(len(axes))
-            step = self.rng.choice((-1, 1))
-            values[a] = min(len(axes[a].values) - 1, max(0, values[a] + step))
-            return Candidate(tuple(actions), tuple(values))
+            return self.space.step(c, a, self.rng.choice((-1, 1)))
         count = size or self.rng.choices((1, 2, 3), weights=(6, 3, 1))[0]
         if active:
             for i in self.rng.choices(range(len(weights)), weights=weights, k=count):

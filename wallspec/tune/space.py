@@ -11,8 +11,14 @@ Constraints are encoded so that failing candidates are not generated at all:
 * a declared mirror ties each entry to its mirror image ``(mk, mk1, other direction)``,
   which then takes the mirrored action: the space is searched over one entry per pair.
 
-Parameters marked in the spec's ``tunable:`` block move on a grid of their ``step``;
-with a mirror, ``left.from_deg`` and ``right.to_deg`` (and so on) move together.
+Parameters marked in the spec's ``tunable:`` block move on a grid of their ``step``. Sector
+edges that are one edge move together: an edge two sectors share (``front.to_deg`` and
+``left.from_deg`` at 25 degrees) and, with a mirror, its mirror image, negated (``front.from_deg``
+and ``right.to_deg``), so a moved edge opens no gap and no overlap. A move of the motion law's
+distances takes along the distance a spacing ties it to (spec/parameters.py: the engage and
+centring distances stay above the follow distance) as far as that one's grid allows; a
+candidate whose spacing no grid can restore is rejected by the ``motion_distances`` proof
+before it is simulated.
 """
 
 from __future__ import annotations
@@ -22,7 +28,8 @@ import hashlib
 import itertools
 from dataclasses import dataclass
 
-from wallspec.spec.model import DIRECTIONS, FX, Cell, Direction, Sensor, Spec
+from wallspec.spec import parameters as params_
+from wallspec.spec.model import DIRECTIONS, FX, Cell, Direction, Spec
 from wallspec.spec.semantics import classify
 
 Entry = tuple[int, int, Direction | None]
@@ -49,11 +56,12 @@ class Orbit:
 
 @dataclass(frozen=True)
 class Axis:
-    """One tunable parameter (with its mirror partner, negated) on its grid."""
+    """One tunable parameter on its grid, and the parameters tied to it: each takes the axis's
+    value times its sign (-1 for a mirror image, 1 for the same edge of the next sector)."""
 
     param: str
     values: tuple[float, ...]
-    partner: str | None
+    ties: tuple[tuple[str, int], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -154,31 +162,28 @@ class Space:
                 orbits.append(Orbit((entry, partner), choices))
                 seen.update((entry, partner))
         self.orbits = tuple(orbits)
-        self.axes = self._axes(spec, mirror=encode and spec.mirror is not None)
+        self.current = params_.values(spec)
+        self.axes = self._axes(spec, self.current, tie=encode)
+        self._axis_of = {a.param: i for i, a in enumerate(self.axes)}
 
     @staticmethod
-    def _axes(spec: Spec, *, mirror: bool) -> tuple[Axis, ...]:
-        declared = {t.param: t for t in spec.tunable}
+    def _axes(spec: Spec, current: dict[str, float], *, tie: bool) -> tuple[Axis, ...]:
         axes: list[Axis] = []
-        tied: set[str] = set()
+        covered: set[str] = set()
         for t in spec.tunable:
-            if t.param in tied:
+            if t.param in covered:
                 continue
-            current = _param_value(spec, t.param)
+            ties = _ties(spec, t.param, current) if tie else {}
+            covered |= {t.param, *ties}
             grid = {round(t.min + i * t.step, 9) for i in range(int((t.max - t.min) / t.step + 1e-9) + 1)}
-            grid.add(round(current, 9))
-            partner = _mirror_param(spec, t.param) if mirror else None
-            if partner not in declared:
-                partner = None
-            if partner is not None:
-                tied.add(partner)
-            axes.append(Axis(t.param, tuple(sorted(grid)), partner))
+            grid.add(round(current[t.param], 9))
+            axes.append(Axis(t.param, tuple(sorted(grid)), tuple(sorted(ties.items()))))
         return tuple(axes)
 
     def origin(self) -> Candidate:
         """The spec itself."""
         actions = tuple(self.base[o.entries[0]] for o in self.orbits)
-        values = tuple(a.values.index(round(_param_value(self.spec, a.param), 9)) for a in self.axes)
+        values = tuple(a.values.index(round(self.current[a.param], 9)) for a in self.axes)
         return Candidate(actions, values)
 
     def assignment(self, c: Candidate) -> dict[Entry, str]:
@@ -194,9 +199,32 @@ class Space:
         found: dict[str, float] = {}
         for axis, i in zip(self.axes, c.values, strict=True):
             found[axis.param] = axis.values[i]
-            if axis.partner is not None:
-                found[axis.partner] = -axis.values[i]
+            found |= {param: sign * axis.values[i] for param, sign in axis.ties}
         return found
+
+    def step(self, c: Candidate, axis: int, delta: int) -> Candidate:
+        """``c`` with one axis moved ``delta`` grid steps (within its grid). When encoding, a
+        motion-law spacing the move breaks is restored by moving the other distance of the
+        spacing as few steps as its grid allows; one that cannot be restored stays broken, and
+        the ``motion_distances`` proof rejects the candidate."""
+        values = list(c.values)
+        values[axis] = min(len(self.axes[axis].values) - 1, max(0, values[axis] + delta))
+        if not self.encode:
+            return Candidate(c.actions, tuple(values))
+        moved = self.axes[axis].param
+        clearance = params_.clearance_mm(self.spec.safety)
+        for _ in params_.SPACINGS:  # each round restores one spacing, moving the distance it ties
+            now = self.current | self.parameters(Candidate(c.actions, tuple(values)))
+            broken = params_.broken_spacing(now, clearance)
+            other = None if broken is None else broken.lower if broken.upper == moved else broken.upper
+            if broken is None or other is None or other not in self._axis_of:
+                break
+            i, way = self._axis_of[other], (-1 if other == broken.lower else 1)
+            while broken.shortfall_mm(now, clearance) > 0 and 0 <= values[i] + way < len(self.axes[i].values):
+                values[i] += way
+                now = self.current | self.parameters(Candidate(c.actions, tuple(values)))
+            moved = other
+        return Candidate(c.actions, tuple(values))
 
     def changed_codes(self, a: Candidate, b: Candidate) -> set[int] | None:
         """Trace codes whose action differs between a and b; None when a parameter differs
@@ -216,39 +244,32 @@ class Space:
                 table[(k, k1)] = Cell(action, spec.table[(k, k1)].location)
             else:
                 tiebreak[way][(k, k1)] = Cell(action, spec.tiebreak[way][(k, k1)].location)
-        params = self.parameters(c)
-        sensors = tuple(
-            Sensor(
-                s.name,
-                params.get(f"{s.name}.from_deg", s.from_deg),
-                params.get(f"{s.name}.to_deg", s.to_deg),
-                s.index,
-            )
-            for s in spec.sensors
-        )
-        threshold = params.get("threshold_m", spec.threshold_m)
         return dataclasses.replace(
-            spec,
+            params_.with_values(spec, self.parameters(c)),
             table=table,
             tiebreak=tiebreak,
-            sensors=sensors,
-            threshold_m=threshold,
             sha256=hashlib.sha256(f"{spec.sha256}|{c.key()}".encode()).hexdigest(),
         )
 
 
-def _param_value(spec: Spec, param: str) -> float:
-    if param == "threshold_m":
-        return spec.threshold_m
-    name, _, field = param.partition(".")
-    sensor = next(s for s in spec.sensors if s.name == name)
-    return float(getattr(sensor, field))
-
-
-def _mirror_param(spec: Spec, param: str) -> str | None:
-    """``left.from_deg`` <-> ``right.to_deg`` (negated) under the spec's mirror."""
-    if spec.mirror is None or param == "threshold_m":
-        return None
-    name, _, field = param.partition(".")
-    other = "to_deg" if field == "from_deg" else "from_deg"
-    return f"{spec.mirror.sensors[name]}.{other}"
+def _ties(spec: Spec, param: str, current: dict[str, float]) -> dict[str, int]:
+    """The sector edges that are one edge with ``param`` (none for other parameters), each with
+    the sign it takes: the same edge of the neighbouring sector, and with a mirror the mirror
+    image, negated; an edge is tied only where the spec's values already agree."""
+    if param.partition(".")[2] not in params_.EDGES:
+        return {}
+    signs = {param: 1}
+    todo = [param]
+    while todo:
+        edge = todo.pop()
+        name, _, field = edge.partition(".")
+        other_field = "to_deg" if field == "from_deg" else "from_deg"
+        linked = [(f"{s.name}.{other_field}", 1) for s in spec.sensors if s.name != name]
+        if spec.mirror is not None:
+            linked.append((f"{spec.mirror.sensors[name]}.{other_field}", -1))
+        for other, sign in linked:
+            if other not in signs and current[other] == sign * current[edge]:
+                signs[other] = sign * signs[edge]
+                todo.append(other)
+    del signs[param]
+    return signs
