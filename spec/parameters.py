@@ -11,12 +11,13 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import annotated_types
 from pydantic.fields import FieldInfo
 
 from . import document as doc
-from .model import Safety, Sensor, Spec
+from .model import Safety, Spec
 from .semantics import milli
 
 THRESHOLD = "sensing.threshold_m"
@@ -55,17 +56,22 @@ class Parameter:
     unit: str
 
 
+def _number(bound: object) -> float:
+    assert isinstance(bound, int | float)  # the format's limits are numbers
+    return float(bound)
+
+
 def _limits(field: FieldInfo) -> Limits:
     low, low_open, high, high_open = -float(doc.MAGNITUDE), False, float(doc.MAGNITUDE), False
     for bound in field.metadata:
         if isinstance(bound, annotated_types.Gt):
-            low, low_open = float(bound.gt), True  # type: ignore[arg-type]
+            low, low_open = _number(bound.gt), True
         elif isinstance(bound, annotated_types.Ge):
-            low, low_open = float(bound.ge), False  # type: ignore[arg-type]
+            low, low_open = _number(bound.ge), False
         elif isinstance(bound, annotated_types.Lt):
-            high, high_open = float(bound.lt), True  # type: ignore[arg-type]
+            high, high_open = _number(bound.lt), True
         elif isinstance(bound, annotated_types.Le):
-            high, high_open = float(bound.le), False  # type: ignore[arg-type]
+            high, high_open = _number(bound.le), False
     return Limits(low, low_open, high, high_open)
 
 
@@ -107,11 +113,13 @@ def values(spec: Spec) -> dict[str, float]:
 def with_values(spec: Spec, changed: Mapping[str, float]) -> Spec:
     """``spec`` with the named parameters set (the names of ``values``)."""
     sensors = tuple(
-        Sensor(s.name, *(changed.get(f"{s.name}.{edge}", getattr(s, edge)) for edge in EDGES), s.index)
+        dataclasses.replace(
+            s, from_deg=changed.get(f"{s.name}.from_deg", s.from_deg), to_deg=changed.get(f"{s.name}.to_deg", s.to_deg)
+        )
         for s in spec.sensors
     )
     motion = spec.motion
-    fields = {f: changed[f"motion.{f}"] for f in doc.TUNABLE_MOTION_FIELDS if f"motion.{f}" in changed}
+    fields: dict[str, Any] = {f: changed[f"motion.{f}"] for f in doc.TUNABLE_MOTION_FIELDS if f"motion.{f}" in changed}
     if motion is not None and fields:
         motion = dataclasses.replace(motion, **fields)
     return dataclasses.replace(

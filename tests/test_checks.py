@@ -44,7 +44,12 @@ BROKEN: dict[str, tuple[str, dict[str, Any], list[int]]] = {
     "sectors_gap": ("sectors_cover_circle", {}, [26, 156]),
     "motion_distances": (
         "motion_distances",
-        {"parameter": "motion.centre_below_m", "below": "motion.follow_distance_m", "clearance_mm": 230, "short_mm": 130},
+        {
+            "parameter": "motion.centre_below_m",
+            "below": "motion.follow_distance_m",
+            "clearance_mm": 230,
+            "short_mm": 130,
+        },
         [120],
     ),
     "opposite_turn_cycles": (

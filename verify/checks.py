@@ -586,7 +586,9 @@ def _motion_distances(spec: Spec) -> None:
     if broken is None:
         return
     assert spec.motion is not None  # the check applies only with a motion block
-    where = [spec.motion.location] + ([spec.safety.location] if broken.clearances and spec.safety.location else [])
+    where = [spec.motion.location]
+    if broken.clearances and spec.safety.location is not None:  # the clearance is written there
+        where.append(spec.safety.location)
     raise _Failed(
         broken.describe(values, clearance),
         {
@@ -596,7 +598,7 @@ def _motion_distances(spec: Spec) -> None:
             "clearance_mm": clearance,
             "short_mm": broken.shortfall_mm(values, clearance),
         },
-        [str(w) for w in where if w is not None],
+        [str(w) for w in where],
     )
 
 

@@ -67,9 +67,9 @@ def write_spec(
     sensors = [s.name for s in tuned.sensors]
     for param, (old_value, new_value) in parameters.items():
         text = f"tuned: was {old_value:g} ({evidence[param]})"
-        place = params_.describe(param, sensors)
-        assert place is not None  # the loader admitted the name
-        *outer, index, key = place.path
+        written = params_.describe(param, sensors)
+        assert written is not None  # the loader admitted the name
+        *outer, index, key = written.path
         parent = data
         for part in outer:
             parent = parent[part]
