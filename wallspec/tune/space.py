@@ -216,13 +216,18 @@ class Space:
         for _ in params_.SPACINGS:  # each round restores one spacing, moving the distance it ties
             now = self.current | self.parameters(Candidate(c.actions, tuple(values)))
             broken = params_.broken_spacing(now, clearance)
-            other = None if broken is None else broken.lower if broken.upper == moved else broken.upper
-            if broken is None or other is None or other not in self._axis_of:
+            if broken is None:
                 break
-            i, way = self._axis_of[other], (-1 if other == broken.lower else 1)
+            # the moved distance stays; the other one of the spacing follows it
+            other, way = (broken.lower, -1) if broken.upper == moved else (broken.upper, 1)
+            if other is None or other not in self._axis_of:
+                break
+            i = self._axis_of[other]
             while broken.shortfall_mm(now, clearance) > 0 and 0 <= values[i] + way < len(self.axes[i].values):
                 values[i] += way
                 now = self.current | self.parameters(Candidate(c.actions, tuple(values)))
+            if broken.shortfall_mm(now, clearance) > 0:
+                break  # its grid ends first: the proof rejects the candidate
             moved = other
         return Candidate(c.actions, tuple(values))
 
