@@ -78,6 +78,11 @@ DEFAULT_CRITERIA = LapCriteria()
 #: A sample counts for progress when the robot moved more than this since the one before.
 MOVED_M = 1e-3
 
+#: Stuck (the one definition, :class:`StuckWatch`): for this long the tracked wall point got no
+#: further round the outer wall, on either side, than it had been, by ``STUCK_PROGRESS_M``.
+STUCK_AFTER_S = 60.0
+STUCK_PROGRESS_M = 1.0
+
 
 class Boundary:
     """A closed polyline (the outer wall) with arc length, and its points sampled every
@@ -253,6 +258,11 @@ class LapDetector:
             near = d <= self.reach_m
             progress.add(s[near], odometer[near])
 
+    def furthest_m(self) -> float:
+        """The net progress of the side that has gone further round the outer wall, so far."""
+        self._flush()
+        return max(p.net_m for p in self.progress.values())
+
     def went_round(self, side: float, turned: float) -> bool:
         """Has the closest boundary point on ``side`` gone once round net, the way that keeps the
         wall on that side, with the heading ``turned`` (radians) the same way round?"""
@@ -292,6 +302,30 @@ class LapDetector:
         self.lap_index = i
         self._lap_coverage = self.coverage
         return True
+
+
+class StuckWatch:
+    """Is the run stuck? It is when the lap rule's net progress round the outer wall (the
+    further side, :meth:`LapDetector.furthest_m`) has not beaten its best by ``progress_m`` for
+    ``after_s``. Dithering or spinning in place adds nothing; circling an obstacle away from the
+    wall adds nothing; circling one near it goes forward and back again. A robot that follows
+    the wall beats its best every few seconds."""
+
+    def __init__(self, detector: LapDetector, after_s: float = STUCK_AFTER_S, progress_m: float = STUCK_PROGRESS_M):
+        if not after_s > 0.0:
+            raise ValueError(f"stuck after {after_s} s: use a positive time")
+        self.detector = detector
+        self.after_s = after_s
+        self.progress_m = progress_m
+        self._best = 0.0
+        self._since = 0.0
+
+    def stuck(self, t: float) -> bool:
+        """Check at time ``t`` (s), after the samples so far were given to the detector."""
+        furthest = self.detector.furthest_m()
+        if furthest >= self._best + self.progress_m:
+            self._best, self._since = furthest, t
+        return t - self._since >= self.after_s
 
 
 def strict_lap_index(

@@ -9,7 +9,9 @@ is held for the ``physics_hz / rate_hz`` physics steps until the next scan.  Eve
 does is determined by (world, robot, controller, config, seed): the seed drives the lidar noise
 and dropouts, pymunk is deterministic, so the same inputs give the same ``actions_sha256``.
 
-A run stops at the strict lap (see :mod:`sim.laps`) or at ``max_time_s``.
+A run stops at the strict lap (see :mod:`sim.laps`), when it is stuck (no progress round the
+wall for ``SimConfig.stuck_after_s``, :class:`sim.laps.StuckWatch`; never after the lap), or at
+``max_time_s``.
 """
 
 from __future__ import annotations
@@ -28,8 +30,10 @@ from numpy.typing import NDArray
 from wallspec.sim.geometry import FloatArray, point_segment_distances
 from wallspec.sim.laps import (
     DEFAULT_CRITERIA,
+    STUCK_AFTER_S,
     LapCriteria,
     LapDetector,
+    StuckWatch,
     paper_lap_index,
     path_length,
     repeated_path,
@@ -94,6 +98,8 @@ class SimConfig:
     progress_every_s: float = 10.0
     blind: Blind | None = None
     latency_scans: int = 0  # the controller sees the scan this many scans late
+    #: end the run as stuck after this long without progress round the wall (None: never)
+    stuck_after_s: float | None = STUCK_AFTER_S
     #: ``compiled``: the physics hold in C (physics_hold.c) when it builds here; ``python``:
     #: the same chipmunk calls from Python (the benchmark's baseline). Both give the same run.
     physics: Literal["compiled", "python"] = "compiled"
@@ -106,6 +112,8 @@ class SimConfig:
             raise ValueError("physics_hz must be a whole multiple of lidar.rate_hz")
         if self.latency_scans < 0:
             raise ValueError("latency_scans must be >= 0")
+        if self.stuck_after_s is not None and not self.stuck_after_s > 0:
+            raise ValueError("stuck_after_s must be positive (or None)")
         if self.physics not in ("compiled", "python"):
             raise ValueError("physics must be 'compiled' or 'python'")
 
@@ -153,6 +161,7 @@ class RunResult:
     lap_coverage: float = 0.0  # share of the outer wall passed when the lap closed (or in the run)
     coverage_threshold: float = DEFAULT_CRITERIA.coverage_threshold
     return_index: int | None = None  # first scan back at the start pose with one winding, lap or not
+    stuck_at_s: float | None = None  # when the run ended as stuck (sim.laps.StuckWatch), or None
 
     def summary(self) -> dict[str, Any]:
         """The scalar fields, JSON-ready."""
@@ -182,6 +191,7 @@ class RunResult:
             "time_metrics_s",
             "lap_coverage",
             "coverage_threshold",
+            "stuck_at_s",
         )
         return {k: getattr(self, k) for k in keys}
 
@@ -229,6 +239,9 @@ def simulate(
     late: deque[FloatArray] = deque(maxlen=cfg.latency_scans + 1)
     reach = coverage_reach(robot)
     detector = LapDetector(start, world.boundary, reach, criteria)
+    watch = StuckWatch(detector, cfg.stuck_after_s) if cfg.stuck_after_s is not None else None
+    watch_every = max(1, round(cfg.lidar.rate_hz))  # scans between checks: once a simulated second
+    stuck_at: float | None = None
 
     ts: list[float] = []
     xs: list[float] = []
@@ -277,6 +290,9 @@ def simulate(
             lap_idx = i
             if cfg.stop_at_lap:
                 break
+        if watch is not None and lap_idx is None and (i + 1) % watch_every == 0 and watch.stuck(i * scan_dt):
+            stuck_at = i * scan_dt
+            break
         c3 = clock()
         phys.advance(v, omega, n_hold)
         t_phys += clock() - c3
@@ -336,4 +352,5 @@ def simulate(
         lap_coverage=detector.lap_coverage,
         coverage_threshold=criteria.coverage_threshold,
         return_index=detector.return_index,
+        stuck_at_s=stuck_at,
     )

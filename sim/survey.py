@@ -4,7 +4,8 @@
 A run that does not complete the strict lap is put in exactly one failure class:
 
 * ``collision`` -- touched a wall;
-* ``stuck`` -- moved less than 1 m in the last 300 s: the robot dithers in place, a 2-cycle
+* ``stuck`` -- the run ended as stuck (``RunResult.stuck_at_s``; :class:`sim.laps.StuckWatch`:
+  no progress round the outer wall for a minute): the robot dithers in place, a 2-cycle
   of opposite turns (e.g. k = 8 -> tie-break turn, then k = 6 or 5 -> the opposite turn, in
   a pocket or a dead end; or k = 3 -> clockwise tie-break right, then k = 6 -> left when an
   object sits on the edge of the right sector);
@@ -58,19 +59,18 @@ class RoomRun:
     uncovered: dict[str, float] = field(default_factory=dict)
     uncovered_strict: dict[str, float] = field(default_factory=dict)
     guard_scans: int = 0  # scans whose forward speed the collision guard lowered
+    stuck_at_s: float | None = None  # when the run ended as stuck (mode "stuck")
     extra: dict[str, Any] = field(default_factory=dict)
 
 
-def classify_run(r: RunResult, *, radius_m: float = 0.5, stuck_window_s: float = 300.0) -> str:
+def classify_run(r: RunResult, *, radius_m: float = 0.5) -> str:
     if r.lap_completed:
         return "lap"
     if r.collisions:
         return "collision"
-    xy = r.pose[:, :2]
-    tail = r.t >= r.t[-1] - stuck_window_s
-    moved = float(np.hypot(*np.diff(xy[tail], axis=0).T).sum()) if tail.sum() > 1 else 0.0
-    if r.t[-1] >= stuck_window_s and moved < 1.0:
+    if r.stuck_at_s is not None:
         return "stuck"
+    xy = r.pose[:, :2]
     if r.return_index is not None:
         return "false-lap"
     d = np.hypot(*(xy - xy[0]).T)
@@ -103,6 +103,7 @@ def room_run(info: RoomInfo, r: RunResult, ceiling: Lappability) -> RoomRun:
         uncovered={k: round(v, 3) for k, v in sorted(ceiling.motion.causes().items())},
         uncovered_strict={k: round(v, 3) for k, v in sorted(ceiling.strict.causes().items())},
         guard_scans=r.guard_scans,
+        stuck_at_s=r.stuck_at_s,
     )
 
 

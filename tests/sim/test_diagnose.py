@@ -61,13 +61,16 @@ def _before_the_sweep(tmp_path: Path) -> Path:
     return path
 
 
-def _run(spec_path: Path, world: World, seed: int, max_time_s: float) -> tuple[RunResult, Diagnosis | None]:
+def _run(
+    spec_path: Path, world: World, seed: int, max_time_s: float, *, stuck_watch: bool = True
+) -> tuple[RunResult, Diagnosis | None]:
     spec = load(spec_path)
     robot = robot_from_spec(spec)
     ctl = controller("reference", spec)
-    r = simulate(
-        world, robot, ctl, impl="reference", seed=seed, max_time_s=max_time_s, config=Faults(0, 0).config(seed)
-    )
+    config = Faults(0, 0).config(seed)
+    if not stuck_watch:
+        config = dataclasses.replace(config, stuck_after_s=None)
+    r = simulate(world, robot, ctl, impl="reference", seed=seed, max_time_s=max_time_s, config=config)
     return r, diagnose(r, world, declared_motions(spec))
 
 
@@ -84,17 +87,25 @@ def test_spinning_turning_on_the_spot(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize(
-    ("room", "variant", "reason", "window"),
+    ("room", "variant", "reason", "window", "stuck_watch"),
     [
-        ("room-6", _before_the_sweep, "dithering", (60, 120)),
-        ("room-19", straight_ahead, "never_back", (150, 300)),
+        ("room-6", _before_the_sweep, "dithering", (60, 120), True),
+        # straight ahead settles on a cycle there that skips the start and, going no further
+        # round the wall, ends as stuck at about 273 s; without the watch it is never back
+        ("room-19", straight_ahead, "stuck", (240, 300), True),
+        ("room-19", straight_ahead, "never_back", (150, 300), False),
     ],
 )
 def test_reasons_in_the_hard_rooms(
-    tmp_path: Path, room: str, variant: Callable[[Path], Path], reason: str, window: tuple[float, float]
+    tmp_path: Path,
+    room: str,
+    variant: Callable[[Path], Path],
+    reason: str,
+    window: tuple[float, float],
+    stuck_watch: bool,
 ) -> None:
     world = load_world(ROOT / "sim" / "worlds" / "hard" / f"{room}.yaml")
-    _, why = _run(variant(tmp_path), world, int(room.split("-")[1]), 600)
+    _, why = _run(variant(tmp_path), world, int(room.split("-")[1]), 600, stuck_watch=stuck_watch)
     assert why is not None and why.reason == reason
     assert window[0] < why.at_s < window[1]
 

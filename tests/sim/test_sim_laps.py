@@ -426,8 +426,10 @@ def run(w: World, max_time_s: float = 900.0, config: SimConfig | None = None, sp
 @pytest.mark.parametrize("name", ["l_shortcut", "t_corridor", "u_room"])
 def test_the_simulator_makes_false_laps_that_the_honest_lap_refuses(tmp_path: Path, name: str) -> None:
     # With the straight-ahead motion (forward at a fixed speed, in-place turns), in these rooms
-    # the robot settles on a loop that the old rule and the paper's rule took for a lap.
-    r = run(world(name), spec=load(straight_ahead(tmp_path)))
+    # the robot settles on a loop that the old rule and the paper's rule took for a lap. The stuck
+    # watch is off: in u_room the loop gets no further round the wall and ends as stuck at 96 s,
+    # before it is back at the start (113 s).
+    r = run(world(name), spec=load(straight_ahead(tmp_path)), config=SimConfig(stuck_after_s=None))
     xy, hd = r.pose[:, :2], r.pose[:, 2]
     assert old_strict_lap(xy, hd) and r.paper_lap_completed
     assert not r.lap_completed and r.lap_index is None
