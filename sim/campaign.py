@@ -33,6 +33,7 @@ from wallspec.sim.run import Blind, RunResult, SimConfig, coverage_reach, simula
 from wallspec.sim.survey import RoomRun, room_run, summarize
 from wallspec.sim.world import World, dump_world
 from wallspec.spec import Spec, load
+from wallspec.spec.errors import Refusal
 from wallspec.spec.jsonable import finite
 from wallspec.spec.project import build_dir, generated_dir
 from wallspec.verify.targets import Target, load_target
@@ -63,6 +64,9 @@ def not_written_by_a_campaign(out_dir: Path) -> list[str]:
     return found
 
 
+SETTING_KEYS = ("noise", "dropout", "latency", "blind")  # the faults of Faults.parse
+
+
 @dataclass(frozen=True)
 class Faults:
     """The sensor faults of a run: by default the simulator's ordinary lidar imperfections."""
@@ -79,6 +83,55 @@ class Faults:
             raise ValueError(f"dropout {self.dropout}: use a fraction from 0 to 0.5")
         if self.latency_scans not in (0, 1, 2):
             raise ValueError(f"latency {self.latency_scans}: use 0, 1 or 2 scans")
+
+    @classmethod
+    def parse(cls, text: str) -> Faults:
+        """A fault setting as ``wallspec tune --setting`` takes it: ``none``, or comma-separated
+        ``noise=SIGMA_M``, ``dropout=SHARE``, ``latency=SCANS``, ``blind=SECTOR``; a fault not
+        named is absent. Bad text is a :class:`Refusal`."""
+        fix = "give none, or noise=SIGMA_M,dropout=SHARE,latency=SCANS,blind=SECTOR (any of them)"
+        what = f"--setting {text!r}"
+        if text.strip() == "none":
+            return cls(0.0, 0.0)
+        fields: dict[str, str] = {}
+        for part in text.split(","):
+            key, eq, value = (p.strip() for p in part.partition("="))
+            if not eq or not value or key not in SETTING_KEYS:
+                raise Refusal(f"{what}: {part.strip() or 'an empty part'} is not a fault", fix)
+            if key in fields:
+                raise Refusal(f"{what}: {key} given twice", "give each fault once")
+            fields[key] = value
+        try:
+            noise = float(fields.get("noise", "0"))
+            dropout = float(fields.get("dropout", "0"))
+            latency = int(fields.get("latency", "0"))
+        except ValueError:
+            raise Refusal(f"{what}: not a number", "noise and dropout take numbers, latency a whole number") from None
+        try:
+            return cls(noise, dropout, fields.get("blind"), latency)
+        except ValueError as e:
+            got, _, use = str(e).partition(": ")
+            raise Refusal(f"{what}: {got}", use) from None
+
+    def key(self) -> str:
+        """The setting as :meth:`parse` reads it back (``none`` without faults)."""
+        parts = [
+            f"noise={self.noise_std_m:g}" if self.noise_std_m else "",
+            f"dropout={self.dropout:g}" if self.dropout else "",
+            f"latency={self.latency_scans}" if self.latency_scans else "",
+            f"blind={self.blind_sector}" if self.blind_sector else "",
+        ]
+        return ",".join(p for p in parts if p) or "none"
+
+    def label(self) -> str:
+        """The setting in words, e.g. ``noise-free`` or ``noise 2 cm + 5 % dropouts``."""
+        parts = [
+            f"noise {100 * self.noise_std_m:g} cm" if self.noise_std_m else "",
+            f"{100 * self.dropout:g} % dropouts" if self.dropout else "",
+            f"{self.latency_scans}-scan latency" if self.latency_scans else "",
+            f"{self.blind_sector} blinded 1 s" if self.blind_sector else "",
+        ]
+        return " + ".join(p for p in parts if p) or "noise-free"
 
     def config(self, seed: int) -> SimConfig:
         blind = Blind(self.blind_sector, at_s=10.0 + (seed * 7919) % 60) if self.blind_sector else None

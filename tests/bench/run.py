@@ -587,7 +587,7 @@ def _tune(method: str, **evaluator: bool) -> dict[str, Any]:
 
     spec = ROOT / "spec" / "wall_following.yaml"
     way: Method = "random" if method == "random" else "local"
-    settings = Settings(str(spec), TUNE_ROOMS, 0, 5, 1_000_005, 200.0, way, 0.01, 0.01)
+    settings = Settings(str(spec), TUNE_ROOMS, 0, 5, 1_000_005, 200.0, way, (Faults(0.01, 0.01),))
     with tempfile.TemporaryDirectory() as tmp, LocalExecutor() as pool:
         start = time.perf_counter()
         result = tune(spec, Path(tmp) / "t", settings, pool, budget=TUNE_BUDGET, time_s=None,

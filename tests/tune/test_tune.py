@@ -36,7 +36,7 @@ R = TypeVar("R")
 # The real tunes (a Dask cluster, a SIGKILL and resume, the small tune end to end) take tens of
 # seconds each: they are marked slow (`make test-slow`), and the three that compare with the
 # module's `reference` tune share one xdist worker there (--dist loadgroup): it is run once.
-SMALL = Settings(str(PAPER), 6, 0, 3, 1_000_003, 200.0, "local", 0.01, 0.01)
+SMALL = Settings(str(PAPER), 6, 0, 3, 1_000_003, 200.0, "local")  # the default two fault settings
 BUDGET = 8
 
 
@@ -77,7 +77,7 @@ def _restrictive_spec(tmp_path: Path) -> Path:
 
 
 def _search(spec: Spec, pool: LocalExecutor, out: Path, *, encode: bool, budget: int) -> Search:
-    evaluator = Evaluator(pool, (3,), 60.0, Faults())  # one short room: only what is simulated matters
+    evaluator = Evaluator(pool, (3,), 60.0, (Faults(),))  # one short room: only what is simulated matters
     search = Search(Space(spec, encode=encode), evaluator, History(out), seed=1, budget=budget, deadline=None)
     search.run()
     return search
@@ -103,11 +103,13 @@ def test_no_unproved_candidate_is_simulated(tmp_path: Path) -> None:
 
 
 def test_reused_runs_equal_fresh_ones(paper: Spec) -> None:
+    """Reuse is per setting: in each of the default two, a reused run equals a fresh one."""
     space = Space(paper)
     origin = space.origin()
-    seeds = tuple(range(10, 14))  # two of them lapped within 200 s, so laps are reused too
+    seeds = tuple(range(10, 14))  # some of them lapped within 200 s, so laps are reused too
     with LocalExecutor() as pool:
-        parent = Evaluator(pool, seeds, 200.0, Faults()).evaluate(space.materialize(origin)).outcomes
+        parents = Evaluator(pool, seeds, 200.0).evaluate(space.materialize(origin)).runs
+        parent = [o for outcomes in parents for o in outcomes]
         # the editable orbit fired in fewest rooms: most rooms can be reused
         fired = [
             sum(not {c for e in o.entries for c in entry_codes(e)}.isdisjoint(p.fired) for p in parent)
@@ -119,10 +121,11 @@ def test_reused_runs_equal_fresh_ones(paper: Spec) -> None:
         cand = Candidate(tuple(actions), origin.values)
         changed = space.changed_codes(origin, cand)
         assert changed
-        fast = Evaluator(pool, seeds, 200.0, Faults(), racing=False).evaluate(space.materialize(cand), parent, changed)
-        fresh = Evaluator(pool, seeds, 200.0, Faults(), reuse=False).evaluate(space.materialize(cand))
+        fast = Evaluator(pool, seeds, 200.0, racing=False).evaluate(space.materialize(cand), parents, changed)
+        fresh = Evaluator(pool, seeds, 200.0, reuse=False).evaluate(space.materialize(cand))
     assert fast.reused >= 1 and fast.simulated >= 1 and any(o.lap for o in fresh.outcomes)
-    assert fast.outcomes == fresh.outcomes
+    assert fast.runs == fresh.runs
+    assert [o.actions_sha256 for o in parents[0]] != [o.actions_sha256 for o in parents[1]]  # two real settings
 
 
 def _history(out: Path) -> list[dict[str, Any]]:
@@ -241,10 +244,13 @@ def test_small_tune_best_checks_and_generates(tmp_path: Path) -> None:
     assert result["train"]["best"]["laps"] >= result["train"]["paper"]["laps"]
     assert set(result["holdout"]) == {"paper", "best"} and "best_train_minus_holdout" in result["gap"]
     assert (out / "progress.png").stat().st_size > 0
-    review_md = (out / "review" / "review.md").read_text(encoding="utf-8")  # the real `wallspec review`
-    verdicts = ("better", "worse", "not exercised", "no significant change")
-    assert review_md.splitlines()[0].split(":")[0].strip("# *") in verdicts
-    assert {"review.html", "review.json", "review.lcov"} <= {p.name for p in (out / "review").iterdir()}
+    assert set(result["review"]) == {"none", "noise=0.02,dropout=0.05"}  # one review per setting
+    for setting in result["review"]:
+        folder = out / "review" / setting
+        review_md = (folder / "review.md").read_text(encoding="utf-8")  # the real `wallspec review`
+        verdicts = ("better", "worse", "not exercised", "no significant change")
+        assert review_md.splitlines()[0].split(":")[0].strip("# *") in verdicts
+        assert {"review.html", "review.json", "review.lcov"} <= {p.name for p in folder.iterdir()}
     assert all(r.passed for r in run_checks(load(out / "best.yaml")))
     assert run_cli("check", str(out / "best.yaml")).returncode == 0
     assert run_cli("generate", str(out / "best.yaml"), "--out", str(tmp_path / "gen")).returncode == 0
@@ -263,9 +269,22 @@ def test_bad_options_exit_2(tmp_path: Path) -> None:
         f"--out {a_file}: exists and is not a directory — choose a directory"
     ]
     assert a_file.read_text() == "kept\n"
-    for option, value, fix in (("--noise", "0.2", "0.05 m"), ("--dropout", "0.9", "0.5")):
-        r = run_cli("tune", str(PAPER), "--out", str(tmp_path / "t"), "--budget", "2", option, value)
-        assert r.returncode == 2 and f"{option} {float(value)}" in r.stderr and fix in r.stderr, r.stderr
+    for setting, line in (
+        ("noise=0.2", "--setting 'noise=0.2': noise 0.2 m — use 0 to 0.05 m (sigma)"),
+        ("dropout=0.9", "--setting 'dropout=0.9': dropout 0.9 — use a fraction from 0 to 0.5"),
+        ("latency=3", "--setting 'latency=3': latency 3 — use 0, 1 or 2 scans"),
+        ("noise=x", "--setting 'noise=x': not a number — noise and dropout take numbers, latency a whole number"),
+        ("sigma=0.01", "--setting 'sigma=0.01': sigma=0.01 is not a fault — give none, or "
+                       "noise=SIGMA_M,dropout=SHARE,latency=SCANS,blind=SECTOR (any of them)"),
+        ("blind=back", "--setting blind=back: the spec has no sector 'back' — blind one of front, left, right"),
+    ):
+        r = run_cli("tune", str(PAPER), "--out", str(tmp_path / "t"), "--budget", "2", "--setting", setting)
+        assert r.returncode == 2 and r.stderr.strip().splitlines() == [line], r.stderr
+    r = run_cli("tune", str(PAPER), "--out", str(tmp_path / "t"), "--budget", "2", "--setting", "none",
+                "--setting", "noise=0,dropout=0")
+    assert r.returncode == 2 and r.stderr.strip().splitlines() == [
+        "--setting none is given twice — give each setting once"
+    ], r.stderr
     r = run_cli("tune", str(PAPER), "--out", str(tmp_path / "t"), "--budget", "2", "--rooms", "10",
                 "--holdout-rooms", "5", "--holdout-seed", "8")
     assert r.returncode == 2 and r.stderr.strip().splitlines() == [

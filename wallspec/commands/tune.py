@@ -11,6 +11,8 @@ from wallspec.console import err, out
 
 from .common import SpecArg, load_or_exit, out_dir_or_exit, refuse
 
+NO_GAIN = 3  # the exit status when no candidate beat the spec
+
 
 def tune(
     spec: SpecArg,
@@ -27,12 +29,22 @@ def tune(
     resume: Annotated[bool, typer.Option("--resume", help="go on with the tune in --out")] = False,
     max_time: Annotated[float, typer.Option("--max-time", help="simulated seconds per room")] = 600.0,
     method: Annotated[str, typer.Option("--method", help="local (default) or random search")] = "local",
-    noise: Annotated[float, typer.Option("--noise", help="lidar noise sigma, m")] = 0.01,
-    dropout: Annotated[float, typer.Option("--dropout", help="share of garbage beams")] = 0.01,
+    setting: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--setting",
+            help="a fault setting every candidate is scored in, repeatable: none, or "
+            "noise=SIGMA_M,dropout=SHARE,latency=SCANS,blind=SECTOR (default: none and noise=0.02,dropout=0.05)",
+        ),
+    ] = None,
 ) -> None:
-    """Search Table 1, the tie-breaks and the spec's `tunable:` parameters for a better lap
-    rate on seeded rooms; every simulated candidate passed every proof. Exit 0 when done."""
+    """Search Table 1, the tie-breaks and the spec's `tunable:` parameters for a rule base
+    better in every fault setting on seeded rooms; every simulated candidate passed every
+    proof. Exit 0 with a best.yaml, 3 when nothing beat SPEC (no best.yaml), 2 on bad input."""
+    from wallspec.sim.campaign import Faults
     from wallspec.sim.executor import ExecutorUnreachable, open_executor
+    from wallspec.spec.errors import Refusal
+    from wallspec.tune.evaluate import DEFAULT_SETTINGS
     from wallspec.tune.run import Settings, TuneError
     from wallspec.tune.run import tune as run_tune
 
@@ -43,13 +55,15 @@ def tune(
         (time_s is not None and not time_s > 0, f"--time {time_s}", "use a positive number of seconds"),
         (not max_time > 0, f"--max-time {max_time}", "use a positive number of seconds"),
         (method not in ("local", "random"), f"--method {method}", "use local or random"),
-        (not 0 <= noise <= 0.05, f"--noise {noise}", "use a sigma from 0 to 0.05 m"),
-        (not 0 <= dropout <= 0.5, f"--dropout {dropout}", "use a share from 0 to 0.5"),
         (rooms < 1 or holdout_rooms < 0, f"--rooms {rooms} / --holdout-rooms {holdout_rooms}", "use >= 1 and >= 0"),
     ]
     for bad, what, fix in problems:
         if bad:
             refuse(what, fix)
+    try:
+        faults = tuple(Faults.parse(text) for text in setting) if setting else DEFAULT_SETTINGS
+    except Refusal as e:
+        refuse(e.what, e.fix)
     out_dir_or_exit(out_dir, swapped=False)  # history.jsonl and the rest are written into it as the tune goes
     model = load_or_exit(spec)
     settings = Settings(
@@ -60,8 +74,7 @@ def tune(
         holdout_seed=seed + 1_000_000 if holdout_seed is None else holdout_seed,
         max_time_s=max_time,
         method="random" if method == "random" else "local",
-        noise_std_m=noise,
-        dropout=dropout,
+        faults=faults,
     )
     try:
         settings.validate()  # before any worker starts
@@ -92,9 +105,17 @@ def tune(
     for part in ("train", "holdout"):
         if part in result:
             p, b = result[part]["paper"], result[part]["best"]
-            out.print(
-                f"{part}: spec {p['laps']}/{p['rooms']} laps ({p['laps_in_lappable_rooms']} of the "
-                f"{p['lappable_rooms']} lappable), best {b['laps']}/{b['rooms']} ({b['laps_in_lappable_rooms']})",
-                markup=False,
-            )
+            out.print(f"{part}: worst-setting laps, spec {p['laps']}/{p['rooms']}, best {b['laps']}/{b['rooms']}"
+                      + "".join(f"; {sp['label']}: spec {sp['laps']} ({sp['laps_in_lappable_rooms']} of the "
+                                f"{sp['lappable_rooms']} lappable), best {sb['laps']} ({sb['laps_in_lappable_rooms']})"
+                                for sp, sb in zip(p["settings"], b["settings"], strict=True)),
+                      markup=False)
+    if not result["gain"]:
+        p = result["train"]["paper"]
+        err.print(
+            f"tune: no gain — no candidate beat {spec} in every setting beyond the minimum differences "
+            f"(worst-setting laps {p['laps']}/{p['rooms']}); the spec is unchanged and no best.yaml was written",
+            markup=False,
+        )
+        raise typer.Exit(NO_GAIN)
     out.print(f"best: {result['best']}", markup=False)

@@ -74,22 +74,26 @@ def write_spec(
         i = next(i for i, s in enumerate(sensing["sensors"]) if s["name"] == name)
         sensing["sensors"][i][field] = new_value
         _note(sensing["sensors"], i, f"{field} {text}")
-    _mark_examples(data.get("examples") or [], tuned)
+    _mark_examples(data.get("examples") or [], tuned, evidence)
     buf = io.StringIO()
     y.dump(data, buf)
     return buf.getvalue()
 
 
-def _mark_examples(examples: Any, tuned: Spec) -> None:
-    """The tables are authoritative: a narrated example they now contradict is marked so."""
+def _mark_examples(examples: Any, tuned: Spec, evidence: Mapping[Entry | str, str]) -> None:
+    """The tables are authoritative: a narrated example they now contradict is marked so, with
+    the evidence of the step that changed its entry."""
     for ex in examples:
         ways: tuple[Direction, ...] = (ex["direction"],) if ex.get("direction") else DIRECTIONS
         got = {resolve(tuned, ex["k"], ex["k1"], w) for w in ways}
         clash = got != {ex["action"]}
         if clash and "contradicts" not in ex:
+            entries: list[Entry] = [(ex["k"], ex["k1"], None), *((ex["k"], ex["k1"], w) for w in ways)]
+            why = sorted({evidence[e] for e in entries if e in evidence})
             ex["contradicts"] = DoubleQuotedScalarString(
-                f"wallspec tune changed this entry to {'/'.join(sorted(got))} for a better lap rate; "
-                "the tables are authoritative"
+                f"wallspec tune changed this entry to {'/'.join(sorted(got))}"
+                + (f" ({'; '.join(why)})" if why else "")
+                + "; the tables are authoritative"
             )
         elif not clash and "contradicts" in ex:
             del ex["contradicts"]

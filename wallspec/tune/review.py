@@ -1,6 +1,6 @@
-"""The review of SPEC against best.yaml on the held-out rooms, written into DIR/review/:
-the same `wallspec review` a pull request gets (review.md, review.html, review.json,
-review.lcov), run on the tune's executor."""
+"""The review of SPEC against best.yaml on the held-out rooms under one fault setting, written
+into DIR/review/SETTING/: the same `wallspec review` a pull request gets (review.md,
+review.html, review.json, review.lcov), run on the tune's executor."""
 
 from __future__ import annotations
 
@@ -24,7 +24,7 @@ def review(
     executor: Executor,
     out: Path,
 ) -> Path:
-    """DIR/review/review.md (and its siblings) for the held-out rooms ``seeds``."""
+    """``out``/review.md (and its siblings) for the held-out rooms ``seeds``."""
     specs = (load(spec_path), load(best_path))
     result = collect(
         specs,
@@ -34,9 +34,9 @@ def review(
         impl="c",
         faults=faults,
         max_time_s=max_time_s,
-        out_dir=out / "review",
+        out_dir=out,
         generated=generated_dir(spec_path),
         build=build_dir(spec_path),
         executor=executor,
     )
-    return write(result, out / "review")[0]
+    return write(result, out)[0]

@@ -1,10 +1,12 @@
 """The search: iterated local search guided by the incumbent's traces, or random search.
 
 Local search changes one to three orbits of the incumbent at a time, drawn in proportion to
-how many failed rooms fired them (an entry no run fired cannot change any score), or moves
-one tunable parameter by one step. A candidate replaces the incumbent when it scores
-strictly better on every training room. After ``patience`` candidates without improvement
-it restarts from the best with a larger random perturbation.
+how many failed runs (rooms x settings) fired them (an entry no run fired cannot change any
+score), or moves one tunable parameter by one step. A candidate replaces the incumbent when
+its robust score beats the incumbent's (:meth:`evaluate.Score.beats`: beyond the minimum
+differences). After ``patience`` candidates without improvement it restarts from the best
+with a larger random perturbation. The best is only ever a candidate with no fewer laps than
+the spec itself in every setting.
 
 Every candidate is proved (every check the spec declares, except the narrated examples,
 which best.yaml marks) before it is simulated; one that fails is recorded and never run.
@@ -51,7 +53,7 @@ class Stats:
     simulated: int = 0
     reused: int = 0
     stopped_early: int = 0
-    best_curve: list[tuple[int, int]] = field(default_factory=list)  # (evaluation, best laps)
+    best_curve: list[tuple[int, int]] = field(default_factory=list)  # (evaluation, best's worst-setting laps)
 
 
 class Search:
@@ -106,21 +108,25 @@ class Search:
             "failed_checks": failed,
         }
         if ev is not None:
-            laps, neg_time, neg_rep = ev.score
+            sc = ev.score
             record |= {
-                "rooms": len(ev.outcomes),
+                "rooms": len(self.evaluator.seeds),
                 "complete": ev.complete,
                 "simulated": ev.simulated,
                 "reused": ev.reused,
-                "laps": laps,
-                "score": laps / len(self.evaluator.seeds),
-                "mean_lap_time_s": -neg_time,
-                "mean_repeated_path": -neg_rep,
-                "outcomes": [o.as_json() for o in ev.outcomes],
+                "laps": sc.worst,  # the worst setting's: the score
+                "total_laps": sc.total,
+                "score": sc.worst / len(self.evaluator.seeds),
+                "mean_lap_time_s": sc.mean_lap_time_s,
+                "mean_repeated_path": sc.mean_repeated_path,
+                "settings": [
+                    {"setting": faults.key(), "laps": laps, "outcomes": [o.as_json() for o in outcomes]}
+                    for faults, laps, outcomes in zip(self.evaluator.settings, sc.laps, ev.runs, strict=True)
+                ],
             }
         return record
 
-    def evaluate(self, c: Candidate, parent: Scored | None, best_laps: int) -> Scored | None:
+    def evaluate(self, c: Candidate, parent: Scored | None, best_worst: int) -> Scored | None:
         """Prove, then score ``c``; None when it fails a proof (it is never simulated)."""
         key = c.key()
         self.seen.add(key)
@@ -130,9 +136,8 @@ class Search:
             if old["proof"] != "proved":
                 self.stats.rejected += 1
                 return None
-            ev = Evaluation(
-                [RoomOutcome.from_json(o) for o in old["outcomes"]], old["complete"], old["simulated"], old["reused"]
-            )
+            runs = tuple([RoomOutcome.from_json(o) for o in part["outcomes"]] for part in old["settings"])
+            ev = Evaluation(runs, old["complete"], old["simulated"], old["reused"])
         else:
             spec = self.space.materialize(c)
             failed = prove(spec)
@@ -141,7 +146,7 @@ class Search:
                 self.stats.rejected += 1
                 return None
             changed = self.space.changed_codes(parent.candidate, c) if parent else None
-            ev = self.evaluator.evaluate(spec, parent.evaluation.outcomes if parent else None, changed, best_laps)
+            ev = self.evaluator.evaluate(spec, parent.evaluation.runs if parent else None, changed, best_worst)
             self.history.append(self._record(c, parent, [], ev))
         self.stats.evaluated += 1
         self.stats.simulated += ev.simulated
@@ -198,12 +203,14 @@ class Search:
         return self.deadline is None or time.monotonic() < self.deadline
 
     def run(self) -> tuple[Scored, Scored]:
-        """Search until the budget or deadline; returns (the spec itself, the best found)."""
+        """Search until the budget or deadline; returns (the spec itself, the best found).
+        The best is the spec itself unless a candidate beats it (:meth:`Score.beats`) with
+        no fewer laps than the spec in any setting."""
         paper = self.evaluate(self.origin, None, 0)
         if paper is None:
             raise ValueError("the spec itself fails its proofs — fix it before tuning (see `wallspec check`)")
         best = incumbent = paper
-        self.stats.best_curve.append((1, paper.evaluation.score[0]))
+        self.stats.best_curve.append((1, paper.evaluation.score.worst))
         stale = misses = 0
         while self._more() and misses < MAX_MISSES:
             restart = self.method == "local" and stale >= self.patience
@@ -216,26 +223,29 @@ class Search:
             if cand.key() in self.seen:
                 misses += 1
                 continue
-            bar = 0 if restart else (best if self.method == "random" else incumbent).evaluation.score[0]
+            bar = 0 if restart else (best if self.method == "random" else incumbent).evaluation.score.worst
             scored = self.evaluate(cand, parent, bar)
             if scored is None:
                 misses += 1
                 continue
             ev = scored.evaluation
-            better = ev.complete and ev.score > incumbent.evaluation.score
+            better = ev.complete and ev.score.beats(incumbent.evaluation.score)
             if restart or (self.method == "local" and better):
                 incumbent, stale = scored, 0
             else:
                 stale += 1
             misses = 0
-            if ev.complete and ev.score > best.evaluation.score:
+            if ev.complete and ev.score.no_worse_anywhere(paper.evaluation.score) and ev.score.beats(
+                best.evaluation.score
+            ):
                 best = scored
-            self.stats.best_curve.append((self.stats.evaluated, best.evaluation.score[0]))
+            self.stats.best_curve.append((self.stats.evaluated, best.evaluation.score.worst))
             n = len(self.evaluator.seeds)
             self.log(
                 f"[{self.stats.evaluated}{'/' + str(self.budget) if self.budget else ''}] "
-                f"laps {ev.score[0]}/{n}{'' if ev.complete else ' (stopped early)'}, "
-                f"reused {ev.reused}/{ev.reused + ev.simulated}; best {best.evaluation.score[0]}/{n}, "
+                f"worst-setting laps {ev.score.worst}/{n} ({', '.join(map(str, ev.score.laps))})"
+                f"{'' if ev.complete else ' (stopped early)'}, "
+                f"reused {ev.reused}/{ev.reused + ev.simulated}; best {best.evaluation.score.worst}/{n}, "
                 f"rejected {self.stats.rejected}"
             )
         return paper, best
