@@ -25,6 +25,9 @@
 - ros (with the ros extra): `wallspec ros` scan-to-command latency over DDS on localhost, p50
   and p99, against the same decisions in-process; the real-time factor of a lockstep lap
   (`sim --ros` with `wallspec ros --impl c`) against `wallspec sim` in-process.
+- tune: candidates per minute with reuse and racing against naive re-simulation, local against
+  random search, and candidates per CPU-minute under the robust score (two fault settings)
+  against the one-setting tune of before;
 - ceiling: the lappability oracle's CPU time a room against simulating that room with the C
   target (target <= 0.25x: cheap enough for every room of a campaign), its determinism, and
   laps of the rule base (C) and of the built-in wall follower beside it on the same rooms,
@@ -579,33 +582,60 @@ def bench_review() -> None:
 TUNE_ROOMS, TUNE_BUDGET = 16, 20
 
 
-def _tune(method: str, **evaluator: bool) -> dict[str, Any]:
-    """One small tune of the paper spec in a fresh directory; adds its candidates per minute."""
+def _tune(
+    method: str, settings: tuple[Any, ...] | None = None, *, stuck_stop: bool = True, **evaluator: bool
+) -> dict[str, Any]:
+    """One small tune of the paper spec in a fresh directory, in ``settings`` (default: the one
+    setting of the tune before the robust score, the simulator's 1 cm noise + 1 % dropouts); adds its
+    candidates per minute and per CPU-minute (this process and its workers, the pool closed
+    inside). ``stuck_stop=False``: runs go on when stuck, as before (the forked workers inherit
+    the patch)."""
+    from dataclasses import replace
+    from unittest import mock
+
+    from wallspec.sim.campaign import Faults
     from wallspec.sim.executor import LocalExecutor
     from wallspec.tune.run import Settings, tune
     from wallspec.tune.search import Method
 
+    def cpu() -> float:
+        own, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+        return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
+
     spec = ROOT / "spec" / "wall_following.yaml"
     way: Method = "random" if method == "random" else "local"
-    settings = Settings(str(spec), TUNE_ROOMS, 0, 5, 1_000_005, 200.0, way, (Faults(0.01, 0.01),))
-    with tempfile.TemporaryDirectory() as tmp, LocalExecutor() as pool:
-        start = time.perf_counter()
-        result = tune(spec, Path(tmp) / "t", settings, pool, budget=TUNE_BUDGET, time_s=None,
-                      evaluator_options=evaluator)
-        minutes = (time.perf_counter() - start) / 60
+    faults = settings or (Faults(0.01, 0.01),)
+    tune_settings = Settings(str(spec), TUNE_ROOMS, 0, 5, 1_000_005, 200.0, way, faults)
+    config = Faults.config
+    unwatched = mock.patch.object(Faults, "config", lambda f, seed: replace(config(f, seed), stuck_after_s=None))
+    with tempfile.TemporaryDirectory() as tmp, contextlib.nullcontext() if stuck_stop else unwatched:
+        cpu0 = cpu()
+        with LocalExecutor() as pool:
+            start = time.perf_counter()
+            result = tune(spec, Path(tmp) / "t", tune_settings, pool, budget=TUNE_BUDGET, time_s=None,
+                          evaluator_options=evaluator)
+            minutes = (time.perf_counter() - start) / 60
+        cpu_minutes = (cpu() - cpu0) / 60
     c = result["candidates"]
-    return {**c, "per_minute": c["evaluated"] / minutes, "laps": result["train"]["best"]["laps"],
-            "paper_laps": result["train"]["paper"]["laps"],
+    return {**c, "per_minute": c["evaluated"] / minutes, "per_cpu_minute": c["evaluated"] / cpu_minutes,
+            "laps": result["train"]["best"]["laps"], "paper_laps": result["train"]["paper"]["laps"],
             "rooms_per_candidate": c["rooms_simulated"] / c["evaluated"]}
 
 
 def bench_tune() -> None:
     """`wallspec tune`: candidates per minute with reuse and racing against naive full
     re-simulation of every candidate (the same search, the same rooms, in the same run);
-    local search against random search at the same budget."""
+    local search against random search at the same budget; candidates per CPU-minute under
+    the robust score (the default two settings, stuck runs ended early) against the tune of
+    before the robust score (one setting, no stuck stop), and without the stuck stop."""
+    from wallspec.tune.evaluate import DEFAULT_SETTINGS
+
     fast = _tune("local")
     naive = _tune("local", reuse=False, racing=False)
     rand = _tune("random")
+    before = _tune("local", stuck_stop=False)
+    robust = _tune("local", DEFAULT_SETTINGS)
+    robust_unstopped = _tune("local", DEFAULT_SETTINGS, stuck_stop=False)
     n = f"{TUNE_ROOMS} rooms, {TUNE_BUDGET} candidates"
     record("tune", f"candidates per minute, reuse + racing ({n})", fast["per_minute"], "/min", naive["per_minute"])
     record("tune", "rooms simulated per candidate, reuse + racing", fast["rooms_per_candidate"], "rooms",
@@ -615,6 +645,14 @@ def bench_tune() -> None:
            rand["laps"])
     record("tune", "best training laps, naive evaluation (must equal local search)", naive["laps"], "laps",
            fast["laps"], target="= local search", met=naive["laps"] == fast["laps"])
+    two = f"robust score in {len(DEFAULT_SETTINGS)} settings"
+    record("tune", f"candidates per CPU-minute, {two} (vs one setting, no stuck stop)", robust["per_cpu_minute"],
+           "/CPU-min", before["per_cpu_minute"])
+    record("tune", f"candidates per CPU-minute, {two} (vs the same without the stuck stop)",
+           robust["per_cpu_minute"], "/CPU-min", robust_unstopped["per_cpu_minute"])
+    record("tune", f"room runs simulated per candidate, {two} (vs one setting)", robust["rooms_per_candidate"],
+           "runs", before["rooms_per_candidate"])
+    record("tune", f"share of room runs reused, {two}", 100 * robust["reused_share"], "%")
 
 
 def bench_ros() -> None:

@@ -78,6 +78,7 @@ def tune(
     )
     try:
         settings.validate()  # before any worker starts
+        settings.check_sectors(model)
         with open_executor(executor) as pool:
             err.print(f"tune: {pool.description}", markup=False)
             result = run_tune(
