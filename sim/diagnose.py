@@ -11,7 +11,8 @@ The reasons, tried in this order (the first that applies is the run's reason):
   :data:`DITHER_RADIUS_M` of one spot, alternating opposite turns (a short cycle of states
   such as k = 8 -> turn, k = 6 -> the opposite turn); at the start of that window.
 * ``stuck`` -- neither of the two, but the run ended as stuck (:class:`sim.laps.StuckWatch`: no
-  progress round the outer wall for a minute, e.g. circling an obstacle); when it ended.
+  new ground and no progress round the outer wall for a minute, e.g. circling an obstacle);
+  when it ended.
 * ``wrong_heading`` -- after leaving the start by the strict leave distance it came back
   within the strict lap radius, but never with the start heading and one winding; at its
   first return.
@@ -142,7 +143,8 @@ def diagnose(
             f"stayed within {DITHER_RADIUS_M:g} m for {DITHER_WINDOW_S:g} s, reversing its turn",
         )
     if result.stuck_at_s is not None:
-        return Diagnosis("stuck", result.stuck_at_s, "no progress round the outer wall: the run ended as stuck")
+        why = "no new ground and no progress round the outer wall: the run ended as stuck"
+        return Diagnosis("stuck", result.stuck_at_s, why)
     d = np.hypot(*(xy - xy[0]).T) if len(xy) else np.zeros(0)
     away = np.flatnonzero(d > criteria.strict_leave_m)
     if len(away):

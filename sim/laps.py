@@ -79,9 +79,11 @@ DEFAULT_CRITERIA = LapCriteria()
 MOVED_M = 1e-3
 
 #: Stuck (the one definition, :class:`StuckWatch`): for this long the tracked wall point got no
-#: further round the outer wall, on either side, than it had been, by ``STUCK_PROGRESS_M``.
+#: further round the outer wall, on either side, than it had been, by ``STUCK_PROGRESS_M``, and
+#: the robot reached no ground it had not been on (a square of ``STUCK_GROUND_M``).
 STUCK_AFTER_S = 60.0
 STUCK_PROGRESS_M = 1.0
+STUCK_GROUND_M = 0.5
 
 
 class Boundary:
@@ -214,6 +216,7 @@ class LapDetector:
         }
         self._covered = np.zeros(len(self.boundary.samples), dtype=bool)
         self._pending: list[tuple[float, float, float]] = []
+        self._projected = 0  # pending samples already in the progress
         self._last_xy = np.asarray([start[:2]], dtype=np.float64)
         self._odometer = 0.0  # metres driven up to the last projected sample
         self._n = 0
@@ -237,13 +240,24 @@ class LapDetector:
         return self.coverage if self._lap_coverage is None else self._lap_coverage
 
     def _flush(self) -> None:
+        """Progress and coverage up to date with every sample so far."""
+        self._flush_progress()
         if not self._pending:
             return
         pose = np.asarray(self._pending, dtype=np.float64)
         self._pending.clear()
+        self._projected = 0
         b = self.boundary
         open_ = np.flatnonzero(~self._covered)
         self._covered[open_[within(b.samples[open_], pose[:, :2], self.reach_m)]] = True
+
+    def _flush_progress(self) -> None:
+        """Progress alone up to date (the stuck watch's question; coverage waits for the lap's)."""
+        if self._projected == len(self._pending):
+            return
+        pose = np.asarray(self._pending[self._projected :], dtype=np.float64)
+        self._projected = len(self._pending)
+        b = self.boundary
         # Only samples the robot drove to: turning in place sweeps the side's half-plane along
         # the wall, which is no progress (and would read as backtracking when it turns back).
         before = np.vstack([self._last_xy, pose[:-1, :2]])
@@ -260,7 +274,7 @@ class LapDetector:
 
     def furthest_m(self) -> float:
         """The net progress of the side that has gone further round the outer wall, so far."""
-        self._flush()
+        self._flush_progress()
         return max(p.net_m for p in self.progress.values())
 
     def went_round(self, side: float, turned: float) -> bool:
@@ -305,11 +319,16 @@ class LapDetector:
 
 
 class StuckWatch:
-    """Is the run stuck? It is when the lap rule's net progress round the outer wall (the
-    further side, :meth:`LapDetector.furthest_m`) has not beaten its best by ``progress_m`` for
-    ``after_s``. Dithering or spinning in place adds nothing; circling an obstacle away from the
-    wall adds nothing; circling one near it goes forward and back again. A robot that follows
-    the wall beats its best every few seconds."""
+    """Is the run stuck? It is when for ``after_s`` the robot drove onto no ground it had not
+    been on (a square of ``STUCK_GROUND_M``) and the lap rule's net progress round the outer
+    wall (the further side, :meth:`LapDetector.furthest_m`) did not beat its best by
+    ``progress_m``. Dithering or spinning in place does neither; circling an obstacle does
+    neither after the first time round. A robot that crosses open space, out of the wall's
+    reach, is on new ground; one that goes round the room a second time makes progress.
+
+    The progress is projected only when the ground has been stale for ``after_s`` (then at most
+    once per ``after_s``), so the watch costs next to nothing; a record counts from the check
+    that sees it, which can only make a run stuck later than the rule says, never earlier."""
 
     def __init__(self, detector: LapDetector, after_s: float = STUCK_AFTER_S, progress_m: float = STUCK_PROGRESS_M):
         if not after_s > 0.0:
@@ -317,15 +336,25 @@ class StuckWatch:
         self.detector = detector
         self.after_s = after_s
         self.progress_m = progress_m
+        self._ground: set[tuple[int, int]] = set()
+        self._ground_since = 0.0  # when the robot last drove onto new ground
         self._best = 0.0
-        self._since = 0.0
+        self._progress_since = 0.0  # the check that saw the last progress record
 
-    def stuck(self, t: float) -> bool:
-        """Check at time ``t`` (s), after the samples so far were given to the detector."""
+    def stuck(self, x: float, y: float, t: float) -> bool:
+        """The robot is at (x, y) at time ``t`` (s), after the detector got this sample: once a scan."""
+        square = (math.floor(x / STUCK_GROUND_M), math.floor(y / STUCK_GROUND_M))
+        if square not in self._ground:
+            self._ground.add(square)
+            self._ground_since = t
+            return False
+        if t - self._ground_since < self.after_s or t - self._progress_since < self.after_s:
+            return False
         furthest = self.detector.furthest_m()
         if furthest >= self._best + self.progress_m:
-            self._best, self._since = furthest, t
-        return t - self._since >= self.after_s
+            self._best, self._progress_since = furthest, t
+            return False
+        return True
 
 
 def strict_lap_index(

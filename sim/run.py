@@ -9,9 +9,9 @@ is held for the ``physics_hz / rate_hz`` physics steps until the next scan.  Eve
 does is determined by (world, robot, controller, config, seed): the seed drives the lidar noise
 and dropouts, pymunk is deterministic, so the same inputs give the same ``actions_sha256``.
 
-A run stops at the strict lap (see :mod:`sim.laps`), when it is stuck (no progress round the
-wall for ``SimConfig.stuck_after_s``, :class:`sim.laps.StuckWatch`; never after the lap), or at
-``max_time_s``.
+A run stops at the strict lap (see :mod:`sim.laps`), when it is stuck (no new ground and no
+progress round the wall for ``SimConfig.stuck_after_s``, :class:`sim.laps.StuckWatch`; never
+after the lap), or at ``max_time_s``.
 """
 
 from __future__ import annotations
@@ -98,7 +98,7 @@ class SimConfig:
     progress_every_s: float = 10.0
     blind: Blind | None = None
     latency_scans: int = 0  # the controller sees the scan this many scans late
-    #: end the run as stuck after this long without progress round the wall (None: never)
+    #: end the run as stuck after this long without new ground or progress round the wall (None: never)
     stuck_after_s: float | None = STUCK_AFTER_S
     #: ``compiled``: the physics hold in C (physics_hold.c) when it builds here; ``python``:
     #: the same chipmunk calls from Python (the benchmark's baseline). Both give the same run.
@@ -240,7 +240,6 @@ def simulate(
     reach = coverage_reach(robot)
     detector = LapDetector(start, world.boundary, reach, criteria)
     watch = StuckWatch(detector, cfg.stuck_after_s) if cfg.stuck_after_s is not None else None
-    watch_every = max(1, round(cfg.lidar.rate_hz))  # scans between checks: once a simulated second
     stuck_at: float | None = None
 
     ts: list[float] = []
@@ -290,7 +289,7 @@ def simulate(
             lap_idx = i
             if cfg.stop_at_lap:
                 break
-        if watch is not None and lap_idx is None and (i + 1) % watch_every == 0 and watch.stuck(i * scan_dt):
+        if watch is not None and lap_idx is None and watch.stuck(x, y, i * scan_dt):
             stuck_at = i * scan_dt
             break
         c3 = clock()

@@ -5,10 +5,10 @@ A run that does not complete the strict lap is put in exactly one failure class:
 
 * ``collision`` -- touched a wall;
 * ``stuck`` -- the run ended as stuck (``RunResult.stuck_at_s``; :class:`sim.laps.StuckWatch`:
-  no progress round the outer wall for a minute): the robot dithers in place, a 2-cycle
-  of opposite turns (e.g. k = 8 -> tie-break turn, then k = 6 or 5 -> the opposite turn, in
-  a pocket or a dead end; or k = 3 -> clockwise tie-break right, then k = 6 -> left when an
-  object sits on the edge of the right sector);
+  no new ground and no progress round the outer wall for a minute): the robot circles an
+  obstacle, or dithers in place, a 2-cycle of opposite turns (e.g. k = 8 -> tie-break turn,
+  then k = 6 or 5 -> the opposite turn, in a pocket or a dead end; or k = 3 -> clockwise
+  tie-break right, then k = 6 -> left when an object sits on the edge of the right sector);
 * ``false-lap`` -- came back to the start with the start heading and one winding (the lap rule
   before the honest lap), but had not gone once round the outer wall: a shortcut loop that
   passes less than the coverage threshold of it, an out-and-back, or a loop round an obstacle;

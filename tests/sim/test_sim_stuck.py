@@ -62,8 +62,9 @@ def test_dithering_in_place_ends_as_stuck_after_a_minute() -> None:
 
 def test_circling_the_pillar_ends_as_stuck_though_it_keeps_moving() -> None:
     r = run(Circle())
-    assert r.stuck_at_s is not None and STUCK_AFTER_S <= r.stuck_at_s < STUCK_AFTER_S + 30  # not at --max-time
-    assert r.path_length_m > 10.0  # a movement rule would not call it stuck
+    # the first time round (63 s) is new ground; a minute after it, it is stuck
+    assert r.stuck_at_s is not None and 2 * STUCK_AFTER_S <= r.stuck_at_s < 2 * STUCK_AFTER_S + 10
+    assert r.path_length_m > 20.0  # a rule on distance driven would not call it stuck
     assert classify_run(r) == "stuck"
     why = diagnose(r, world(), declared_motions(paper_spec()))
     assert why is not None and why.reason == "stuck" and why.at_s == r.stuck_at_s
