@@ -182,4 +182,9 @@ def test_evidence_states_every_setting() -> None:
     assert tune_run.step_evidence(a, tied, 10, DEFAULT_SETTINGS).endswith(
         "mean lap time 120.0 s -> 119.5 s, mean repeated path 20.0 % -> 10.0 %"
     )
+    restart = {**b, "n": 12, "laps": 3, "total_laps": 9, "settings": [{"laps": 3}, {"laps": 6}]}
+    assert tune_run.step_evidence(b, restart, 10, DEFAULT_SETTINGS) == (
+        "candidate 12: worst-setting laps 5 -> 3 of 10; noise-free 6 -> 3, noise 2 cm + 5 % dropouts 5 -> 6; "
+        "mean lap time 118.0 s -> 118.0 s; a restart, taken without a gain, that later steps built on"
+    )
 

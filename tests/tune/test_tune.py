@@ -219,7 +219,8 @@ def test_resume_after_sigkill(reference: Path, tmp_path: Path) -> None:
 
 
 def test_small_tune_best_checks_and_generates(tmp_path: Path) -> None:
-    """The small tune of make test: 20 rooms, 30 candidates (about 20 s on 2 cores)."""
+    """The small tune of make test: 20 rooms in the default two settings, 30 candidates (about
+    a CPU-minute); it gains 4 -> 5 worst-setting laps."""
     out = tmp_path / "small"
     r = run_cli(
         "tune",
@@ -236,12 +237,15 @@ def test_small_tune_best_checks_and_generates(tmp_path: Path) -> None:
         "30",
         "--max-time",
         "120",
+        timeout=900,  # the machine is shared: the wall time is not its cost
     )
     assert r.returncode == 0, r.stderr
     result = json.loads((out / "result.json").read_text(encoding="utf-8"))
     records = _history(out)
     assert result["candidates"]["evaluated"] == 30 == sum(rec["proof"] == "proved" for rec in records)
-    assert result["train"]["best"]["laps"] >= result["train"]["paper"]["laps"]
+    assert result["gain"] and result["train"]["best"]["laps"] > result["train"]["paper"]["laps"]
+    paper_laps, best_laps = ([s["laps"] for s in result["train"][n]["settings"]] for n in ("paper", "best"))
+    assert all(b >= p for p, b in zip(paper_laps, best_laps, strict=True))  # no worse in any setting
     assert set(result["holdout"]) == {"paper", "best"} and "best_train_minus_holdout" in result["gap"]
     assert (out / "progress.png").stat().st_size > 0
     assert set(result["review"]) == {"none", "noise=0.02,dropout=0.05"}  # one review per setting

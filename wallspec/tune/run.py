@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import math
 import os
 import time
 from collections.abc import Callable
@@ -29,7 +30,7 @@ from wallspec.spec.model import Spec
 from wallspec.verify.checks import run_checks
 
 from .edit import write_spec
-from .evaluate import DEFAULT_SETTINGS, LAP_TIME_MARGIN_S, Evaluation, Evaluator
+from .evaluate import DEFAULT_SETTINGS, LAP_TIME_MARGIN_S, Evaluation, Evaluator, Score
 from .history import History
 from .plot import plot_progress
 from .review import review
@@ -164,7 +165,18 @@ def step_evidence(a: dict[str, Any], b: dict[str, Any], n_rooms: int, settings: 
     same_time = ta is None or tb is None or abs(ta - tb) < LAP_TIME_MARGIN_S
     if (a["laps"], a["total_laps"]) == (b["laps"], b["total_laps"]) and same_time:  # won on repeated path
         text += f", mean repeated path {_percent(a['mean_repeated_path'])} -> {_percent(b['mean_repeated_path'])}"
+    if not _record_score(b).beats(_record_score(a)):
+        text += "; a restart, taken without a gain, that later steps built on"
     return text
+
+
+def _record_score(record: dict[str, Any]) -> Score:
+    time_s = record["mean_lap_time_s"]
+    return Score(
+        tuple(part["laps"] for part in record["settings"]),
+        math.inf if time_s is None else time_s,
+        record["mean_repeated_path"],
+    )
 
 
 def _evidence(search: Search, best: Scored, n_rooms: int) -> dict[Entry | str, str]:
