@@ -84,6 +84,7 @@ def test_a_lap_breaking_edit_is_worse_and_lists_the_broken_rooms(
         "timeout",
         "spinning",
         "dithering",
+        "stuck",
         "never_back",
         "wrong_heading",
         "incomplete_coverage",

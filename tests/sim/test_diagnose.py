@@ -90,9 +90,10 @@ def test_spinning_turning_on_the_spot(tmp_path: Path) -> None:
     ("room", "variant", "reason", "window", "stuck_watch"),
     [
         ("room-6", _before_the_sweep, "dithering", (60, 120), True),
-        # straight ahead settles on a cycle there that skips the start and, going no further
-        # round the wall, ends as stuck at about 273 s; without the watch it is never back
-        ("room-19", straight_ahead, "stuck", (240, 300), True),
+        # straight ahead settles on a cycle there that skips the start and, on old ground and
+        # going no further round the wall, ends as stuck at about 419 s; without the watch it
+        # is never back
+        ("room-19", straight_ahead, "stuck", (360, 480), True),
         ("room-19", straight_ahead, "never_back", (150, 300), False),
     ],
 )
