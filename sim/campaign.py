@@ -122,16 +122,16 @@ def _worker_target(impl: str, spec_path: str, generated: str, build: str) -> Tar
 
 
 @cache
-def room_ceiling(seed: int, distance_m: float, reach_m: float, radius_m: float) -> Lappability:
-    """The oracle's verdict on a random room (computed once per worker and room)."""
-    world, _info = random_room_info(seed, robot_radius_m=radius_m)
+def room_ceiling(world: World, distance_m: float, reach_m: float, radius_m: float) -> Lappability:
+    """The oracle's verdict on a room (computed once per worker and room: every target of a
+    campaign runs the same room)."""
     return lappability(world, distance_m, reach_m, robot_radius_m=radius_m)
 
 
-def spec_ceiling(spec: Spec, seed: int) -> Lappability:
-    """The oracle's verdict on a random room at the spec's follow distance and coverage reach."""
+def spec_ceiling(spec: Spec, world: World) -> Lappability:
+    """The oracle's verdict on a room at the spec's follow distance and coverage reach."""
     robot = robot_from_spec(spec)
-    return room_ceiling(seed, follow_distance(spec), coverage_reach(robot), robot.radius_m)
+    return room_ceiling(world, follow_distance(spec), coverage_reach(robot), robot.radius_m)
 
 
 def worker_controller(impl: str, spec_path: str, generated: str, build: str) -> Controller | Ticker:
@@ -169,7 +169,7 @@ def run_job(job: Job) -> dict[str, Any]:
         max_time_s=job.max_time_s,
         config=config,
     )
-    row = room_run(info, result, spec_ceiling(spec, job.seed))
+    row = room_run(info, result, spec_ceiling(spec, world))
     # Files travel back with the record (FILES), so the parent writes them wherever the worker ran.
     record: dict[str, Any] = {"impl": job.impl, **asdict(row), FILES: {}}
     if result.lap_completed and job.plots == "all" and job.failures_dir is not None:

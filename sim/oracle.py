@@ -118,16 +118,50 @@ def _wall_lines(world: World) -> BaseGeometry:
     return shapely.union_all(lines)
 
 
-def passage_middles(world: World, distance_m: float, body_m: float) -> BaseGeometry:
+def _voronoi_edges(points: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The Voronoi diagram's finite edges, each once: their two ends and a point whose cell
+    they bound.  Each is the dual of a Delaunay edge that two triangles share: it joins their
+    circumcentres.  GEOS builds its Voronoi cells from the same triangulation at several times
+    the cost, and its edge output nodes them all in an overlay on top (the oracle's main cost
+    once)."""
+    triangles = shapely.get_parts(shapely.delaunay_triangles(MultiPoint(points)))
+    corners = shapely.get_coordinates(shapely.get_exterior_ring(triangles)).reshape(-1, 4, 2)[:, :3]
+    p, q, r = corners[:, 0], corners[:, 1], corners[:, 2]
+    pq, pr = q - p, r - p
+    l_pq, l_pr = (pq * pq).sum(axis=1), (pr * pr).sum(axis=1)
+    cross = pq[:, 0] * pr[:, 1] - pq[:, 1] * pr[:, 0]
+    flat = cross * cross <= 1e-18 * l_pq * l_pr  # three points on a line: the centre is at infinity
+    den = 2.0 * np.where(flat, 1.0, cross)
+    centre = p + np.stack([pr[:, 1] * l_pq - pq[:, 1] * l_pr, pq[:, 0] * l_pr - pr[:, 0] * l_pq], axis=1) / den[:, None]
+    # Each corner's point as one number (x + iy), so a triangle edge is a pair of them.
+    z = (corners[..., 0] + 1j * corners[..., 1]).reshape(-1)
+    ends = np.stack([z.reshape(-1, 3), np.roll(z.reshape(-1, 3), -1, axis=1)], axis=-1).reshape(-1, 2)
+    ends = np.sort_complex(ends)  # the same pair, whichever way a triangle runs it
+    owner = np.repeat(np.arange(len(triangles)), 3)
+    order = np.lexsort((ends[:, 1].imag, ends[:, 1].real, ends[:, 0].imag, ends[:, 0].real))
+    ends, owner = ends[order], owner[order]
+    shared = (ends[1:] == ends[:-1]).all(axis=1)
+    first, second = owner[:-1][shared], owner[1:][shared]
+    finite = ~flat[first] & ~flat[second]
+    first, second = first[finite], second[finite]
+    generator = ends[:-1][shared][finite][:, 0]
+    return centre[first], centre[second], np.stack([generator.real, generator.imag], axis=1)
+
+
+def passage_middles(world: World, distance_m: float, body_m: float, strict: BaseGeometry) -> BaseGeometry:
     """The medial axis of the passages narrower than 2d where a body of radius ``body_m`` fits,
-    each piece joined to the strict region."""
+    each piece joined to the strict region (:func:`free_region` at d)."""
     walls = _wall_lines(world)
-    samples = shapely.segmentize(walls, SAMPLE_M)
-    pts = MultiPoint(shapely.get_coordinates(samples))
-    edges = shapely.get_parts(shapely.voronoi_polygons(pts, only_edges=True))
-    if not len(edges):
+    a, b, generator = _voronoi_edges(shapely.get_coordinates(shapely.segmentize(walls, SAMPLE_M)))
+    # An edge's generator is the sample nearest to it, and the wall is at most half a sample
+    # spacing nearer: a cheap bound that drops most edges before the exact distance.
+    mid_xy = 0.5 * (a + b)
+    near = np.hypot(*(mid_xy - generator).T) - WALL_RADIUS_M
+    maybe = (near >= body_m) & (near < distance_m + SAMPLE_M)
+    if not maybe.any():
         return shapely.GeometryCollection()
-    mids = shapely.line_interpolate_point(edges, 0.5, normalized=True)
+    edges = shapely.linestrings(np.stack([a[maybe], b[maybe]], axis=1))
+    mids = shapely.points(mid_xy[maybe])
     clearance = shapely.distance(mids, walls) - WALL_RADIUS_M
     body_free = free_region(world, body_m)
     keep = (clearance >= body_m) & (clearance < distance_m) & shapely.contains(body_free, mids)
@@ -144,7 +178,6 @@ def passage_middles(world: World, distance_m: float, body_m: float) -> BaseGeome
     cos = np.abs((along * to_foot).sum(axis=1)) / np.where(norm > 0.0, norm, 1.0)
     facing = (norm > 1e-9) & (cos < math.cos(math.radians(0.5 * PASSAGE_FEET_DEG)))
     axis = shapely.line_merge(shapely.union_all(edges[facing]))
-    strict = free_region(world, distance_m)
     if strict.is_empty:
         return axis
     # Where the two walls stop facing each other (a passage's mouth) the middle stops short of
@@ -280,9 +313,8 @@ def _cause(
 
 
 def _judge(
-    world: World, region: BaseGeometry, distance_m: float, reach_m: float, criteria: LapCriteria
+    world: World, boundary: Boundary, region: BaseGeometry, distance_m: float, reach_m: float, criteria: LapCriteria
 ) -> IdealPath:
-    boundary = Boundary(world.boundary, SAMPLE_M)
     ring = _ring_near(region, world.start.x, world.start.y)
     if ring is None:
         none = np.zeros(len(boundary.samples), dtype=bool)
@@ -292,7 +324,11 @@ def _judge(
     xy, heading = _drive(ring, world, distance_m)
     covered = within(boundary.samples, xy, reach_m)
     coverage = float(boundary.weights[covered].sum() / boundary.weights.sum())
-    laps = strict_lap_index(xy, heading, world.boundary, reach_m, criteria) is not None
+    # The lap needs the coverage when it closes, which the whole path's bounds: below it, no
+    # lap to look for (most strict paths at 0.7 m).
+    laps = coverage >= criteria.coverage_threshold and (
+        strict_lap_index(xy, heading, world.boundary, reach_m, criteria) is not None
+    )
     stretches = _uncovered(world, boundary, covered, distance_m)
     return IdealPath(xy, heading, coverage, laps, stretches, boundary.samples[~covered])
 
@@ -311,10 +347,10 @@ def lappability(
     if not distance_m > 0.0:
         raise ValueError(f"distance {distance_m} m: use a positive follow distance")
     strict = free_region(world, distance_m)
-    middles = passage_middles(world, distance_m, robot_radius_m + clearance_m)
-    motion = strict.union(middles.buffer(0.01)) if not middles.is_empty else strict
-    return Lappability(
-        distance_m,
-        _judge(world, strict, distance_m, reach_m, criteria),
-        _judge(world, motion, distance_m, reach_m, criteria),
-    )
+    middles = passage_middles(world, distance_m, robot_radius_m + clearance_m, strict)
+    boundary = Boundary(world.boundary, SAMPLE_M)
+    strict_path = _judge(world, boundary, strict, distance_m, reach_m, criteria)
+    if middles.is_empty:  # no passage to centre in: the motion law drives the strict path
+        return Lappability(distance_m, strict_path, strict_path)
+    motion = strict.union(middles.buffer(0.01))
+    return Lappability(distance_m, strict_path, _judge(world, boundary, motion, distance_m, reach_m, criteria))

@@ -100,6 +100,17 @@ def test_centring_only_adds_to_what_the_strict_path_covers(seed: int) -> None:
     assert lap.motion.coverage >= lap.strict.coverage - 0.02
 
 
+def test_the_verdicts_on_random_rooms_are_those_of_the_first_oracle() -> None:
+    """tests/fixtures/oracle_verdicts.json holds the summaries the oracle gave at commit 77eb88f,
+    when it took the medial axis from GEOS's Voronoi edge output; it now reads the same diagram
+    off the Delaunay triangulation, at a fraction of the cost, and must give the same answers."""
+    recorded = json.loads((Path(__file__).parents[1] / "fixtures" / "oracle_verdicts.json").read_text())
+    assert len(recorded) == 100
+    for key, summary in recorded.items():
+        seed, distance = key.split("@")
+        assert lappability(random_room(int(seed)), float(distance), REACH).summary() == summary, key
+
+
 def test_world_command_reports_and_draws(tmp_path: Path) -> None:
     world = tmp_path / "dead-end.yaml"
     world.write_text(

@@ -99,7 +99,7 @@ def run_room(task: RoomTask) -> RoomOutcome:
         wall_coverage=r.wall_coverage,
         actions_sha256=r.actions_sha256,
         fired=fired_codes(task.spec, r),
-        lappable=spec_ceiling(task.spec, task.seed).lappable,
+        lappable=spec_ceiling(task.spec, world).lappable,
     )
 
 
