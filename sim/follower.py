@@ -53,6 +53,14 @@ class FollowerConfig:
     corner_m: float = 0.4
     behind_deg: float = 110.0
     look_ahead_m: float = 1.5
+    #: an opening on the followed side (a corridor's mouth, the gap between an obstacle and the
+    #: wall) is a way at least this long where the body fits with ``opening_clearance_m`` ...
+    opening_m: float = 1.5
+    opening_clearance_m: float = DEFAULT_ROBOT_RADIUS_M + 0.05
+    #: ... at least this far round towards the wall from the way that keeps the follow distance
+    opening_deg: float = 30.0
+    #: how far ahead the way that keeps the follow distance must be free
+    follow_free_m: float = 0.5
 
 
 def follower_from_spec(spec: Spec, radius_m: float = DEFAULT_ROBOT_RADIUS_M) -> FollowerConfig:
@@ -66,6 +74,22 @@ def follower_from_spec(spec: Spec, radius_m: float = DEFAULT_ROBOT_RADIUS_M) -> 
         m.follow_distance_m, speed, m.omega_max_radps, m.centre_below_m, m.gain_distance, m.gain_bearing,
         radius_m=radius_m,
     )
+
+
+#: The headings a way is looked for in, from the followed side (+, abeam and a little behind it)
+#: round to the other; relative to the robot's heading, the followed side made the left.
+WAYS_RAD = np.radians(np.arange(100.0, -100.5, -2.0))
+
+
+def way_clearance(x: FloatArray, y: FloatArray, length_m: float) -> FloatArray:
+    """Per heading of :data:`WAYS_RAD`: the largest radius of a disc that can travel
+    ``length_m`` straight that way from the robot without touching a return at (x, y)."""
+    c, s = np.cos(WAYS_RAD)[:, None], np.sin(WAYS_RAD)[:, None]
+    along = c * x + s * y
+    across = np.abs(c * y - s * x)
+    beyond = np.hypot(along - length_m, across)
+    reach = np.where(along > length_m, beyond, np.where(along > 0.0, across, np.inf))
+    return reach.min(axis=1, initial=np.inf)
 
 
 class WallFollower:
@@ -85,8 +109,10 @@ class WallFollower:
         r, a = r[ok], a[ok]
         left, right = (a > 0.0) & (a < math.pi), (a < 0.0) & (a > -math.pi)
         if self.side is None:
-            nearest_left = r[left].min(initial=math.inf)
-            nearest_right = r[right].min(initial=math.inf)
+            # The wall it starts along is abeam (an obstacle nearer ahead or behind is not it).
+            abeam = np.abs(np.abs(a) - 0.5 * math.pi) < math.radians(30.0)
+            nearest_left = r[left & abeam].min(initial=math.inf)
+            nearest_right = r[right & abeam].min(initial=math.inf)
             self.side = 1.0 if nearest_left <= nearest_right else -1.0
         s = self.side
         mine, other = (left, right) if s > 0 else (right, left)
@@ -108,8 +134,21 @@ class WallFollower:
         target = 0.5 * (d_side + d_other) if narrow else c.follow_distance_m
         if rounding:
             target = min(target, c.corner_m)
-        blocked_at = min(stop, target + c.radius_m) if narrow else stop
-        if front < blocked_at or nearest < c.radius_m + c.margin_m:
+        # In a passage narrower than 2d the centring turns it along the passage: only what is
+        # in the body's way just ahead blocks it there.
+        blocked_at = c.radius_m + 2 * c.margin_m if narrow else stop
+        if nearest < c.radius_m + c.margin_m:
+            return 0, TURN, 0.0, -s * c.omega_max_radps
+        opening = self._opening(x, s * y) if d_side <= c.engage_m else None
+        if opening is not None:
+            # The way into it is free, so turning in place towards it is safe; it drives on
+            # once it faces it, and the way just ahead is clear.
+            omega = s * max(-c.omega_max_radps, min(c.omega_max_radps, c.gain_bearing * opening))
+            slow = min(1.0, max(0.0, (math.radians(60.0) - abs(opening)) / math.radians(40.0)))
+            if front < c.radius_m + 2 * c.margin_m:
+                slow = 0.0
+            return 0, FOLLOW if slow > 0.0 else TURN, c.speed_mps * slow, omega
+        if front < blocked_at:
             return 0, TURN, 0.0, -s * c.omega_max_radps
         if d_side > c.engage_m:
             return 0, FOLLOW, c.speed_mps, s * c.omega_max_radps
@@ -118,3 +157,26 @@ class WallFollower:
         omega = max(-c.omega_max_radps, min(c.omega_max_radps, omega))
         speed = min(c.speed_mps, c.omega_max_radps * target) if rounding else c.speed_mps
         return 0, FOLLOW, speed, omega
+
+    def _opening(self, x: FloatArray, y: FloatArray) -> float | None:
+        """The heading (radians, the followed side +) into an opening on the followed side, or
+        None: the followed side's first run of headings where the body fits for
+        ``opening_m``, beyond ``opening_deg`` from the first heading that keeps the follow
+        distance for ``follow_free_m`` (none in a passage narrower than 2d); the heading in it
+        with the most room up to d (the middle of those)."""
+        c = self.config
+        # Returns farther than the way plus d cannot narrow it below d: leave them out.
+        near = np.hypot(x, y) < c.opening_m + c.follow_distance_m
+        x, y = x[near], y[near]
+        keeps = np.flatnonzero(way_clearance(x, y, c.follow_free_m) >= c.follow_distance_m)
+        if not len(keeps):  # in a passage: the centring drives along it
+            return None
+        room = np.minimum(way_clearance(x, y, c.opening_m), c.follow_distance_m)
+        fits = (room >= c.opening_clearance_m) & (WAYS_RAD >= WAYS_RAD[keeps[0]] + math.radians(c.opening_deg))
+        if not fits.any():
+            return None
+        first = int(np.argmax(fits))
+        last = first + int(np.argmin(fits[first:])) if not fits[first:].all() else len(fits)
+        run = room[first:last]
+        best = np.flatnonzero(run >= run.max() - 1e-9)
+        return float(WAYS_RAD[first + int(best[len(best) // 2])])
