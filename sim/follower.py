@@ -99,8 +99,21 @@ class WallFollower:
         self.config = config
         self.side: float | None = None  # +1 the wall on the left, -1 on the right
         self.fx = 0
+        self._turning = 0.0  # the sign of the turn in place it is in, or 0
 
     def tick(self, ranges_m: FloatArray, angle_min: float, angle_increment: float) -> tuple[int, int, float, float]:
+        k, action, v, omega = self._decide(ranges_m, angle_min, angle_increment)
+        # A turn in place goes on the way it started until it drives again: two reasons to turn
+        # (the way in front, an opening behind) that want opposite ways must not trade scans.
+        if action == TURN:
+            if self._turning and omega * self._turning < 0.0:
+                omega = -omega
+            self._turning = math.copysign(1.0, omega)
+        else:
+            self._turning = 0.0
+        return k, action, v, omega
+
+    def _decide(self, ranges_m: FloatArray, angle_min: float, angle_increment: float) -> tuple[int, int, float, float]:
         c = self.config
         r = np.asarray(ranges_m, dtype=np.float64)
         a = angle_min + angle_increment * np.arange(len(r))
