@@ -3,18 +3,25 @@
 Not generated from the spec: it is the controller ROS and F1TENTH users write, given the spec's
 follow distance, forward speed and turn-rate limit (:func:`follower_from_spec`).  Per scan:
 
-* the followed side is chosen once, at the first scan: the side (left or right half of the
-  full 360-degree scan) with the nearer return;
+* the followed side is chosen once, at the first scan: the side with the nearer return
+  abeam (within 30 degrees of it: the wall the robot starts along, not an obstacle ahead);
+* any return within the body's margin: turn in place away from the followed wall;
+* an opening on the followed side -- a run of headings, at least ``opening_deg`` round towards
+  the wall from the first heading that keeps the follow distance for ``follow_free_m``, along
+  which the body (``opening_clearance_m``) fits for ``opening_m``: a corridor's mouth, the gap
+  between an obstacle and the wall.  It steers to the heading in it with the most room, turning
+  in place while that is more than 60 degrees off or something is just ahead.  None is looked
+  for in a passage narrower than 2d (no heading keeps d there): the centring drives along it;
 * ``omega = gain_distance * (d_side - target) + gain_bearing * psi``, mirrored for a wall on the
   right and capped at ``omega_max``, where ``d_side`` is the nearest return on the followed
   side, ``psi`` its bearing minus 90 degrees, and ``target`` the follow distance, or the middle
   of a passage narrower than ``centre_below_m``: ``d_side`` plus the other side's nearest
   return across the way (its lateral offset, abeam or up to ``look_ahead_m`` ahead);
-* blocked (a return in the body's path within the stop distance ahead, or any return within
-  the body's margin): turn in place away from the followed wall;
+* blocked (a return in the body's path within the stop distance ahead; in a passage narrower
+  than 2d, only just ahead): turn in place away from the followed wall.  A turn in place goes
+  on the way it started until the robot drives again;
 * the nearest return on the followed side is behind (the wall ends at a convex corner): round
-  the corner at ``corner_m``, slowing to the speed at which the turn-rate limit allows it, so the robot
-  turns into a passage narrower than 2d rather than passing its mouth;
+  the corner at ``corner_m``, slowing to the speed at which the turn-rate limit allows it;
 * no return on the followed side within ``engage_m``: arc towards it.
 
 Readings of 0, NaN or inf (dropouts, no return) are ignored.  Action codes in the run log:
@@ -89,7 +96,8 @@ def way_clearance(x: FloatArray, y: FloatArray, length_m: float) -> FloatArray:
     across = np.abs(c * y - s * x)
     beyond = np.hypot(along - length_m, across)
     reach = np.where(along > length_m, beyond, np.where(along > 0.0, across, np.inf))
-    return reach.min(axis=1, initial=np.inf)
+    found: FloatArray = reach.min(axis=1, initial=np.inf)
+    return found
 
 
 class WallFollower:
@@ -185,7 +193,7 @@ class WallFollower:
         if not len(keeps):  # in a passage: the centring drives along it
             return None
         room = np.minimum(way_clearance(x, y, c.opening_m), c.follow_distance_m)
-        fits = (room >= c.opening_clearance_m) & (WAYS_RAD >= WAYS_RAD[keeps[0]] + math.radians(c.opening_deg))
+        fits = (room >= c.opening_clearance_m) & (WAYS_RAD - WAYS_RAD[keeps[0]] >= math.radians(c.opening_deg))
         if not fits.any():
             return None
         first = int(np.argmax(fits))

@@ -47,8 +47,10 @@ def test_the_follower_keeps_the_specs_limits() -> None:
 def test_the_follower_turns_in_place_when_the_way_ahead_is_blocked() -> None:
     cfg = follower_from_spec(paper_spec())
     angle_min, inc = scan_angles(360)
-    scan = np.full(360, np.inf)
-    scan[80:100] = cfg.follow_distance_m  # a wall on the left
+    bearing = angle_min + inc * np.arange(360)
+    with np.errstate(divide="ignore"):
+        to_wall = cfg.follow_distance_m / np.sin(bearing)  # a straight wall on the left, at d
+    scan = np.where((to_wall > 0.0) & (to_wall < 10.0), to_wall, np.inf)
     scan[355:] = scan[:6] = 0.3  # and one just ahead
     _, action, v, omega = WallFollower(cfg).tick(scan, angle_min, inc)
     assert action == TURN and v == 0.0 and omega < 0.0  # away from the followed (left) wall
