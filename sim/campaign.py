@@ -151,16 +151,16 @@ class Faults:
 
 
 @cache
-def room_ceiling(seed: int, distance_m: float, reach_m: float, radius_m: float) -> Lappability:
-    """The oracle's verdict on a random room (computed once per worker and room)."""
-    world, _info = random_room_info(seed, robot_radius_m=radius_m)
+def room_ceiling(world: World, distance_m: float, reach_m: float, radius_m: float) -> Lappability:
+    """The oracle's verdict on a room (computed once per worker and room: every target of a
+    campaign runs the same room)."""
     return lappability(world, distance_m, reach_m, robot_radius_m=radius_m)
 
 
-def spec_ceiling(spec: Spec, seed: int) -> Lappability:
-    """The oracle's verdict on a random room at the spec's follow distance and coverage reach."""
+def spec_ceiling(spec: Spec, world: World) -> Lappability:
+    """The oracle's verdict on a room at the spec's follow distance and coverage reach."""
     robot = robot_from_spec(spec)
-    return room_ceiling(seed, follow_distance(spec), coverage_reach(robot), robot.radius_m)
+    return room_ceiling(world, follow_distance(spec), coverage_reach(robot), robot.radius_m)
 
 
 def _plot(result: RunResult, world: World, folder: str, spec: Spec) -> dict[str, bytes]:
@@ -179,7 +179,7 @@ def run_job(job: RoomJob, *, keep_failures: bool = False, plots: Plots = "none")
     ran = run_room(job)
     result, world, spec = ran.result, ran.world, job.spec
     assert ran.info is not None and job.place.room is not None  # a campaign's places are random rooms
-    row = room_run(ran.info, result, spec_ceiling(spec, job.place.room))
+    row = room_run(ran.info, result, spec_ceiling(spec, world))
     # Files travel back with the record (FILES), so the parent writes them wherever the worker ran.
     record: dict[str, Any] = {"impl": job.target.impl, **asdict(row), FILES: {}}
     if result.lap_completed and plots == "all" and keep_failures:

@@ -84,7 +84,8 @@ def fired_codes(spec: Spec, result: RunResult) -> tuple[int, ...]:
 
 def run_room(job: RoomJob) -> RoomOutcome:
     """One room with the candidate (runs in a worker)."""
-    r = jobs.run_room(job).result
+    ran = jobs.run_room(job)
+    r = ran.result
     return RoomOutcome(
         seed=job.seed,
         lap=bool(r.lap_completed and r.collisions == 0),
@@ -94,7 +95,7 @@ def run_room(job: RoomJob) -> RoomOutcome:
         wall_coverage=r.wall_coverage,
         actions_sha256=r.actions_sha256,
         fired=fired_codes(job.spec, r),
-        lappable=spec_ceiling(job.spec, job.seed).lappable,
+        lappable=spec_ceiling(job.spec, ran.world).lappable,
         stuck=r.stuck_at_s is not None,
     )
 
