@@ -29,7 +29,6 @@ from wallspec.sim.jobs import Place, RoomJob, prepared, run_room, target_code
 from wallspec.sim.lidar import LidarConfig
 from wallspec.sim.oracle import Lappability, lappability
 from wallspec.sim.robot import LIDAR_DROPOUT, LIDAR_NOISE_M
-from wallspec.sim.rooms import random_room_info
 from wallspec.sim.run import Blind, RunResult, SimConfig, coverage_reach
 from wallspec.sim.survey import RoomRun, room_run, summarize
 from wallspec.sim.world import World, dump_world
