@@ -65,6 +65,8 @@ def not_written_by_a_campaign(out_dir: Path) -> list[str]:
 
 class FaultError(Refusal, ValueError):
     """A sensor fault outside what the simulator models (a ValueError too, as a bad value)."""
+
+
 SETTING_KEYS = ("noise", "dropout", "latency", "blind")  # the faults of Faults.parse
 
 
@@ -110,9 +112,8 @@ class Faults:
             raise Refusal(f"{what}: not a number", "noise and dropout take numbers, latency a whole number") from None
         try:
             return cls(noise, dropout, fields.get("blind"), latency)
-        except ValueError as e:
-            got, _, use = str(e).partition(": ")
-            raise Refusal(f"{what}: {got}", use) from None
+        except FaultError as e:  # named as the option names it: --setting's key is without the dashes
+            raise Refusal(f"{what}: {e.what.removeprefix('--')}", e.fix) from None
 
     def key(self) -> str:
         """The setting as :meth:`parse` reads it back (``none`` without faults)."""

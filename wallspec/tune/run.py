@@ -77,11 +77,11 @@ class Settings:
                 f"give --holdout-seed {train[-1] + 1} or more, or at most {train[0] - len(held)}",
             )
         if not self.faults:
-            raise TuneError("no fault setting — give at least one --setting (or none for the default two)")
+            raise TuneError("no fault setting", "give at least one --setting (or none for the default two)")
         keys = [f.key() for f in self.faults]
         twice = sorted({k for k in keys if keys.count(k) > 1})
         if twice:
-            raise TuneError(f"--setting {twice[0]} is given twice — give each setting once")
+            raise TuneError(f"--setting {twice[0]} is given twice", "give each setting once")
 
     def check_sectors(self, spec: Spec) -> None:
         """Every blinded sector is one of the spec's."""
@@ -89,7 +89,7 @@ class Settings:
         for f in self.faults:
             if f.blind_sector is not None and f.blind_sector not in names:
                 raise TuneError(
-                    f"--setting {f.key()}: the spec has no sector {f.blind_sector!r} — blind one of {', '.join(names)}"
+                    f"--setting {f.key()}: the spec has no sector {f.blind_sector!r}", f"blind one of {', '.join(names)}"
                 )
 
 

@@ -34,6 +34,13 @@ from .space import Candidate, Space, entry_codes
 Method = Literal["local", "random"]
 MAX_MISSES = 500  # candidates in a row already seen or failing a proof: the space is exhausted
 
+# Half the moves are parameter moves when the spec declares any, of one to three grid steps:
+# the follow distance and its companions are a larger lever than any cell, and a one-step move
+# of the distance alone rarely changes a lap (a search that drew them in proportion to the axes
+# made one parameter move in twelve on the paper's 27 active cells and 7 axes).
+PARAMETER_SHARE = 0.5
+PARAMETER_STEPS = (-3, -2, -1, 1, 2, 3)
+
 
 def prove(spec: Spec) -> list[str]:
     """The checks ``spec`` fails (empty: proved). The narrated examples are not a gate."""
@@ -180,9 +187,9 @@ class Search:
         weights = self._weights(incumbent)
         active = sum(w > 0 for w in weights)
         axes = self.space.axes
-        if axes and (not active or self.rng.random() < len(axes) / (len(axes) + active + 4)):
+        if axes and (not active or self.rng.random() < PARAMETER_SHARE):
             a = self.rng.randrange(len(axes))
-            return self.space.step(c, a, self.rng.choice((-1, 1)))
+            return self.space.step(c, a, self.rng.choice(PARAMETER_STEPS))
         count = size or self.rng.choices((1, 2, 3), weights=(6, 3, 1))[0]
         if active:
             for i in self.rng.choices(range(len(weights)), weights=weights, k=count):
