@@ -152,7 +152,7 @@ def test_a_candidate_that_breaks_the_spacing_is_rejected_before_simulation(tmp_p
     assert _distances(space.materialize(fine)) == (0.8, 1.5, 1.1)  # 1.1 >= 0.8 + 0.23: kept
     assert _distances(space.materialize(broken)) == (0.9, 1.5, 1.1)  # 1.1 < 0.9 + 0.23
     assert prove(space.materialize(fine)) == []
-    evaluator = Evaluator(NeverSimulates(), (3,), 60.0, Faults())
+    evaluator = Evaluator(NeverSimulates(), (3,), 60.0, (Faults(),))
     search = Search(space, evaluator, History(tmp_path / "history.jsonl"), seed=1, budget=1, deadline=None)
     assert search.evaluate(broken, None, 0) is None
     record = search.history.records[broken.key()]
