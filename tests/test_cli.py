@@ -113,6 +113,18 @@ def test_impl_is_a_choice_listed_in_help_and_error(cli: CliServer) -> None:
     assert all(f"'{name}'" in line for name in (*IMPLEMENTATIONS, FOLLOWER))
 
 
+@pytest.mark.parametrize("command", ["replay", "ros"])
+def test_replay_and_ros_offer_only_generated_code(cli: CliServer, tmp_path: Path, command: str) -> None:
+    help_text = cli.run(command, "--help", cwd=ROOT).stdout
+    assert "--impl <reference|python|c|rust>" in help_text, help_text
+    args = [str(tmp_path / "run.mcap")] if command == "replay" else []
+    result = cli.run(command, *args, "--impl", "follower", "--out" if command == "replay" else "--scan",
+                     str(tmp_path / "out") if command == "replay" else "/scan", cwd=ROOT)
+    line = one_line(result.stderr)
+    assert result.returncode == 2 and "'follower' is not one of" in line, result.stderr
+    assert "Traceback" not in result.stderr and not (tmp_path / "out").exists()
+
+
 def test_unknown_world_lists_the_builtin_worlds(cli: CliServer) -> None:
     result = cli.run("sim", "--world", "nope", "--impl", "c", cwd=ROOT)
     line = one_line(result.stderr)

@@ -1,5 +1,5 @@
-"""Every command with ``--out`` refuses an output it could not write before any work: one
-line, exit 2, no simulation, build or tune started (each of those prints its progress on
+"""Every command with ``--out`` (or ``--plot``) refuses an output it could not write before any
+work: one line, exit 2, no simulation, build or tune started (each of those prints its progress on
 stderr first, so one line is the proof), and the path left as it was."""
 
 from __future__ import annotations
@@ -40,10 +40,18 @@ def _unwritable_parent(tmp: Path) -> tuple[Path, str]:
     return Path("/proc/sys/wallspec-out"), "cannot write into /proc/sys"
 
 
-BAD_OUTS = {"a file": _a_file, "below a file": _below_a_file, "unwritable parent": _unwritable_parent}
+def _sysfs(tmp: Path) -> tuple[Path, str]:
+    # access() says yes to root here, yet nobody may create a directory in /sys
+    return Path("/sys/wallspec-out"), "cannot write into /sys"
 
 
-@pytest.mark.skipif(not Path("/proc/sys").is_dir(), reason="needs Linux's /proc/sys")
+LINUX = pytest.mark.skipif(not Path("/proc/sys").is_dir() or not Path("/sys").is_dir(),
+                           reason="needs Linux's /proc/sys and /sys")
+BAD_OUTS = {"a file": _a_file, "below a file": _below_a_file, "unwritable parent": _unwritable_parent,
+            "sysfs": _sysfs}
+
+
+@LINUX
 @pytest.mark.parametrize("bad", sorted(BAD_OUTS))
 @pytest.mark.parametrize("command", sorted(COMMANDS))
 def test_a_bad_out_is_refused_before_any_work(tmp_path: Path, cli: CliServer, command: str, bad: str) -> None:
@@ -53,6 +61,26 @@ def test_a_bad_out_is_refused_before_any_work(tmp_path: Path, cli: CliServer, co
     assert result.returncode == 2, result.stderr
     assert line.startswith(f"--out {out}: {why}") and " — " in line, line
     assert "Errno" not in line
+    if (tmp_path / "taken").exists():
+        assert (tmp_path / "taken").read_text() == "mine\n"
+
+
+PLOT_COMMANDS: dict[str, Callable[[Path], list[str]]] = {
+    "world": lambda plot: ["world", "simple_room", "--plot", str(plot)],
+    "sim": lambda plot: ["sim", "--world", "simple_room", "--impl", "c", "--plot", str(plot)],
+}
+
+
+@LINUX
+@pytest.mark.parametrize("bad", sorted(BAD_OUTS))
+@pytest.mark.parametrize("command", sorted(PLOT_COMMANDS))
+def test_a_bad_plot_dir_is_refused_before_any_work(tmp_path: Path, cli: CliServer, command: str, bad: str) -> None:
+    plot, why = BAD_OUTS[bad](tmp_path)
+    result = cli.run(*PLOT_COMMANDS[command](plot), cwd=ROOT, timeout=60)
+    line = one_line(result.stderr)
+    assert result.returncode == 2, result.stderr
+    assert line.startswith(f"--plot {plot}: {why}") and " — " in line, line
+    assert result.stdout == ""  # no lap table: nothing was run
     if (tmp_path / "taken").exists():
         assert (tmp_path / "taken").read_text() == "mine\n"
 

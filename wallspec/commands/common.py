@@ -8,6 +8,7 @@ import math
 import os
 import stat
 import sys
+import tempfile
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
@@ -174,14 +175,14 @@ def emit(data: dict[str, Any]) -> None:
     sys.stdout.flush()
 
 
-def out_dir_or_exit(out_dir: Path, *, swapped: bool = True) -> None:
-    """Refuse, before any work, an ``--out`` the command could not write: one line, exit 2.
-    ``swapped``: the command stages the whole tree beside the directory and swaps it in
-    (write_tree), so the folder holding it must be writable; else it writes into the
+def out_dir_or_exit(out_dir: Path, *, swapped: bool = True, option: str = "--out") -> None:
+    """Refuse, before any work, an ``--out`` (or ``option``) the command could not write: one
+    line, exit 2. ``swapped``: the command stages the whole tree beside the directory and swaps
+    it in (write_tree), so the folder holding it must be writable; else it writes into the
     directory itself, which must then be writable when it exists."""
     from wallspec.codegen.writer import Refused, check_replaceable
 
-    where = f"--out {out_dir}"
+    where = f"{option} {out_dir}"
     try:
         target = check_replaceable(out_dir) if swapped else out_dir.absolute()
         if target.exists() and not target.is_dir():
@@ -196,6 +197,10 @@ def out_dir_or_exit(out_dir: Path, *, swapped: bool = True) -> None:
                    file=where)
         if not os.access(folder, os.W_OK | os.X_OK):
             refuse(f"cannot write into {folder}", "choose a directory you can write to", file=where)
+        try:  # what access() cannot tell: root in /sys, a full disk, a file system that refuses
+            tempfile.TemporaryDirectory(dir=folder, prefix=".wallspec-probe-").cleanup()
+        except OSError as e:
+            refuse(f"cannot write into {folder} ({e.strerror})", "choose a directory you can write to", file=where)
     except Refused as e:
         refuse(e.what, e.fix, file=where)
     except OSError as e:  # e.g. a name too long for the file system

@@ -11,7 +11,7 @@ import typer
 from wallspec.console import err, out
 
 from .common import DEFAULT_SPEC_PATH, emit, envelope, load_or_exit, refuse, refuse_build, writes_or_exit
-from .sim import Impl
+from .sim import TargetImpl
 
 if TYPE_CHECKING:
     from wallspec.sim.replay import Disagreement, ReplayLog
@@ -74,7 +74,7 @@ def replay(
     cmd_topic: Annotated[str, typer.Option("--cmd-topic", help="the geometry_msgs/Twist topic, if recorded")] = (
         "/cmd_vel"
     ),
-    impl: Annotated[Impl, typer.Option("--impl", help="the implementation to run")] = "c",
+    impl: Annotated[TargetImpl, typer.Option("--impl", help="the implementation to run")] = "c",
     spec_path: Annotated[Path, typer.Option("--spec", help="the rule base", metavar="SPEC")] = DEFAULT_SPEC_PATH,
     out_dir: Annotated[Path, typer.Option("--out", help="where replay.csv, replay.json and the plots go")] = Path(
         "reports/replay"

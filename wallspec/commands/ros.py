@@ -15,7 +15,7 @@ from wallspec.console import err
 from wallspec.spec import Spec
 
 from .common import DEFAULT_SPEC_PATH, load_or_exit, refuse, refuse_build
-from .sim import Impl
+from .sim import TargetImpl
 
 if TYPE_CHECKING:
     from wallspec.sim.replay import ScanStepper
@@ -40,7 +40,7 @@ def ros_or_exit(command: str) -> None:
 def ros(
     ctx: typer.Context,
     spec: Annotated[Path, typer.Argument(help="the spec file", metavar="SPEC")] = DEFAULT_SPEC_PATH,
-    impl: Annotated[Impl, typer.Option("--impl", help="the implementation that decides")] = "c",
+    impl: Annotated[TargetImpl, typer.Option("--impl", help="the implementation that decides")] = "c",
     scan: Annotated[str, typer.Option("--scan", help="the sensor_msgs/LaserScan topic")] = "/scan",
     cmd: Annotated[str, typer.Option("--cmd", help="the velocity command topic")] = "/cmd_vel",
     decision: Annotated[str, typer.Option("--decision", help="each decision as JSON")] = "/wallspec/decision",

@@ -19,7 +19,16 @@ from wallspec.spec import Spec
 from wallspec.verify.targets import IMPLEMENTATIONS
 
 from .campaign import MAX_ROOMS, campaign_out_or_exit, executor_or_exit, faults_or_exit, run_campaign_command
-from .common import DEFAULT_SPEC_PATH, emit, envelope, load_or_exit, readable_file_or_exit, refuse, refuse_build
+from .common import (
+    DEFAULT_SPEC_PATH,
+    emit,
+    envelope,
+    load_or_exit,
+    out_dir_or_exit,
+    readable_file_or_exit,
+    refuse,
+    refuse_build,
+)
 from .record import record_path_or_exit, recording_or_exit
 
 if TYPE_CHECKING:
@@ -28,8 +37,10 @@ if TYPE_CHECKING:
     from wallspec.sim.robot import Controller, Ticker
 
 WORLDS = builtin_world_names()
-# IMPLEMENTATIONS and the built-in wall follower (sim.follower, not generated), as choices typer lists and checks
-Impl = Literal["reference", "python", "c", "rust", "follower"]
+# IMPLEMENTATIONS (the generated code: what replay and ros run) and, for sim, the built-in wall follower
+# (sim.follower, not generated), as choices typer lists and checks
+TargetImpl = Literal["reference", "python", "c", "rust"]
+Impl = Literal[TargetImpl, "follower"]
 ImplOpt = Annotated[
     Impl | None, typer.Option("--impl", help="the implementation to run, or the built-in wall follower (a baseline)")
 ]
@@ -151,6 +162,8 @@ def sim(
         if impl == "follower":
             refuse("--record records a generated controller", "give --impl reference, python, c or rust")
         record_path_or_exit(record)
+    if plot is not None:
+        out_dir_or_exit(plot, swapped=False, option="--plot")
     faults = faults_or_exit(model, noise, dropout, blind, latency)
     criteria = criteria_or_exit(lap_coverage)
     if campaign:
