@@ -14,6 +14,7 @@ import pytest
 from tests.conftest import PAPER, run_cli
 from tests.support.bags import write_scan_bag
 from tests.support.ros_graph import Probe, wallspec_process
+from wallspec.ros.node import Throttle
 from wallspec.sim.controllers import controller, robot_from_spec
 from wallspec.sim.rosbag_io import Scan
 from wallspec.sim.run import ScanSample, simulate
@@ -94,6 +95,7 @@ def test_bad_scans_get_a_zero_twist_and_sigterm_a_last_one(ros_env: dict[str, st
             probe.wait_for_node()
             moving = probe.ask(good)
             zeros = [probe.ask(scan, ranges) for scan, ranges in bad.values()]
+            zeros += [probe.ask(*bad["no ranges"]) for _ in range(3)]  # within the log period: no new line
             again = probe.ask(good)
             n = len(probe.commands)
             node.send_signal(signal.SIGTERM)
@@ -103,14 +105,14 @@ def test_bad_scans_get_a_zero_twist_and_sigterm_a_last_one(ros_env: dict[str, st
             probe.close()
         _, stderr = node.communicate(timeout=30)
     assert moving != (0.0, 0.0) and again != (0.0, 0.0)  # a bad scan does not stop the node
-    assert zeros == [(0.0, 0.0)] * len(bad)
+    assert zeros == [(0.0, 0.0)] * (len(bad) + 3)
     assert last == (0.0, 0.0)
     assert probe.stamps[: 1 + len(bad)] == pytest.approx([good.t_s, *[s.t_s for s, _ in bad.values()]])
     assert node.returncode == 0
     assert "Traceback" not in stderr
     for problem in bad:
         assert sum(problem in line for line in stderr.splitlines()) == 1, (problem, stderr)
-    assert "stopped by SIGTERM" in stderr
+    assert "zero Twist sent on /cmd_vel; 1 subscriber matched" in stderr
 
 
 @pytest.mark.parametrize(("args", "said"), [
@@ -118,9 +120,33 @@ def test_bad_scans_get_a_zero_twist_and_sigterm_a_last_one(ros_env: dict[str, st
     (["--ros-args", "-p", "watchdog_s:=1"], "give it a float, as in -p watchdog_s:=0.5"),
     (["--ros-args", "-p", "foo"], "cannot join the ROS 2 graph"),
     (["--scan", "bad%topic"], "give a ROS topic name"),
+    (["--scan", "/scan", "--cmd", "/scan"], "scan_topic and cmd_topic are both /scan"),
+    (["--ros-args", "-r", "/wallspec/decision:=/scan"], "cannot open the node's topics"),
+    (["--ros-args", "--garbage"], "cannot join the ROS 2 graph: Found unknown ROS arguments"),
 ])
 def test_bad_settings_are_one_line_and_exit_2(ros_env: dict[str, str], args: list[str], said: str) -> None:
     with wallspec_process(ros_env, "ros", *args) as node:
         _, stderr = node.communicate(timeout=60)
     assert node.returncode == 2
     assert said in stderr and "Traceback" not in stderr
+    assert len(stderr.strip().splitlines()) == 1, stderr
+
+
+@pytest.mark.parametrize("domain", ["999", "233", "-1", "seven"])
+def test_a_domain_id_fast_dds_cannot_use_is_refused(ros_env: dict[str, str], domain: str) -> None:
+    with wallspec_process({**ros_env, "ROS_DOMAIN_ID": domain}, "ros") as node:
+        _, stderr = node.communicate(timeout=60)
+    assert node.returncode == 2 and "Traceback" not in stderr
+    assert stderr.strip() == (
+        f"ROS_DOMAIN_ID={domain}: not a domain Fast DDS can use — set a whole number from 0 to 232 (the same for "
+        "every node that should see this one), or unset it for 0"
+    )
+
+
+def test_bad_scan_lines_are_one_per_kind_per_period_with_a_count() -> None:
+    throttle = Throttle(5.0)
+    said = [throttle.passes(kind, t) for kind, t in [
+        ("no ranges", 0.0), ("no ranges", 1.0), ("angle_min", 1.5), ("no ranges", 4.9), ("no ranges", 5.0),
+        ("no ranges", 6.0), ("angle_min", 7.0), ("no ranges", 20.0),
+    ]]
+    assert said == [0, None, 0, None, 2, None, 0, 1]

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any
@@ -26,6 +27,8 @@ from rclpy.signals import SignalHandlerOptions
 SCAN_QOS = qos_profile_sensor_data
 #: Commands are few and each matters (the zero Twist above all).
 COMMAND_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+#: The highest ROS_DOMAIN_ID whose Fast DDS ports (7400 + 250 x id + offsets) stay below 65536.
+MAX_DOMAIN_ID = 232
 #: What is published once (the walls): kept for a viewer that joins later.
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
@@ -34,16 +37,30 @@ class GraphError(Exception):
     """rclpy refused to start (bad ``--ros-args``, a bad ROS_DOMAIN_ID); one line, what and fix."""
 
 
+def domain_id_or_raise(text: str) -> None:
+    """Refuse a ROS_DOMAIN_ID Fast DDS cannot open ports for: rcl takes any number, but with the
+    default port mapping (7400 + 250 x domain + offsets) domains above 232 pass port 65535, and
+    the node would start and never be discovered. Unset or empty is rcl's default, 0."""
+    if text.strip() == "":
+        return
+    if not (text.strip().isdigit() and int(text) <= MAX_DOMAIN_ID):
+        raise GraphError(
+            f"ROS_DOMAIN_ID={text}: not a domain Fast DDS can use — set a whole number from 0 to {MAX_DOMAIN_ID} "
+            "(the same for every node that should see this one), or unset it for 0"
+        )
+
+
 @contextmanager
 def joined(args: Sequence[str] = ()) -> Iterator[None]:
     """rclpy initialised for the block (``args``: a launch file's ``--ros-args ...``)."""
+    domain_id_or_raise(os.environ.get("ROS_DOMAIN_ID", ""))
     try:
         rclpy.init(args=["wallspec", *args], signal_handler_options=SignalHandlerOptions.NO)
-    except _rclpy.RCLError as e:
-        detail = str(e).split(", at ")[0]  # rcl appends its source locations
+    except (_rclpy.RCLError, _rclpy.UnknownROSArgsError) as e:
+        detail = " ".join(str(e).split(", at ")[0].split())  # rcl appends its source locations
         raise GraphError(
             f"cannot join the ROS 2 graph: {detail} — check the arguments after --ros-args (-p name:=value, "
-            "-r from:=to) and ROS_DOMAIN_ID (a number from 0 to 232)"
+            f"-r from:=to) and ROS_DOMAIN_ID (a number from 0 to {MAX_DOMAIN_ID})"
         ) from None
     try:
         yield

@@ -8,18 +8,21 @@ stamped with the scan's stamp, with ``stamped``) and the decision as JSON on the
 topic, in the fields of ``replay.json``'s ``per_scan``.
 
 Safety: a scan the rule base cannot read (no ranges, more than :data:`MAX_BEAMS`, a non-finite
-angle) is answered with a zero Twist and one log line; the watchdog sends a zero Twist once
+angle) is answered with a zero Twist and a log line (one per kind every
+:data:`BAD_SCAN_LOG_PERIOD_S`, counting the rest); the watchdog sends a zero Twist once
 no scan has come for ``watchdog_s`` (on the node's clock, so simulated time with
-``use_sim_time``); SIGINT and SIGTERM send a zero Twist, wait for it to be acknowledged, and
-leave.
+``use_sim_time``); SIGINT and SIGTERM send a zero Twist, give it :data:`STOP_FLUSH_S` to reach
+the matched subscribers, and leave.
 """
 
 from __future__ import annotations
 
 import math
 import signal
+import time
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, field, fields, replace
+from itertools import combinations
 from types import FrameType
 from typing import Any
 
@@ -29,6 +32,7 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.duration import Duration
 from rclpy.exceptions import InvalidTopicNameException, ParameterException
 from rclpy.executors import SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from sensor_msgs.msg import LaserScan
 from std_msgs.msg import String
@@ -41,6 +45,10 @@ MAX_BEAMS = 0xFFFF
 #: Watchdog checks per watchdog time: a stale scan stream is noticed within 1.25 watchdog times.
 WATCH_RATE = 4
 NODE_NAME = "wallspec"
+#: Seconds between two log lines on the same kind of bad scan (a broken driver sends one per scan).
+BAD_SCAN_LOG_PERIOD_S = 5.0
+#: Seconds the last zero Twist is given to reach matched subscribers before the node goes.
+STOP_FLUSH_S = 0.2
 
 
 class NodeError(Exception):
@@ -90,19 +98,37 @@ def declared(node: Node, defaults: NodeSettings) -> NodeSettings:
     return settings
 
 
-def scan_problem(msg: LaserScan) -> str | None:
-    """Why the rule base cannot read this scan, or None when it can (NaN or inf beams are
-    readable: the spec's sensing policy says what they mean)."""
+def scan_problem(msg: LaserScan) -> tuple[str, str] | None:
+    """Why the rule base cannot read this scan, as (kind, the line's words), or None when it can
+    (NaN or inf beams are readable: the spec's sensing policy says what they mean)."""
     n = len(msg.ranges)
     if n == 0:
-        return "no ranges"
+        return "no ranges", "no ranges"
     if n > MAX_BEAMS:
-        return f"{n} ranges, more than the {MAX_BEAMS} the generated perception counts"
+        return "too many ranges", f"{n} ranges, more than the {MAX_BEAMS} the generated perception counts"
     for name in ("angle_min", "angle_increment"):
         value = float(getattr(msg, name))
         if not math.isfinite(value):
-            return f"{name} is {value}"
+            return name, f"{name} is {value}"
     return None
+
+
+@dataclass
+class Throttle:
+    """At most one log line per kind of problem per ``period_s`` (as rclpy's throttle), the
+    line counting the ones held back since the last."""
+
+    period_s: float
+    _last: dict[str, tuple[float, int]] = field(default_factory=dict)  # kind -> (logged at, held back since)
+
+    def passes(self, kind: str, now_s: float) -> int | None:
+        """None: hold this one back; else log it, with this many held back before it."""
+        at, held = self._last.get(kind, (-math.inf, 0))
+        if now_s - at < self.period_s:
+            self._last[kind] = (at, held + 1)
+            return None
+        self._last[kind] = (now_s, 0)
+        return held
 
 
 class RuleBaseNode:
@@ -118,13 +144,24 @@ class RuleBaseNode:
         self._names = dict(action_names)
         self._last_scan_ns: int | None = None  # on the node's clock
         self._zeroed = False  # the watchdog sent its zero for this silence
+        self._bad_scans = Throttle(BAD_SCAN_LOG_PERIOD_S)
         kind = TwistStamped if settings.stamped else Twist
+        topics = {"scan_topic": settings.scan_topic, "cmd_topic": settings.cmd_topic,
+                  "decision_topic": settings.decision_topic}
+        for (name, topic), (other, same) in combinations(topics.items(), 2):
+            if topic == same:
+                raise NodeError(f"{name} and {other} are both {topic}: one topic cannot carry two message types "
+                                "— give each its own topic (--scan, --cmd, --decision)")
         try:
             self._cmd = node.create_publisher(kind, settings.cmd_topic, COMMAND_QOS)
             self._decisions = node.create_publisher(String, settings.decision_topic, COMMAND_QOS)
             node.create_subscription(LaserScan, settings.scan_topic, self.on_scan, SCAN_QOS)
         except InvalidTopicNameException as e:
             raise NodeError(f"{' '.join(str(e).split())} — give a ROS topic name such as /scan") from None
+        except _rclpy.RCLError as e:  # e.g. a remapping (-r) that sends two of them to one topic
+            detail = " ".join(str(e).split(", at ")[0].split())
+            raise NodeError(f"cannot open the node's topics: {detail} — give each of scan_topic, cmd_topic and "
+                            "decision_topic its own topic, remappings included") from None
         node.create_timer(settings.watchdog_s / WATCH_RATE, self._watch)
 
     def on_scan(self, msg: LaserScan) -> None:
@@ -137,12 +174,17 @@ class RuleBaseNode:
             try:
                 decision = self._stepper.step(ranges, float(msg.angle_min), float(msg.angle_increment))
             except ReplayError as e:
-                problem = str(e).partition(" — ")[0]
+                problem = "unreadable", str(e).partition(" — ")[0]
         if decision is None:
-            self.node.get_logger().warning(
-                f"bad scan on {self.settings.scan_topic} ({problem}): sent a zero Twist on {self.settings.cmd_topic}"
-            )
+            assert problem is not None  # no decision without a problem
             self.publish_command(0.0, 0.0, msg)
+            held = self._bad_scans.passes(problem[0], time.monotonic())
+            if held is not None:
+                more = f"; {held} more of this kind since the last line" if held else ""
+                self.node.get_logger().warning(
+                    f"bad scan on {self.settings.scan_topic} ({problem[1]}): sent a zero Twist on "
+                    f"{self.settings.cmd_topic}{more}"
+                )
             return
         self.publish_command(decision.v_mps, decision.omega_radps, msg)
         body = {
@@ -181,10 +223,15 @@ class RuleBaseNode:
                 f"{self.settings.cmd_topic}"
             )
 
-    def stop(self) -> bool:
-        """Send a zero Twist and wait (1 s at most) until every subscriber acknowledged it."""
+    def stop(self) -> int:
+        """Send a zero Twist; return how many subscribers were matched to receive it. With any,
+        give the reliable writer a moment (:data:`STOP_FLUSH_S`) to deliver it before the node
+        goes; with none, nobody is waiting for it."""
         self.publish_command(0.0, 0.0)
-        return bool(self._cmd.wait_for_all_acked(Duration(seconds=1.0)))
+        matched = int(self._cmd.get_subscription_count())
+        if matched:
+            self._cmd.wait_for_all_acked(Duration(seconds=STOP_FLUSH_S))
+        return matched
 
 
 def run_node(
@@ -215,13 +262,13 @@ def run_node(
                 while not stop:
                     executor.spin_once(timeout_sec=0.1)
             finally:  # whatever ended the loop, the robot is told to stand still
-                acked = rule_base.stop()
+                matched = rule_base.stop()
                 for s, handler in previous.items():
                     signal.signal(s, handler)
             name = signal.Signals(stop[0]).name
-            ack = "acknowledged" if acked else "not acknowledged within 1 s"
             node.get_logger().info(
-                f"stopped by {name} after {rule_base.scans} scans: zero Twist on {settings.cmd_topic} ({ack})"
+                f"stopped by {name} after {rule_base.scans} scans: zero Twist sent on {settings.cmd_topic}; "
+                f"{matched} subscriber{'' if matched == 1 else 's'} matched"
             )
             return name
         finally:
