@@ -83,8 +83,12 @@ class BeamPolicy(_Strict):
     )
 
 
+# Range codes are 16-bit millimetres, 0xFFFF meaning no return: the farthest range is 65.534 m.
+MAX_RANGE_M = 65.534
+
+
 class Sensing(_Strict):
-    threshold_m: Positive = Field(description="an obstacle closer than this is 'present'")
+    threshold_m: Positive = Field(le=MAX_RANGE_M, description="an obstacle closer than this is 'present'")
     sensors: list[Sensor] = Field(min_length=1, max_length=MAX_SENSORS)
     beams: BeamPolicy = Field(default_factory=BeamPolicy, description="the invalid-beam policy")
 
@@ -157,10 +161,16 @@ class State(_Strict):
     )
 
 
+# The generated motion table holds commands as int16 milli-units (mm/s, mrad/s).
+MAX_COMMAND = 32.767
+
+
 class Action(_Strict):
     code: int = Field(ge=-8, le=7, description="code as in the paper's plots")
-    v_mps: Finite = Field(description="linear velocity command, m/s")
-    omega_radps: Finite = Field(description="angular velocity command, rad/s, CCW positive")
+    v_mps: Finite = Field(ge=-MAX_COMMAND, le=MAX_COMMAND, description="linear velocity command, m/s")
+    omega_radps: Finite = Field(
+        ge=-MAX_COMMAND, le=MAX_COMMAND, description="angular velocity command, rad/s, CCW positive"
+    )
 
 
 class Table(_Strict):

@@ -134,6 +134,25 @@ def _model_at(path: Path_) -> type[BaseModel] | None:
     return current if isinstance(current, type) and issubclass(current, BaseModel) else None
 
 
+def _range_of(path: Path_) -> str | None:
+    """The number field's range as its constraints say, e.g. ``(0, 2]``, ±MAGNITUDE where
+    unbounded; None when ``path`` is no model's field."""
+    model = _model_at(path[:-1])
+    info = model.model_fields.get(str(path[-1])) if model is not None and path else None
+    if info is None:
+        return None
+    lows: list[tuple[float, bool]] = [(-doc.MAGNITUDE, False)]  # (bound, open)
+    highs: list[tuple[float, bool]] = [(doc.MAGNITUDE, False)]
+    for c in info.metadata:
+        for attr, bounds, is_open in (("ge", lows, False), ("gt", lows, True), ("le", highs, False),
+                                      ("lt", highs, True)):
+            if getattr(c, attr, None) is not None:
+                bounds.append((float(getattr(c, attr)), is_open))
+    lo, lo_open = max(lows)
+    hi, hi_open = min(highs, key=lambda b: (b[0], not b[1]))
+    return f"{'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
+
+
 def _problem(data: Any, path: Path_, where: Location, err: Any) -> Problem:
     is_key = "[key]" in err["loc"]
     kind = err["type"]
@@ -163,7 +182,9 @@ def _problem(data: Any, path: Path_, where: Location, err: Any) -> Problem:
     elif kind in ("greater_than_equal", "less_than_equal", "greater_than", "less_than"):
         bound = next(iter(ctx.values()), "?")
         rel = {"greater_than_equal": ">=", "less_than_equal": "<=", "greater_than": ">", "less_than": "<"}[kind]
-        what, fix = f"'{name}' is {_describe(value)}, out of range", f"use a value {rel} {bound}"
+        span = _range_of(path)
+        what = f"'{name}' is {_describe(value)}, out of range"
+        fix = f"use a value {rel} {bound}" if span is None else f"use a value in {span}"
     elif kind == "literal_error":
         what, fix = f"'{name}' is {_describe(value)}", f"use one of {ctx.get('expected', '?')}"
     elif kind in ("too_short", "too_long"):
@@ -172,7 +193,7 @@ def _problem(data: Any, path: Path_, where: Location, err: Any) -> Problem:
         fix = f"use {limit} entries"
     elif kind == "value_error":
         what = f"'{name}' is {_describe(value)}: {err['msg'].removeprefix('Value error, ')}"
-        fix = f"use a finite number within ±{doc.MAGNITUDE}"
+        fix = f"use a finite number in {_range_of(path) or f'±{doc.MAGNITUDE}'}"
     elif kind == "string_too_long":
         what, fix = f"'{name}' is too long", f"keep it under {ctx.get('max_length')} characters"
     else:

@@ -115,8 +115,7 @@ def _fail(file: str, line: int, col: int, what: str, fix: str) -> SpecError:
 
 
 def _decode(raw: bytes, file: str) -> str:
-    if raw.startswith(b"\xef\xbb\xbf"):
-        raise _fail(file, 1, 1, "the file starts with a UTF-8 byte-order mark", "save it as UTF-8 without a BOM")
+    raw = raw.removeprefix(b"\xef\xbb\xbf")  # YAML allows a leading byte-order mark; positions count after it
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as e:

@@ -42,11 +42,12 @@ CACHES = {".mypy_cache", "__pycache__", "target", "build"}
 
 # file -> (line, col, words of the expected problem, number of problems reported)
 EXPECTED: dict[str, tuple[int, int, str, int]] = {
+    "action_speed_past_int16": (26, 29, "'v_mps' is 200, out of range", 1),
+    "action_turn_past_int16": (28, 45, "'omega_radps' is 50, out of range", 1),
     "anchor_alias": (33, 8, "YAML anchor '&row' is not allowed", 1),
     "angle_out_of_range": (14, 42, "'to_deg' is 400, out of range", 1),
     "billion_laughs": (2, 5, "YAML anchor '&a0' is not allowed", 10),
     "binary_tag": (5, 10, "YAML tag '!!binary' is not allowed", 1),
-    "bom": (1, 1, "the file starts with a UTF-8 byte-order mark", 1),
     "bool_tag_not_bool": (60, 13, "cannot read 'maybe' as bool", 1),
     "clash_c_macro": (29, 3, "action name 'int8_max' becomes INT8_MAX, a C library macro", 1),
     "clash_c_prefix": (13, 14, "sensor name 'wf_state_of' starts with the C prefix 'wf_'", 1),
@@ -107,6 +108,7 @@ EXPECTED: dict[str, tuple[int, int, str, int]] = {
     "python_object_new": (11, 16, "YAML tag '!!python/object/new:os.system' is not allowed", 1),
     "python_subprocess": (5, 10, "YAML tag '!!python/object/apply:subprocess.check_call' is not allowed", 1),
     "python_tag_via_directive": (7, 10, "YAML tag '!!python/object/apply:os.system' is not allowed", 1),
+    "radius_not_finite": (101, 20, "'radius_m' is inf: must be a finite number", 1),
     "reserved_c": (29, 13, "action name 'register' is a C or C++ keyword", 1),
     "reserved_generated_local": (13, 14, "sensor name 'index' is a name the generated code uses", 1),
     "reserved_python": (13, 14, "sensor name 'lambda' is a Python keyword or builtin", 1),
@@ -123,9 +125,11 @@ EXPECTED: dict[str, tuple[int, int, str, int]] = {
     ),
     "tab_indent": (4, 1, "tab character in indentation", 1),
     "tag_kind_mismatch": (5, 10, "YAML tag '!!map' does not fit a single value", 1),
-    "threshold_inf": (11, 16, "'threshold_m' is inf: must be a finite number", 1),
-    "threshold_nan": (11, 16, "'threshold_m' is nan: must be a finite number", 1),
+    "threshold_huge": (11, 16, "'threshold_m' is 1e+30, out of range", 1),
+    "threshold_inf": (11, 16, "'threshold_m' is inf, out of range", 1),
+    "threshold_nan": (11, 16, "'threshold_m' is nan, out of range", 1),
     "threshold_negative": (11, 16, "'threshold_m' is -0.7, out of range", 1),
+    "threshold_past_range_codes": (11, 16, "'threshold_m' is 1000, out of range", 1),
     "threshold_subnormal": (11, 16, "'threshold_m' is 1e-310, below the 1 mm resolution of the range codes", 1),
     "threshold_zero": (11, 16, "'threshold_m' is 0, out of range", 1),
     "tiebreak_for_decided_cell": (33, 9, "disjointness failed: (k=1, k1=1) is defined twice", 1),
@@ -138,8 +142,8 @@ EXPECTED: dict[str, tuple[int, int, str, int]] = {
     "unknown_action_table": (39, 27, "unknown action 'forwrd'", 1),
     "unknown_nested_key": (60, 3, "unknown key 'saturates'", 2),
     "unknown_top_key": (58, 1, "unknown key 'countr'", 2),
-    "velocity_nan": (26, 29, "'v_mps' is nan: must be a finite number", 1),
-    "velocity_too_large": (26, 29, "'v_mps' is 1e+300: must lie within ±1000000", 1),
+    "velocity_nan": (26, 29, "'v_mps' is nan, out of range", 1),
+    "velocity_too_large": (26, 29, "'v_mps' is 1e+300, out of range", 1),
     "wrong_type_bool_code": (29, 16, "'code' must be a whole number, not 'true'", 1),
     "wrong_type_float_code": (29, 16, "'code' must be a whole number, not 1.5", 1),
     "wrong_type_numeric_name": (29, 3, "key 5 must be a name here", 1),
@@ -224,6 +228,20 @@ def test_bad_spec_is_refused_by_check_and_generate(cli: CliServer, name: str) ->
     assert files(GENERATED) == before
     assert staging_dirs() == []
     assert not (ROOT / MARKER).exists()
+
+
+@pytest.mark.parametrize(("name", "fix"), [
+    ("action_speed_past_int16", "use a value in [-32.767, 32.767]"),  # the generated int16 milli-units
+    ("action_turn_past_int16", "use a value in [-32.767, 32.767]"),
+    ("threshold_past_range_codes", "use a value in (0, 65.534]"),  # 16-bit millimetre range codes
+    ("threshold_huge", "use a value in (0, 65.534]"),
+    ("threshold_inf", "use a value in (0, 65.534]"),
+    ("radius_not_finite", "use a finite number in (0, 2]"),  # the safety block's own range
+])
+def test_a_number_out_of_range_is_told_its_fields_range(name: str, fix: str) -> None:
+    with pytest.raises(SpecError) as caught:
+        load(BAD / f"{name}.yaml")
+    assert [p.fix for p in caught.value.problems] == [fix]
 
 
 @pytest.mark.parametrize("name", ["python_object_apply", "non_utf8", "lone_surrogate", "tiebreak_missing"])
