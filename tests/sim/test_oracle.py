@@ -124,6 +124,17 @@ def test_world_command_refuses_a_bad_distance_in_one_line(bad: str) -> None:
     assert result.stderr.count("\n") == 1 and "--distance" in result.stderr and "Traceback" not in result.stderr
 
 
+@pytest.mark.parametrize("near", ["0.1", "0.0001", "0.229"])
+def test_world_command_refuses_a_distance_the_body_cannot_keep(near: str) -> None:
+    result = run_cli("world", "simple_room", "--distance", near)
+    assert result.returncode == 2 and result.stdout == ""
+    assert result.stderr == (
+        f"--distance {near}: the body (0.18 m radius + 0.05 m clearance) cannot keep that close to a wall — "
+        "use a follow distance of at least 0.23 m\n"
+    )
+
+
 def test_world_command_refuses_a_missing_world_in_one_line() -> None:
     result = run_cli("world", "no-such-world")
     assert result.returncode == 2 and result.stderr.count("\n") == 1 and "Traceback" not in result.stderr
+    assert result.stderr.startswith("WORLD no-such-world: no built-in world")  # WORLD is positional

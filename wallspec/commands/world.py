@@ -11,7 +11,7 @@ from rich.table import Table
 
 from wallspec.console import out
 
-from .common import DEFAULT_SPEC_PATH, JsonOpt, emit, envelope, load_or_exit, refuse
+from .common import DEFAULT_SPEC_PATH, JsonOpt, emit, envelope, load_or_exit, out_dir_or_exit, refuse
 from .sim import WORLDS, world_or_exit
 
 
@@ -32,14 +32,20 @@ def world(
     honest lap closes on it, and each stretch of outer wall it cannot pass, with the cause.
     Exit 0 when the world is lappable with the motion law, 1 when not, 2 on bad input."""
     from wallspec.sim.controllers import follow_distance, robot_from_spec
-    from wallspec.sim.oracle import lappability
+    from wallspec.sim.oracle import BODY_CLEARANCE_M, lappability
     from wallspec.sim.run import coverage_reach
 
     model = load_or_exit(spec)
     if distance is not None and not (math.isfinite(distance) and 0.0 < distance <= 5.0):
         refuse(f"--distance {distance}", "use a follow distance in metres, above 0 and at most 5")
-    w = world_or_exit(name)
+    if plot is not None:
+        out_dir_or_exit(plot, swapped=False, option="--plot")
+    w = world_or_exit(name, "WORLD")
     robot = robot_from_spec(model)
+    body_m = robot.radius_m + BODY_CLEARANCE_M
+    if distance is not None and distance < body_m:
+        refuse(f"--distance {distance:g}: the body ({robot.radius_m:g} m radius + {BODY_CLEARANCE_M:g} m clearance) "
+               "cannot keep that close to a wall", f"use a follow distance of at least {body_m:g} m")
     d = follow_distance(model) if distance is None else distance
     lap = lappability(w, d, coverage_reach(robot), robot_radius_m=robot.radius_m)
     paths = []
