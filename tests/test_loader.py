@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.conftest import FIXTURES, run_cli
+from tests.conftest import FIXTURES, PAPER, run_cli
 from wallspec.spec import SpecError, load
 
 ERROR_LINE = re.compile(r"^(?P<file>[^:]+):(?P<line>\d+):(?P<col>\d+): (?P<what>.+) — (?P<fix>.+)$")
@@ -89,7 +89,6 @@ def test_billion_laughs_is_rejected_quickly(tmp_path: Path) -> None:
     ("content", "words"),
     [
         (b"", "no YAML document"),
-        (b"\xef\xbb\xbfmeta: {}\n", "byte-order mark"),
         (b"meta:\n  name: \xff\xfe\n", "not valid UTF-8"),
         (b"- a\n- b\n", "not a mapping"),
         (b"42\n", "not a mapping"),
@@ -131,3 +130,28 @@ def test_missing_file_is_a_clear_error(tmp_path: Path) -> None:
     result = run_cli("check", str(tmp_path / "nope.yaml"))
     assert result.returncode == 2
     assert "cannot read the file" in result.stderr and "Traceback" not in result.stderr
+
+
+def test_a_leading_byte_order_mark_is_read_as_yaml_allows(tmp_path: Path) -> None:
+    paper = PAPER.read_bytes()
+    with_bom = tmp_path / "bom.yaml"
+    with_bom.write_bytes(b"\xef\xbb\xbf" + paper)
+    cells = [{k: (c.value, c.location.line, c.location.col) for k, c in load(p).table.items()}
+             for p in (with_bom, PAPER)]
+    assert cells[0] == cells[1]  # the same rules at the same places
+    typo = paper.replace(b"[forward, left, fx,", b"[forwrd, left, fx,", 1)
+    plain, marked = tmp_path / "plain.yaml", tmp_path / "marked.yaml"
+    plain.write_bytes(typo)
+    marked.write_bytes(b"\xef\xbb\xbf" + typo)
+    places = []
+    for path in (plain, marked):
+        with pytest.raises(SpecError) as caught:
+            load(path)
+        loc = caught.value.problems[0].location
+        places.append((loc.line, loc.col, caught.value.problems[0].what))
+    assert places[0] == places[1] and places[0][2] == "unknown action 'forwrd'"
+    first_line_typo = b"\xef\xbb\xbfbogus: 1\n" + paper
+    with_bom.write_bytes(first_line_typo)
+    with pytest.raises(SpecError) as caught:
+        load(with_bom)
+    assert (caught.value.problems[0].location.line, caught.value.problems[0].location.col) == (1, 1)
