@@ -72,7 +72,7 @@ class MotionView:
     invalid: Command
     motion_origin: str
     guard: semantics.Guard | None  # the collision guard, None when the spec switches it off
-    safety_origin: str  # where the safety block is written, or the defaults it takes
+    safety_origin: str  # where the safety block is written, or the defaults it takes (no parentheses: it goes in some)
     sin_table: tuple[int, ...] = semantics.SIN_TABLE
 
     @property
@@ -139,6 +139,6 @@ def build(spec: Spec) -> MotionView:
         safety_origin=(
             f"{spec.path}:{spec.safety.location.line}"
             if spec.safety.location
-            else f"{spec.path} (no safety block: the defaults)"
+            else f"{spec.path}, no safety block: the defaults"
         ),
     )

@@ -39,6 +39,14 @@ def test_every_file_starts_with_a_do_not_edit_header(paper: Spec, path: str) -> 
     assert "DO NOT EDIT" in head
 
 
+@pytest.mark.parametrize("path", SOURCES)
+def test_the_guard_comment_names_its_origin_without_nested_parentheses(paper: Spec, path: str) -> None:
+    text = render_all(paper)[path].decode()
+    said = [line for line in text.splitlines() if re.search(r"(?i)guard \(spec/", line)]
+    assert said and all(re.search(r"(?i)guard \(spec/wall_following\.yaml, no safety block: the defaults\):", line)
+                        for line in said), said
+
+
 @pytest.mark.parametrize("path", SOURCES[1:])
 def test_every_table_row_names_its_spec_line(paper: Spec, path: str) -> None:
     text = render_all(paper)[path].decode()

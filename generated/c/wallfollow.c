@@ -132,7 +132,7 @@ static int32_t wf_wrap(int32_t a)
     return (a % FULL_TURN_MDEG + FULL_TURN_MDEG + HALF_TURN_MDEG) % FULL_TURN_MDEG - HALF_TURN_MDEG;
 }
 
-/* Guard (spec/wall_following.yaml (no safety block: the defaults)): sin of 0..90 deg in Q14, interpolated between whole degrees. */
+/* Guard (spec/wall_following.yaml, no safety block: the defaults): sin of 0..90 deg in Q14, interpolated between whole degrees. */
 static const uint16_t wf_sin_q14[91] WF_FLASH = {
 0u, 286u, 572u, 857u, 1143u, 1428u, 1713u, 1997u, 2280u, 2563u,
 2845u, 3126u, 3406u, 3686u, 3964u, 4240u, 4516u, 4790u, 5063u, 5334u,
@@ -304,7 +304,7 @@ void wf_command(const wf_state_t *s, int8_t action, const wf_percept_t *p, int16
             }
         }
     }
-    if (v > 0) {  /* the guard (spec/wall_following.yaml (no safety block: the defaults)): after the rules and the motion law */
+    if (v > 0) {  /* the guard (spec/wall_following.yaml, no safety block: the defaults): after the rules and the motion law */
         const int32_t clear = p->clear_mm < WF_GUARD_LOOKAHEAD_MM ? (int32_t)p->clear_mm : WF_GUARD_LOOKAHEAD_MM;
         v = (int16_t)((int32_t)v * clear / WF_GUARD_LOOKAHEAD_MM);
     }

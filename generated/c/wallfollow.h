@@ -105,7 +105,7 @@ typedef struct {
     uint16_t clear_mm;  /* the guard's free travel ahead, 0..WF_GUARD_LOOKAHEAD_MM */
 } wf_percept_t;
 
-/* Collision guard (spec/wall_following.yaml (no safety block: the defaults)): the swept area is every point ahead of the centre
+/* Collision guard (spec/wall_following.yaml, no safety block: the defaults): the swept area is every point ahead of the centre
  * (bearing within +-90 deg) closer than WIDTH to the segment of LOOKAHEAD along the heading;
  * WIDTH = radius 180 + margin 50 + 8 mm that the tightest commanded arc strays
  * over the lookahead. clear_mm is how far the centre may go on before the widened body reaches a

@@ -190,7 +190,7 @@ class Percept(NamedTuple):
     clear_mm: int = 100  # the guard's free travel ahead, 0..GUARD_LOOKAHEAD_MM
 
 
-# Collision guard (spec/wall_following.yaml (no safety block: the defaults)): the swept area is every point ahead of the centre
+# Collision guard (spec/wall_following.yaml, no safety block: the defaults): the swept area is every point ahead of the centre
 # (bearing within +-90 deg) closer than GUARD_WIDTH_MM to the segment of GUARD_LOOKAHEAD_MM along
 # the heading; the width is radius 180 + margin 50 + 8 mm that the tightest
 # commanded arc strays over the lookahead. command_mm scales forward speed by clear_mm / lookahead.
@@ -420,7 +420,7 @@ def perceive(ranges: Sequence[float], angle_min: float, angle_increment: float) 
 
 def command_mm(state: Controller, action: int, percept: Percept) -> tuple[int, int]:
     """(v mm/s, omega mrad/s) for an action after state.step: the motion law's command, then the
-    guard (spec/wall_following.yaml (no safety block: the defaults)): forward speed times clear_mm / GUARD_LOOKAHEAD_MM; omega,
+    guard (spec/wall_following.yaml, no safety block: the defaults): forward speed times clear_mm / GUARD_LOOKAHEAD_MM; omega,
     standing and reverse commands pass unchanged."""
     v, omega = _steered(state, action, percept)
     if v > 0:

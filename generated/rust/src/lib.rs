@@ -389,7 +389,7 @@ pub struct Percept {
     pub clear_mm: u16,
 }
 
-// Collision guard (spec/wall_following.yaml (no safety block: the defaults)): the swept area is every point ahead of the centre
+// Collision guard (spec/wall_following.yaml, no safety block: the defaults): the swept area is every point ahead of the centre
 // (bearing within +-90 deg) closer than GUARD_WIDTH_MM to the segment of GUARD_LOOKAHEAD_MM along
 // the heading; the width is radius 180 + margin 50 + 8 mm that the tightest
 // commanded arc strays over the lookahead. `command_mm` scales forward speed by clear_mm / lookahead.
@@ -572,7 +572,7 @@ pub fn perceive(ranges: &[f32], angle_min: f32, angle_increment: f32) -> u8 {
 
 impl Controller {
     /// (v mm/s, omega mrad/s) for an action after `step`: the motion law's command, then the guard
-    /// (spec/wall_following.yaml (no safety block: the defaults)): forward speed times clear_mm / `GUARD_LOOKAHEAD_MM`; omega,
+    /// (spec/wall_following.yaml, no safety block: the defaults): forward speed times clear_mm / `GUARD_LOOKAHEAD_MM`; omega,
     /// standing and reverse commands pass unchanged.
     pub fn command_mm(&self, action: i8, percept: &Percept) -> (i16, i16) {
         let (v, omega) = self.steered(action, percept);
