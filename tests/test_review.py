@@ -191,6 +191,17 @@ def test_a_bad_revision_or_path_is_one_line_and_exit_2(tmp_path: Path, old: str,
     assert not (tmp_path / "r").exists()
 
 
+def test_a_directory_as_spec_is_not_a_regular_file_as_check_says(tmp_path: Path) -> None:
+    folder = tmp_path / "somedir.yaml"
+    folder.mkdir()
+    checked = run_cli("check", str(folder))
+    reviewed = run_cli("review", str(PAPER), str(folder), "--out", str(tmp_path / "r"))
+    assert checked.returncode == reviewed.returncode == 2
+    assert f"{folder}:1:1: not a regular file" in checked.stderr
+    assert reviewed.stderr.startswith(f"{folder}: not a regular file — "), reviewed.stderr
+    assert not (tmp_path / "r").exists()
+
+
 def test_an_unknown_world_is_one_line_and_exit_2(tmp_path: Path) -> None:
     proc = run_cli("review", str(PAPER), str(PAPER), "--worlds", "nowhere", "--out", str(tmp_path / "r"))
     assert proc.returncode == 2

@@ -122,14 +122,15 @@ def test_bad_scans_get_a_zero_twist_and_sigterm_a_last_one(ros_env: dict[str, st
     (["--scan", "bad%topic"], "give a ROS topic name"),
     (["--scan", "/scan", "--cmd", "/scan"], "scan_topic and cmd_topic are both /scan"),
     (["--ros-args", "-r", "/wallspec/decision:=/scan"], "cannot open the node's topics"),
-    (["--ros-args", "--garbage"], "cannot join the ROS 2 graph: Found unknown ROS arguments"),
+    (["--ros-args", "--garbage"], "cannot join the ROS 2 graph: unknown ROS arguments ['--garbage'] — "),
 ])
 def test_bad_settings_are_one_line_and_exit_2(ros_env: dict[str, str], args: list[str], said: str) -> None:
     with wallspec_process(ros_env, "ros", *args) as node:
         _, stderr = node.communicate(timeout=60)
     assert node.returncode == 2
     assert said in stderr and "Traceback" not in stderr
-    assert len(stderr.strip().splitlines()) == 1, stderr
+    ours = [line for line in stderr.strip().splitlines() if not line.startswith("[ERROR] ")]  # rcl logs its own
+    assert len(ours) == 1, stderr
 
 
 @pytest.mark.parametrize("domain", ["999", "233", "-1", "seven"])

@@ -164,6 +164,14 @@ def test_the_header_profile_is_ros2(recorded: tuple[dict[str, Any], Path]) -> No
     assert (header.profile, header.library) == ("ros2", "wallspec")
 
 
+def test_record_asks_for_a_file_name_before_mcap(cli: CliServer, tmp_path: Path) -> None:
+    path = tmp_path / ".mcap"
+    done = cli.run("sim", "--world", "corners", "--impl", "python", "--max-time", "1", "--record", str(path), cwd=ROOT)
+    assert done.returncode == 2 and done.stderr == (
+        f"--record {path}: the file name is missing before .mcap — give a file name, e.g. run.mcap\n"
+    )
+
+
 @pytest.mark.parametrize("name", ["x.json", "run.bag", "run"])
 def test_record_refuses_a_name_that_is_not_mcap(cli: CliServer, tmp_path: Path, name: str) -> None:
     path = tmp_path / name

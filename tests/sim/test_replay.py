@@ -188,7 +188,9 @@ def test_not_a_bag_exits_2(cli: CliServer, tmp_path: Path) -> None:
     assert ".mcap" in readme and "bag directory" in readme
     directory = tmp_path / "empty_dir"
     directory.mkdir()
-    assert one_line_exit_2(cli, directory, tmp_path / "out").startswith(f"{directory}: ")
+    empty = one_line_exit_2(cli, directory, tmp_path / "out")
+    assert empty.startswith(f"{directory}: not a bag: a directory with no metadata.yaml and no .mcap or .db3 file")
+    assert "damaged" not in empty
     assert "no such file" in one_line_exit_2(cli, tmp_path / "nope", tmp_path / "out")
 
 
@@ -250,8 +252,8 @@ def test_a_lidar_mounted_backwards_replays_with_mount_yaw(cli: CliServer, run: R
         "laser_frame": "laser",
         "base_frame": "base_link",
     }
-    # 540° is the same mount, reported in [-180, 180].
-    human = cli.run("replay", str(bag), "--out", str(tmp_path / "out2"), "--mount-yaw", "540", cwd=ROOT)
+    # -180° is the same mount, reported as given.
+    human = cli.run("replay", str(bag), "--out", str(tmp_path / "out2"), "--mount-yaw", "-180", cwd=ROOT)
     assert human.returncode == 0 and "lidar mounted at yaw -180° (from --mount-yaw)" in human.stdout
 
 
@@ -288,9 +290,11 @@ def test_a_tf_static_chain_that_misses_the_base_frame_exits_2(cli: CliServer, ru
     assert code == 0 and summary["mount"]["from"] == "/tf_static"
 
 
-def test_a_non_finite_mount_yaw_exits_2(cli: CliServer, run: Run, tmp_path: Path) -> None:
+@pytest.mark.parametrize(("yaw", "shown"), [("nan", "nan"), ("1e300", "1e+300"), ("360.5", "360.5"), ("-361", "-361")])
+def test_a_mount_yaw_that_is_no_angle_exits_2(cli: CliServer, run: Run, tmp_path: Path, yaw: str, shown: str) -> None:
     bag = bag_of("mcap", tmp_path / "bag", run.samples[:20])
-    assert "--mount-yaw nan is not a finite angle" in one_line_exit_2(cli, bag, tmp_path / "out", "--mount-yaw", "nan")
+    line = one_line_exit_2(cli, bag, tmp_path / "out", "--mount-yaw", yaw)
+    assert line == f"--mount-yaw {shown} is not an angle within ±360° — give the lidar's yaw in degrees, e.g. 180"
 
 
 def _yaw_quaternion(deg: float) -> tuple[float, float, float, float]:

@@ -22,6 +22,8 @@ if TYPE_CHECKING:
 def record_path_or_exit(path: Path) -> None:
     """Refuse, before the run, a recording that could not be written."""
     parent = path.absolute().parent
+    if path.name.lower() == ".mcap":  # Path reads it as a hidden file with no suffix
+        refuse("the file name is missing before .mcap", "give a file name, e.g. run.mcap", file=f"--record {path}")
     if path.suffix.lower() != ".mcap":  # the file is MCAP whatever its name; a .json or .bag name would lie
         name = f"{path.stem if path.suffix else path.name}.mcap"
         refuse("--record writes MCAP, and the name does not end in .mcap", f"name it {name}", file=f"--record {path}")

@@ -106,8 +106,8 @@ def replay(
 
     from .common import out_dir_or_exit
 
-    if mount_yaw is not None and not math.isfinite(mount_yaw):
-        refuse(f"--mount-yaw {mount_yaw} is not a finite angle", "give the lidar's yaw in degrees, e.g. 180")
+    if mount_yaw is not None and not (math.isfinite(mount_yaw) and abs(mount_yaw) <= 360.0):
+        refuse(f"--mount-yaw {mount_yaw:g} is not an angle within ±360°", "give the lidar's yaw in degrees, e.g. 180")
     model = load_or_exit(spec_path)
     out_dir_or_exit(out_dir)
     names = {a.code: a.name for a in model.actions}

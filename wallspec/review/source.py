@@ -15,6 +15,8 @@ def spec_file(arg: str, scratch: Path) -> Path:
     """The file to load for ``arg``: the path itself when it exists, else ``REV:PATH`` from
     git (``git show REV:PATH``, run in the current directory), copied into ``scratch``."""
     if Path(arg).exists() or ":" not in arg:
+        if Path(arg).exists() and not Path(arg).is_file():  # the words `wallspec check` uses
+            raise SourceError(f"{arg}: not a regular file — give the path of a spec YAML file, or REV:PATH from git")
         if not Path(arg).is_file():
             raise SourceError(f"{arg}: no such spec file — give a spec path or REV:PATH from git")
         return Path(arg)

@@ -58,6 +58,8 @@ def joined(args: Sequence[str] = ()) -> Iterator[None]:
         rclpy.init(args=["wallspec", *args], signal_handler_options=SignalHandlerOptions.NO)
     except (_rclpy.RCLError, _rclpy.UnknownROSArgsError) as e:
         detail = " ".join(str(e).split(", at ")[0].split())  # rcl appends its source locations
+        if isinstance(e, _rclpy.UnknownROSArgsError):  # its text is the bare list
+            detail = f"unknown ROS arguments {detail}"
         raise GraphError(
             f"cannot join the ROS 2 graph: {detail} — check the arguments after --ros-args (-p name:=value, "
             f"-r from:=to) and ROS_DOMAIN_ID (a number from 0 to {MAX_DOMAIN_ID})"
