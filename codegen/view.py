@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import re
 import unicodedata
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from itertools import product
 
@@ -80,6 +81,12 @@ class View:
     invalid_origin: str
     counter_origin: str
     counter_moves: tuple[CounterMove, ...]
+    failed_proofs: tuple[str, ...] = ()  # checks that failed, when generated with --allow-failed-proofs
+
+    @property
+    def failed_warning(self) -> str:
+        """The header line of code generated from a spec whose proofs failed."""
+        return failed_proofs_warning(self.failed_proofs)
 
     @property
     def n(self) -> int:
@@ -92,6 +99,11 @@ class View:
     @property
     def source(self) -> str:
         return comment_text(self.spec.source)
+
+
+def failed_proofs_warning(failed: Sequence[str]) -> str:
+    return (f"WARNING: PROOFS FAILED ({', '.join(failed)}): generated with --allow-failed-proofs; "
+            "not fit to run on a robot")
 
 
 def _line(spec: Spec, line: int) -> str:

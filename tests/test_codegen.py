@@ -94,6 +94,14 @@ def test_failed_proof_exits_1_unless_allowed(tmp_path: Path) -> None:
     assert "--allow-failed-proofs" in refused.stderr
     allowed = run_cli("generate", broken, "--out", str(out), "--allow-failed-proofs")
     assert allowed.returncode == 0 and (out / "c" / "wallfollow.c").exists()
+    warning = "WARNING: PROOFS FAILED (mirror, examples): generated with --allow-failed-proofs"
+    for path in [*SOURCES, "rust/src/conformance.rs", "MANIFEST"]:
+        head = (out / path).read_text(encoding="utf-8").splitlines()[:8]
+        assert any(warning in line for line in head), (path, head)
+
+
+def test_code_from_proved_specs_carries_no_failed_proofs_warning(paper: Spec) -> None:
+    assert not any(b"PROOFS FAILED" in text for text in render_all(paper).values())
 
 
 def test_check_lists_stale_files_and_exits_1(tmp_path: Path) -> None:

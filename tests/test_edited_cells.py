@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.conftest import PAPER
+from tests.conftest import PAPER, run_cli
 from tests.support.specgen import synthetic, write
 from wallspec.commands.check import edited_cells
 from wallspec.spec import load
@@ -37,3 +37,16 @@ def test_classify_is_the_first_state_whose_predicate_holds(tmp_path: Path, senso
         values = dict(zip(names, flags, strict=True))
         first = next((state.id for state in spec.states if state.holds(values)), 0)
         assert classify(spec, flags) == first
+
+
+def test_generate_names_the_same_edited_cell_as_check(tmp_path: Path) -> None:
+    text = PAPER.read_text(encoding="utf-8")
+    row = "    1: [forward, left, fx, right, left, right, fx, fx]"
+    edited = tmp_path / "edited.yaml"  # k=1, k1=6 goes forward, its mirror partner k1=5 still turns
+    edited.write_text(text.replace(row, "    1: [forward, left, fx, right, left, forward, fx, fx]"), encoding="utf-8")
+    checked = run_cli("check", str(edited))
+    generated = run_cli("generate", str(edited), "--out", str(tmp_path / "gen"))
+    assert checked.returncode == generated.returncode == 1
+    said = [next(line for line in r.stderr.splitlines() if "mirror failed" in line) for r in (checked, generated)]
+    assert said[1].startswith(said[0].partition(" — ")[0]), said  # the same place, cell and counterexample
+    assert "k=1, k1=6" in said[0], said[0]

@@ -11,6 +11,7 @@ from wallspec.console import out, problem
 from wallspec.spec.loader import display_path
 from wallspec.spec.project import project_dir
 
+from .check import edited_cells
 from .common import DEFAULT_SPEC_PATH, SpecArg, check_problems, load_or_exit, run_checks, writes_or_exit
 
 
@@ -32,7 +33,7 @@ def generate(
     model = load_or_exit(spec)
     if out_dir is None:
         out_dir = Path(display_path(project_dir(model.path) / "generated"))
-    results = run_checks(model)
+    results = run_checks(model, edited=edited_cells(model))  # a failure names the edited cell first, as check does
     verdict = exit_code(results)
     refused = verdict == 2 or (verdict == 1 and not allow_failed_proofs)
     override = "" if verdict == 2 else " (or --allow-failed-proofs)"
@@ -41,7 +42,7 @@ def generate(
         problem(line + (f"; {out_dir}: nothing written{override}" if refused else ""))
     if refused:
         raise typer.Exit(verdict)
-    files = render_all(model)
+    files = render_all(model, [r.name for r in results if not (r.passed or r.skipped)])
     if check_only:
         wrong = stale(out_dir, files)
         for path in wrong:
