@@ -14,6 +14,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from tests.conftest import PAPER
+from wallspec.commands.common import check_problems
 from wallspec.spec import load, semantics
 from wallspec.verify import guard
 from wallspec.verify.checks import run_checks
@@ -44,6 +45,12 @@ def test_a_guard_narrower_than_the_body_fails_the_check_with_a_counterexample(
     assert 1 <= cx["range_mm"] < contact_mm  # a return inside radius + margin ...
     assert abs(cx["bearing_mdeg"]) <= semantics.QUARTER_TURN_MDEG  # ... ahead ...
     assert cx["guarded_v_mmps"] > 0  # ... and forward survives the guard
+    width = contact_mm - 40  # the width is radius + margin + bend
+    assert f"the guard's width is {width} mm against radius + margin {contact_mm} mm" in result.message
+    assert result.location == [f"{spec.path}:1:1"]  # the paper has no safety block: the spec's start
+    line = check_problems(spec, [result])[0][1]
+    assert line.startswith(f"{spec.path}:1:1: guard_stops_at_contact failed: ")
+    assert "generator defect" in line.partition(" — ")[2]  # no safety block can break it
 
 
 def _encoded(g: semantics.Guard, r: int, a: int) -> int:

@@ -523,8 +523,8 @@ CHECKS: tuple[CheckDef, ...] = (
     CheckDef(
         "guard_stops_at_contact",
         "with the guard, no forward command while a valid return lies ahead within radius + margin",
-        "make safety.radius_m and safety.margin_m the robot's real size and clearance (the guard's width is at "
-        "least their sum)",
+        "no safety block can make the guard's width fall short of radius + margin (it adds the arc's bend to "
+        "them): this is a generator defect — report it to wallspec with this line's numbers",
         TUNE,
         lambda checker: _guard(checker.spec),
         reads_tables=False,
@@ -555,14 +555,16 @@ TUNE_GATE = names_in("tune")  # a tune candidate failing these is never simulate
 
 def _guard(spec: Spec) -> list[str]:
     g = semantics.guard(spec)
-    where = [str(spec.safety.location)] if spec.safety.location else []
+    assert g is not None  # the check applies only with the guard on
+    where = [str(spec.safety.location) if spec.safety.location else f"{spec.path}:1:1"]  # 1:1: no safety block
+    numbers = (f"the guard's width is {g.width_mm} mm against radius + margin {g.radius_mm + g.margin_mm} mm "
+               f"({g.radius_mm} + {g.margin_mm}, bend {g.bend_mm})")
     found = guard.contact_counterexample(spec)
     if found is not None:
-        raise _Failed("a forward command survives a return within radius + margin", found, where)
+        raise _Failed(f"a forward command survives a return within radius + margin: {numbers}", found, where)
     found = guard.passthrough_counterexample(spec)
     if found is not None:
-        raise _Failed("the guard turns a command into motion or speeds it up", found, where)
-    assert g is not None
+        raise _Failed(f"the guard turns a command into motion or speeds it up: {numbers}", found, where)
     return [
         f"swept area: ahead within {g.width_mm} mm (radius {g.radius_mm} + margin {g.margin_mm} + arc bend"
         f" {g.bend_mm}) of {g.lookahead_mm} mm along the heading; stops, turns and reverse pass unchanged"
