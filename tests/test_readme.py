@@ -165,3 +165,17 @@ def test_the_documented_version_is_the_one_generated() -> None:
     properties = (ROOT / "generated" / "c" / "library.properties").read_text(encoding="utf-8")
     version = next(line.split("=", 1)[1] for line in properties.splitlines() if line.startswith("version="))
     assert f"(`{version}` for\nthe paper's rule base)" in (ROOT / "docs" / "abi.md").read_text(encoding="utf-8")
+
+
+def test_the_abi_page_counts_the_committed_vectors() -> None:
+    import json
+
+    vectors = json.loads((ROOT / "generated" / "vectors.json").read_text(encoding="utf-8"))
+    abi = " ".join(TEXTS[ROOT / "docs" / "abi.md"].split())
+    assert f"({len(vectors['percept_fields'])} fields): {len(vectors['perceive'])} scans" in abi
+    assert f"`: {len(vectors['command'])} cases" in abi
+    header = (ROOT / "generated" / "c" / "wallfollow.h").read_text(encoding="utf-8")
+    struct = header[: header.index("} wf_percept_t;")].rpartition("typedef struct {")[2]
+    pinned = abi[: abi.index("} wf_percept_t;")].rpartition("typedef struct {")[2]
+    members, shown = (re.findall(r"\b(\w+);", re.sub(r"/\*.*?\*/", "", text)) for text in (struct, pinned))
+    assert members == shown  # the pinned struct is the header's, member for member
