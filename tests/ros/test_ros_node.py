@@ -10,10 +10,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from tests.conftest import PAPER, run_cli
 from tests.support.bags import write_scan_bag
 from tests.support.ros_graph import Probe, wallspec_process
+from wallspec.ros.graph import GraphError, domain_id_or_raise
 from wallspec.ros.node import Throttle
 from wallspec.sim.controllers import controller, robot_from_spec
 from wallspec.sim.rosbag_io import Scan
@@ -142,6 +145,15 @@ def test_a_domain_id_fast_dds_cannot_use_is_refused(ros_env: dict[str, str], dom
         f"ROS_DOMAIN_ID={domain}: not a domain Fast DDS can use — set a whole number from 0 to 232 (the same for "
         "every node that should see this one), or unset it for 0"
     )
+
+
+@given(st.integers(-10**6, 10**6))
+def test_a_domain_id_is_accepted_exactly_from_0_to_232(domain: int) -> None:
+    if 0 <= domain <= 232:
+        domain_id_or_raise(str(domain))
+    else:
+        with pytest.raises(GraphError, match=rf"^ROS_DOMAIN_ID={domain}: not a domain Fast DDS can use — "):
+            domain_id_or_raise(str(domain))
 
 
 def test_bad_scan_lines_are_one_per_kind_per_period_with_a_count() -> None:
