@@ -156,6 +156,7 @@ def _regenerated_diff(tmp_path: Path, edit: tuple[str, str]) -> dict[str, list[s
             d
             for d in difflib.unified_diff(before, after, lineterm="", n=0)
             if d[:1] in "+-" and not d.startswith(("+++", "---")) and "sha256" not in d.lower()
+            and "PROOFS FAILED" not in d  # an edit that breaks a proof is generated with a warning line
         ]
         changed[path] = lines
     return changed
