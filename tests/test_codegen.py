@@ -39,6 +39,14 @@ def test_every_file_starts_with_a_do_not_edit_header(paper: Spec, path: str) -> 
     assert "DO NOT EDIT" in head
 
 
+@pytest.mark.parametrize("path", SOURCES)
+def test_the_guard_comment_names_its_origin_without_nested_parentheses(paper: Spec, path: str) -> None:
+    text = render_all(paper)[path].decode()
+    said = [line for line in text.splitlines() if re.search(r"(?i)guard \(spec/", line)]
+    assert said and all(re.search(r"(?i)guard \(spec/wall_following\.yaml, no safety block: the defaults\):", line)
+                        for line in said), said
+
+
 @pytest.mark.parametrize("path", SOURCES[1:])
 def test_every_table_row_names_its_spec_line(paper: Spec, path: str) -> None:
     text = render_all(paper)[path].decode()
@@ -86,6 +94,14 @@ def test_failed_proof_exits_1_unless_allowed(tmp_path: Path) -> None:
     assert "--allow-failed-proofs" in refused.stderr
     allowed = run_cli("generate", broken, "--out", str(out), "--allow-failed-proofs")
     assert allowed.returncode == 0 and (out / "c" / "wallfollow.c").exists()
+    warning = "WARNING: PROOFS FAILED (mirror, examples): generated with --allow-failed-proofs"
+    for path in [*SOURCES, "rust/src/conformance.rs", "MANIFEST"]:
+        head = (out / path).read_text(encoding="utf-8").splitlines()[:8]
+        assert any(warning in line for line in head), (path, head)
+
+
+def test_code_from_proved_specs_carries_no_failed_proofs_warning(paper: Spec) -> None:
+    assert not any(b"PROOFS FAILED" in text for text in render_all(paper).values())
 
 
 def test_check_lists_stale_files_and_exits_1(tmp_path: Path) -> None:
@@ -140,6 +156,7 @@ def _regenerated_diff(tmp_path: Path, edit: tuple[str, str]) -> dict[str, list[s
             d
             for d in difflib.unified_diff(before, after, lineterm="", n=0)
             if d[:1] in "+-" and not d.startswith(("+++", "---")) and "sha256" not in d.lower()
+            and "PROOFS FAILED" not in d  # an edit that breaks a proof is generated with a warning line
         ]
         changed[path] = lines
     return changed

@@ -173,7 +173,7 @@ CASES = [
         lambda _tmp, _port: ["ros", str(PAPER), "--impl", "python", "--ros-args", "--bogus"],
         lambda _tmp: None,
         None,
-        "cannot join the ROS 2 graph: unknown arguments ['--bogus']",
+        "cannot join the ROS 2 graph: unknown ROS arguments ['--bogus']",
         "check the arguments after --ros-args (-p name:=value, -r from:=to) and ROS_DOMAIN_ID (a number from 0 to 232)",
         json=False,
     ),

@@ -10,7 +10,7 @@ import typer
 
 from wallspec.console import err, out
 
-from .common import DEFAULT_SPEC_PATH, Impl, building, emit, envelope, load_or_exit, refuse, writes_or_exit
+from .common import DEFAULT_SPEC_PATH, TargetImpl, building, emit, envelope, load_or_exit, refuse, writes_or_exit
 
 if TYPE_CHECKING:
     from wallspec.sim.replay import Disagreement, ReplayLog
@@ -73,7 +73,7 @@ def replay(
     cmd_topic: Annotated[str, typer.Option("--cmd-topic", help="the geometry_msgs/Twist topic, if recorded")] = (
         "/cmd_vel"
     ),
-    impl: Annotated[Impl, typer.Option("--impl", help="the implementation to run")] = "c",
+    impl: Annotated[TargetImpl, typer.Option("--impl", help="the implementation to run")] = "c",
     spec_path: Annotated[Path, typer.Option("--spec", help="the rule base", metavar="SPEC")] = DEFAULT_SPEC_PATH,
     out_dir: Annotated[Path, typer.Option("--out", help="where replay.csv, replay.json and the plots go")] = Path(
         "reports/replay"
@@ -104,8 +104,8 @@ def replay(
 
     from .common import out_dir_or_exit
 
-    if mount_yaw is not None and not math.isfinite(mount_yaw):
-        refuse(f"--mount-yaw {mount_yaw} is not a finite angle", "give the lidar's yaw in degrees, e.g. 180")
+    if mount_yaw is not None and not (math.isfinite(mount_yaw) and abs(mount_yaw) <= 360.0):
+        refuse(f"--mount-yaw {mount_yaw:g} is not an angle within ±360°", "give the lidar's yaw in degrees, e.g. 180")
     model = load_or_exit(spec_path)
     out_dir_or_exit(out_dir)
     names = {a.code: a.name for a in model.actions}

@@ -19,7 +19,17 @@ from wallspec.sim.world import builtin_world_names
 from wallspec.spec import Spec
 
 from .campaign import faults_or_exit
-from .common import DEFAULT_SPEC_PATH, Impl, building, emit, envelope, load_or_exit, readable_file_or_exit, refuse
+from .common import (
+    DEFAULT_SPEC_PATH,
+    Impl,
+    building,
+    emit,
+    envelope,
+    load_or_exit,
+    out_dir_or_exit,
+    readable_file_or_exit,
+    refuse,
+)
 from .record import record_path_or_exit, recording_or_exit
 
 if TYPE_CHECKING:
@@ -111,6 +121,8 @@ def sim(
         if impl == "follower":
             refuse("--record records a generated controller", "give --impl reference, python, c or rust")
         record_path_or_exit(record)
+    if plot is not None:
+        out_dir_or_exit(plot, swapped=False, option="--plot")
     faults = faults_or_exit(model, noise, dropout, blind, latency)
     criteria = criteria_or_exit(lap_coverage)
     if not run_all and not impl and not ros:

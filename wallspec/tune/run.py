@@ -89,7 +89,8 @@ class Settings:
         for f in self.faults:
             if f.blind_sector is not None and f.blind_sector not in names:
                 raise TuneError(
-                    f"--setting {f.key()}: the spec has no sector {f.blind_sector!r}", f"blind one of {', '.join(names)}"
+                    f"--setting {f.key()}: the spec has no sector {f.blind_sector!r}",
+                    f"blind one of {', '.join(names)}",
                 )
 
 

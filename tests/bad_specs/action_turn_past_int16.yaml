@@ -1,4 +1,4 @@
-﻿# bad spec: a UTF-8 byte-order mark
+# bad spec: omega_radps = 50, past the int16 mrad/s of the generated motion table
 meta:
   name: wallfollow
   c_prefix: wf
@@ -25,7 +25,7 @@ states:
 actions:
   forward: {code: 0, v_mps: 0.2, omega_radps: 0.0}
   right: {code: -1, v_mps: 0.0, omega_radps: -0.3}
-  left: {code: -2, v_mps: 0.0, omega_radps: 0.3}
+  left: {code: -2, v_mps: 0.0, omega_radps: 50}
   stop: {code: 1, v_mps: 0.0, omega_radps: 0.0}
 table:
   columns: [1, 2, 3, 4, 5, 6, 7, 8]
