@@ -58,7 +58,7 @@ report: $(STAMP)
 generate: $(STAMP)
 	$(BIN)/wallspec generate
 
-TUNE_SPEC ?= spec/wall_following.yaml
+TUNE_SPEC ?= spec/tune/paper_distance.yaml
 TUNE_TIME ?= 7200
 tune: $(STAMP)
 	$(BIN)/wallspec tune $(TUNE_SPEC) --rooms 100 --holdout-rooms 200 --seed 0 --time $(TUNE_TIME) --out reports/tune $(if $(EXECUTOR),--executor $(EXECUTOR)) $(if $(RESUME),--resume)

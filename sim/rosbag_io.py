@@ -91,7 +91,9 @@ def read_bag(path: Path, scan_topic: str, command_topic: str | None) -> Recordin
     if path.is_file():
         _bag_file_or_raise(path)
     elif not (path / "metadata.yaml").exists() and not any(path.glob("*.mcap")) and not any(path.glob("*.db3")):
-        raise BagError(f"{path}: not a bag: a directory with no metadata.yaml and no .mcap or .db3 file — {_NOT_A_BAG}")
+        raise BagError(
+            "not a bag: a directory with no metadata.yaml and no .mcap or .db3 file", _NOT_A_BAG, file=str(path)
+        )
     opener = _mcap_file if path.is_file() and path.suffix == ".mcap" else _rosbags
     try:
         with opener(path) as source:

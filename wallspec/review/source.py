@@ -18,7 +18,7 @@ def spec_file(arg: str, scratch: Path) -> Path:
     git (``git show REV:PATH``, run in the current directory), copied into ``scratch``."""
     if Path(arg).exists() or ":" not in arg:
         if Path(arg).exists() and not Path(arg).is_file():  # the words `wallspec check` uses
-            raise SourceError(f"{arg}: not a regular file — give the path of a spec YAML file, or REV:PATH from git")
+            raise SourceError("not a regular file", "give the path of a spec YAML file, or REV:PATH from git", file=arg)
         if not Path(arg).is_file():
             raise SourceError("no such spec file", "give a spec path or REV:PATH from git", file=arg)
         return Path(arg)

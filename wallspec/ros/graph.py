@@ -47,8 +47,9 @@ def domain_id_or_raise(text: str) -> None:
         return
     if not (text.strip().isdigit() and int(text) <= MAX_DOMAIN_ID):
         raise GraphError(
-            f"ROS_DOMAIN_ID={text}: not a domain Fast DDS can use — set a whole number from 0 to {MAX_DOMAIN_ID} "
-            "(the same for every node that should see this one), or unset it for 0"
+            f"ROS_DOMAIN_ID={text}: not a domain Fast DDS can use",
+            f"set a whole number from 0 to {MAX_DOMAIN_ID} (the same for every node that should see this one), "
+            "or unset it for 0",
         )
 
 

@@ -151,8 +151,8 @@ class RuleBaseNode:
                   "decision_topic": settings.decision_topic}
         for (name, topic), (other, same) in combinations(topics.items(), 2):
             if topic == same:
-                raise NodeError(f"{name} and {other} are both {topic}: one topic cannot carry two message types "
-                                "— give each its own topic (--scan, --cmd, --decision)")
+                raise NodeError(f"{name} and {other} are both {topic}: one topic cannot carry two message types",
+                                "give each its own topic (--scan, --cmd, --decision)")
         try:
             self._cmd = node.create_publisher(kind, settings.cmd_topic, COMMAND_QOS)
             self._decisions = node.create_publisher(String, settings.decision_topic, COMMAND_QOS)
