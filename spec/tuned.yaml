@@ -1,14 +1,15 @@
 # yaml-language-server: $schema=schema.json
 #
-# The paper's rule base (spec/wall_following.yaml) as `wallspec tune` left it: the rows marked
-# `# tuned:` differ from the paper's tables, each with its old value and the candidate that
-# changed it. Found by
-#   wallspec tune spec/wall_following.yaml --rooms 100 --holdout-rooms 200 --seed 0 --time 3600
-# (training rooms 0-99, lidar sigma 1 cm + 1 % dropouts, 600 s a room); 204 candidates, all proved.
-# On the training rooms it laps 46/100 against the paper's 42/100; on 200 held-out rooms (seed
-# 1000000) it laps as often as the paper (86/200): the three-sector table has plateaued. See the
-# README's "Tuning the rule base" and docs/tune/three_sector/.
-# Check with `wallspec check spec/tuned.yaml`, render with `wallspec generate spec/tuned.yaml --out DIR`.
+# What `wallspec tune` found from spec/tune/paper_distance.yaml (the paper's three sectors and ABI (wf_*, wallfollow)), under the robust score: every
+# candidate scored noise-free and with sigma 2 cm + 5 % dropouts, by its worst setting. The rows and
+# parameters marked `# tuned:` differ from the paper's, each with its old value and the step
+# that changed it. Found by
+#   wallspec tune spec/tune/paper_distance.yaml --rooms 50 --seed 6000000 --holdout-rooms 200 --holdout-seed 1000000 --time 900
+# (training rooms 6000000-6000049, 600 s a room); 84 candidates, 0 rejected by a proof.
+# Training rooms, worst setting: 45/50 against the paper's 22/50.
+# 200 held-out rooms (seeds 1000000-1000199): noise-free 162, noise 2 cm + 5 % dropouts 156 against the paper's noise-free 100, noise 2 cm + 5 % dropouts 98.
+# See docs/tuning.md and docs/tune/. Check with `wallspec check spec/tuned.yaml`, render with
+# `wallspec generate spec/tuned.yaml --out DIR`.
 
 meta:
   name: wallfollow
@@ -27,13 +28,13 @@ meta:
 # on 40 rooms from seed 0 (C, no lidar faults, 900 s). Front ±25°, sides to ±180° and gain 1.0
 # is the best measured: all 5 built-in worlds lap honestly, 17/40 rooms (42 %), 0 collisions.
 # ±20° laps as many but collides once; ±30° misses `corners`; 120° sides lap fewer rooms.
-# The sectors cover the whole circle and never overlap (`wallspec check` proves it).
+# The sectors cover the whole circle and never overlap (`wallspec check` proves both).
 sensing:
-  threshold_m: 0.7          # §3 simulation; the real robot used 0.5 m (§4)
+  threshold_m: 0.6          # §3 simulation; the real robot used 0.5 m (§4); tuned: was 0.7 (candidate 15: worst-setting laps 22 -> 22 of 50; noise-free 25 -> 22, noise 2 cm + 5 % dropouts 22 -> 26; mean lap time 183.1 s -> 178.0 s)
   sensors:
-    - {name: front, from_deg: -25, to_deg: 25}
-    - {name: left, from_deg: 25, to_deg: 180}
-    - {name: right, from_deg: -180, to_deg: -25}
+    - {name: front, from_deg: -20.0, to_deg: 20.0}  # to_deg tuned: was 25 (candidate 23: worst-setting laps 34 -> 37 of 50; noise-free 37 -> 37, noise 2 cm + 5 % dropouts 34 -> 37; mean lap time 184.6 s -> 178.1 s); from_deg tuned: was -25 (candidate 23: worst-setting laps 34 -> 37 of 50; noise-free 37 -> 37, noise 2 cm + 5 % dropouts 34 -> 37; mean lap time 184.6 s -> 178.1 s)
+    - {name: left, from_deg: 20.0, to_deg: 180} # from_deg tuned: was 25 (candidate 23: worst-setting laps 34 -> 37 of 50; noise-free 37 -> 37, noise 2 cm + 5 % dropouts 34 -> 37; mean lap time 184.6 s -> 178.1 s)
+    - {name: right, from_deg: -180, to_deg: -20.0} # to_deg tuned: was -25 (candidate 23: worst-setting laps 34 -> 37 of 50; noise-free 37 -> 37, noise 2 cm + 5 % dropouts 34 -> 37; mean lap time 184.6 s -> 178.1 s)
   # How one reading counts; the C API's 16-bit millimetre codes in brackets.
   beams:
     no_return: clear        # inf, or 65.5345 m and beyond [0xFFFF]: nothing within range
@@ -66,32 +67,32 @@ actions:
 table:
   columns: [1, 2, 3, 4, 5, 6, 7, 8]
   rows:
-    1: [forward, left, fx, right, right, left, fx, fx]  # tuned: k1=5 was left (candidate 6: training laps 43 -> 43 of 100, mean lap time 167.1 s -> 166.7 s); k1=6 was right (candidate 6: training laps 43 -> 43 of 100, mean lap time 167.1 s -> 166.7 s)
-    2: [forward, forward, forward, right, right, right, fx, fx] # tuned: k1=5 was forward (candidate 20: training laps 44 -> 44 of 100, mean lap time 176.9 s -> 175.6 s)
-    3: [fx, left, fx, right, left, right, fx, fx]
-    4: [forward, left, forward, forward, left, left, fx, fx] # tuned: k1=6 was forward (candidate 20: training laps 44 -> 44 of 100, mean lap time 176.9 s -> 175.6 s)
-    5: [right, left, right, right, right, right, right, left] # tuned: k1=2 was right (candidate 11: training laps 43 -> 44 of 100, mean lap time 164.4 s -> 176.9 s); k1=8 was right (candidate 1: training laps 42 -> 43 of 100, mean lap time 163.9 s -> 167.7 s)
-    6: [left, left, left, right, left, left, left, right] # tuned: k1=4 was left (candidate 11: training laps 43 -> 44 of 100, mean lap time 164.4 s -> 176.9 s); k1=8 was left (candidate 1: training laps 42 -> 43 of 100, mean lap time 163.9 s -> 167.7 s)
+    1: [forward, left, fx, right, left, right, fx, fx]
+    2: [left, forward, forward, right, forward, right, fx, fx]  # tuned: k1=1 was forward (candidate 18: worst-setting laps 30 -> 32 of 50; noise-free 32 -> 33, noise 2 cm + 5 % dropouts 30 -> 32; mean lap time 184.5 s -> 186.0 s)
+    3: [fx, right, fx, left, left, right, fx, fx] # tuned: k1=2 was left (candidate 18: worst-setting laps 30 -> 32 of 50; noise-free 32 -> 33, noise 2 cm + 5 % dropouts 30 -> 32; mean lap time 184.5 s -> 186.0 s); k1=4 was right (candidate 18: worst-setting laps 30 -> 32 of 50; noise-free 32 -> 33, noise 2 cm + 5 % dropouts 30 -> 32; mean lap time 184.5 s -> 186.0 s)
+    4: [right, left, forward, forward, left, forward, fx, fx] # tuned: k1=1 was forward (candidate 18: worst-setting laps 30 -> 32 of 50; noise-free 32 -> 33, noise 2 cm + 5 % dropouts 30 -> 32; mean lap time 184.5 s -> 186.0 s)
+    5: [right, right, right, right, right, right, left, right] # tuned: k1=7 was right (candidate 64: worst-setting laps 44 -> 44 of 50; noise-free 44 -> 45, noise 2 cm + 5 % dropouts 44 -> 44; mean lap time 181.5 s -> 181.9 s)
+    6: [left, left, left, left, left, left, right, left] # tuned: k1=7 was left (candidate 64: worst-setting laps 44 -> 44 of 50; noise-free 44 -> 45, noise 2 cm + 5 % dropouts 44 -> 44; mean lap time 181.5 s -> 181.9 s)
     7: [forward, forward, forward, forward, forward, forward, forward, forward]
-    8: [fx, right, fx, left, left, right, fx, fx] # tuned: k1=5 was right (candidate 43: training laps 45 -> 46 of 100, mean lap time 175.4 s -> 176.6 s); k1=6 was left (candidate 43: training laps 45 -> 46 of 100, mean lap time 175.4 s -> 176.6 s)
+    8: [fx, right, fx, left, right, left, fx, fx]
 
 # Tables 2 and 3: the resolution of every `fx` cell; `~` is a blank cell of the paper.
 tiebreak:
   cw:                       # Table 2, used when the counter says clockwise
     columns: [1, 3, 7, 8]
     rows:
-      1: [~, forward, left, left]  # tuned: k1=3 cw was left (candidate 40: training laps 44 -> 45 of 100, mean lap time 175.6 s -> 177.6 s)
-      2: [~, ~, left, right] # tuned: k1=7 cw was forward (candidate 42: training laps 45 -> 45 of 100, mean lap time 177.6 s -> 175.4 s); k1=8 cw was forward (candidate 28: training laps 44 -> 44 of 100, mean lap time 175.6 s -> 175.6 s)
-      3: [left, right, left, left] # tuned: k1=1 cw was right (candidate 1: training laps 42 -> 43 of 100, mean lap time 163.9 s -> 167.7 s)
+      1: [~, left, left, left]
+      2: [~, ~, left, forward]  # tuned: k1=7 cw was forward (candidate 65: worst-setting laps 44 -> 45 of 50; noise-free 45 -> 46, noise 2 cm + 5 % dropouts 44 -> 45; mean lap time 181.9 s -> 182.6 s)
+      3: [left, left, left, left] # tuned: k1=1 cw was right (candidate 64: worst-setting laps 44 -> 44 of 50; noise-free 44 -> 45, noise 2 cm + 5 % dropouts 44 -> 44; mean lap time 181.5 s -> 181.9 s); k1=3 cw was right (candidate 29: worst-setting laps 37 -> 39 of 50; noise-free 37 -> 40, noise 2 cm + 5 % dropouts 37 -> 39; mean lap time 178.1 s -> 184.8 s)
       4: [~, ~, left, left]
       8: [right, right, right, right]
   ccw:                      # Table 3, used when the counter says counter-clockwise
     columns: [1, 3, 7, 8]
     rows:
-      1: [~, forward, right, right]  # tuned: k1=3 ccw was right (candidate 40: training laps 44 -> 45 of 100, mean lap time 175.6 s -> 177.6 s)
+      1: [~, right, right, right]
       2: [~, ~, right, right]
-      3: [right, left, right, right] # tuned: k1=1 ccw was left (candidate 1: training laps 42 -> 43 of 100, mean lap time 163.9 s -> 167.7 s)
-      4: [~, ~, right, left] # tuned: k1=7 ccw was forward (candidate 42: training laps 45 -> 45 of 100, mean lap time 177.6 s -> 175.4 s); k1=8 ccw was forward (candidate 28: training laps 44 -> 44 of 100, mean lap time 175.6 s -> 175.6 s)
+      3: [right, right, right, right]  # tuned: k1=1 ccw was left (candidate 64: worst-setting laps 44 -> 44 of 50; noise-free 44 -> 45, noise 2 cm + 5 % dropouts 44 -> 44; mean lap time 181.5 s -> 181.9 s); k1=3 ccw was left (candidate 29: worst-setting laps 37 -> 39 of 50; noise-free 37 -> 40, noise 2 cm + 5 % dropouts 37 -> 39; mean lap time 178.1 s -> 184.8 s)
+      4: [~, ~, right, forward] # tuned: k1=7 ccw was forward (candidate 65: worst-setting laps 44 -> 45 of 50; noise-free 45 -> 46, noise 2 cm + 5 % dropouts 44 -> 45; mean lap time 181.9 s -> 182.6 s)
       8: [left, left, left, left]
 
 # §1.2: f_x accumulates +1 when k1 = 2 and -1 when k1 = 4; f_x >= 0 means clockwise.
@@ -123,10 +124,10 @@ invalid_input:
 # mirrored for a wall on the right.
 motion:
   follow_action: forward    # the action whose omega the law replaces; v stays 0.2 m/s
-  follow_distance_m: 0.7    # §3
+  follow_distance_m: 0.55   # §3; tuned: was 0.7 (candidate 17: worst-setting laps 22 -> 30 of 50; noise-free 22 -> 32, noise 2 cm + 5 % dropouts 26 -> 30; mean lap time 178.0 s -> 184.5 s)
   engage_below_m: 1.5       # the nearest return is farther: straight ahead
-  centre_below_m: 1.4       # both walls nearer than this in sum: keep to the middle
-  gain_distance: 1.25       # rad/s per m of distance error
+  centre_below_m: 1.1       # both walls nearer than this in sum: keep to the middle; tuned: was 1.4 (candidate 59: worst-setting laps 44 -> 44 of 50; noise-free 44 -> 44, noise 2 cm + 5 % dropouts 44 -> 44; mean lap time 183.7 s -> 181.5 s)
+  gain_distance: 2.25       # rad/s per m of distance error; tuned: was 1.25 (candidate 53: worst-setting laps 42 -> 44 of 50; noise-free 42 -> 44, noise 2 cm + 5 % dropouts 45 -> 44; mean lap time 185.0 s -> 183.7 s)
   gain_bearing: 1.0         # rad/s per rad of bearing error, chosen with the sector angles by the
                             # sweep (tests/bench/sweep_sensing.py, README "Sensing geometry");
                             # without the term it oscillates.
@@ -158,25 +159,26 @@ properties:
   mirror:
     sensors: {front: front, left: right, right: left}
     actions: {forward: forward, left: right, right: left, stop: stop}
+  sectors_cover_circle: true  # a gap would leave an obstacle unseen: proved, not assumed
 
 # The paper's narrated decisions. `direction` is given where the text states the
 # sign of f_x. An example marked `contradicts` disagrees with the tables; the
 # tables are authoritative and the check lists it.
 examples:
-  - {ref: "§1.3 Fig. 3", k: 2, k1: 1, action: forward}
+  - {ref: "§1.3 Fig. 3", k: 2, k1: 1, action: forward, contradicts: "wallspec tune changed this entry to left (candidate 18: worst-setting laps 30 -> 32 of 50; noise-free 32 -> 33, noise 2 cm + 5 % dropouts 30 -> 32; mean lap time 184.5 s -> 186.0 s); the tables are authoritative"}
   - {ref: "§1.3 Fig. 4", k: 2, k1: 2, action: forward}
   - {ref: "§1.3 Fig. 5", k: 2, k1: 3, action: forward}
   - {ref: "§1.3 Fig. 6", k: 2, k1: 4, action: right}
-  - {ref: "§1.3 Fig. 7", k: 2, k1: 5, action: forward, contradicts: "wallspec tune changed this entry to right for a better lap rate; the tables are authoritative"}
+  - {ref: "§1.3 Fig. 7", k: 2, k1: 5, action: forward}
   - {ref: "§1.3 Fig. 8", k: 2, k1: 6, action: right}
-  - {ref: "§1.3 Fig. 9", k: 2, k1: 7, direction: cw, action: forward, contradicts: "wallspec tune changed this entry to left for a better lap rate; the tables are authoritative"}
+  - {ref: "§1.3 Fig. 9", k: 2, k1: 7, direction: cw, action: forward, contradicts: "wallspec tune changed this entry to left (candidate 65: worst-setting laps 44 -> 45 of 50; noise-free 45 -> 46, noise 2 cm + 5 % dropouts 44 -> 45; mean lap time 181.9 s -> 182.6 s); the tables are authoritative"}
   - {ref: "§1.3 Fig. 9", k: 2, k1: 7, direction: ccw, action: right}
-  - {ref: "§1.3 Fig. 10", k: 2, k1: 8, direction: cw, action: forward, contradicts: "wallspec tune changed this entry to right for a better lap rate; the tables are authoritative"}
+  - {ref: "§1.3 Fig. 10", k: 2, k1: 8, direction: cw, action: forward}
   - {ref: "§1.3 Fig. 10", k: 2, k1: 8, direction: ccw, action: right}
   - {ref: "§3 Fig. 21", k: 2, k1: 2, direction: cw, action: forward}
-  - {ref: "§3 Fig. 21", k: 5, k1: 2, direction: cw, action: right, contradicts: "wallspec tune changed this entry to left for a better lap rate; the tables are authoritative"}
+  - {ref: "§3 Fig. 21", k: 5, k1: 2, direction: cw, action: right}
   - {ref: "§3 Fig. 21", k: 5, k1: 5, direction: cw, action: right}
-  - {ref: "§3 Fig. 21", k: 2, k1: 5, direction: cw, action: forward, contradicts: "wallspec tune changed this entry to right for a better lap rate; the tables are authoritative"}
+  - {ref: "§3 Fig. 21", k: 2, k1: 5, direction: cw, action: forward}
   - {ref: "§3 Fig. 21", k: 7, k1: 5, direction: cw, action: forward}
   - ref: "§3 Fig. 21"
     k: 5
@@ -189,19 +191,30 @@ examples:
   - {ref: "§3 Fig. 21", k: 8, k1: 7, direction: cw, action: right}
   - {ref: "§3 Fig. 21", k: 7, k1: 8, direction: cw, action: forward}
   - {ref: "§3 Fig. 22", k: 2, k1: 2, direction: cw, action: forward}
-  - {ref: "§3 Fig. 22", k: 5, k1: 2, direction: cw, action: right, contradicts: "wallspec tune changed this entry to left for a better lap rate; the tables are authoritative"}
-  - {ref: "§3 Fig. 22", k: 2, k1: 5, direction: cw, action: forward, contradicts: "wallspec tune changed this entry to right for a better lap rate; the tables are authoritative"}
+  - {ref: "§3 Fig. 22", k: 5, k1: 2, direction: cw, action: right}
+  - {ref: "§3 Fig. 22", k: 2, k1: 5, direction: cw, action: forward}
   - {ref: "§3 Fig. 23", k: 6, k1: 6, direction: ccw, action: left}
-  - {ref: "§3 Fig. 23", k: 4, k1: 6, direction: ccw, action: forward, contradicts: "wallspec tune changed this entry to left for a better lap rate; the tables are authoritative"}
-  - {ref: "§3 Fig. 23", k: 6, k1: 4, direction: ccw, action: left, contradicts: "wallspec tune changed this entry to right for a better lap rate; the tables are authoritative"}
-  - {ref: "§3 Fig. 23", k: 8, k1: 6, direction: ccw, action: left, contradicts: "wallspec tune changed this entry to right for a better lap rate; the tables are authoritative"}
+  - {ref: "§3 Fig. 23", k: 4, k1: 6, direction: ccw, action: forward}
+  - {ref: "§3 Fig. 23", k: 6, k1: 4, direction: ccw, action: left}
+  - {ref: "§3 Fig. 23", k: 8, k1: 6, direction: ccw, action: left}
   - {ref: "§3 Fig. 23", k: 7, k1: 8, direction: ccw, action: forward}
   - {ref: "§3 Fig. 23", k: 7, k1: 7, direction: ccw, action: forward}
   - {ref: "§3 Fig. 23", k: 8, k1: 7, direction: ccw, action: left}
-  - {ref: "§3 Fig. 23", k: 6, k1: 7, direction: ccw, action: left}
+  - {ref: "§3 Fig. 23", k: 6, k1: 7, direction: ccw, action: left, contradicts: "wallspec tune changed this entry to right (candidate 64: worst-setting laps 44 -> 44 of 50; noise-free 44 -> 45, noise 2 cm + 5 % dropouts 44 -> 44; mean lap time 181.5 s -> 181.9 s); the tables are authoritative"}
   - {ref: "§3 Fig. 23", k: 7, k1: 4, direction: ccw, action: forward}
-  - {ref: "§3 Fig. 23", k: 4, k1: 7, direction: ccw, action: forward, contradicts: "wallspec tune changed this entry to right for a better lap rate; the tables are authoritative"}
+  - {ref: "§3 Fig. 23", k: 4, k1: 7, direction: ccw, action: forward, contradicts: "wallspec tune changed this entry to right (candidate 65: worst-setting laps 44 -> 45 of 50; noise-free 45 -> 46, noise 2 cm + 5 % dropouts 44 -> 45; mean lap time 181.9 s -> 182.6 s); the tables are authoritative"}
   - {ref: "§3 Fig. 23", k: 4, k1: 4, direction: ccw, action: forward}
-  - {ref: "§4 Fig. 29 (a)-(c), point A", k: 5, k1: 2, action: right, contradicts: "wallspec tune changed this entry to left for a better lap rate; the tables are authoritative"}
+  - {ref: "§4 Fig. 29 (a)-(c), point A", k: 5, k1: 2, action: right}
   - {ref: "§4 Fig. 29 (d)-(f), point C", k: 1, k1: 2, action: left}
   - {ref: "§4 Fig. 29 (g)-(j), point B", k: 1, k1: 2, action: left}
+
+# The search's ranges (docs/spec.md, "Tunable parameters"): each on a grid of whole steps that
+# holds the paper's value; a moved distance takes along the one its spacing ties it to.
+tunable:
+  - {param: motion.follow_distance_m, min: 0.3, max: 0.7, step: 0.05}
+  - {param: sensing.threshold_m, min: 0.4, max: 0.9, step: 0.05}
+  - {param: motion.centre_below_m, min: 0.6, max: 1.6, step: 0.1}
+  - {param: motion.engage_below_m, min: 0.8, max: 2.0, step: 0.1}
+  - {param: motion.gain_distance, min: 0.5, max: 2.5, step: 0.25}
+  - {param: motion.gain_bearing, min: 0.5, max: 2.0, step: 0.25}
+  - {param: front.to_deg, min: 15, max: 45, step: 5}   # with front.from_deg, left.from_deg, right.to_deg
