@@ -329,28 +329,38 @@ def test_fired_codes_and_the_c_run_equal_the_reference_semantics(paper: Spec) ->
 
 
 def test_a_step_won_on_the_tie_break_says_so_in_its_evidence() -> None:
-    """Two steps in best's lineage: one that gained laps (no repeated-path note), one that tied
-    on laps and lap time and won on repeated path, which its comment must give."""
+    """Two steps in best's lineage, scored in two settings: one that gained laps (no
+    repeated-path note), one that tied on laps in every setting and on lap time and won on
+    repeated path, which its comment must give; both with every setting's laps."""
     from types import SimpleNamespace
 
     from wallspec.tune.run import _evidence
     from wallspec.tune.space import Candidate
 
+    def record(n: int, laps: tuple[int, int], time_s: float, path: float) -> dict[str, object]:
+        return {"n": n, "laps": min(laps), "total_laps": sum(laps), "mean_lap_time_s": time_s,
+                "mean_repeated_path": path, "settings": [{"laps": laps[0]}, {"laps": laps[1]}]}
+
     keys = ["forward|0", "left|0", "left|1"]
     records = {
-        keys[0]: {"n": 0, "laps": 40, "mean_lap_time_s": 170.0, "mean_repeated_path": 0.20},
-        keys[1]: {"n": 4, "laps": 44, "mean_lap_time_s": 175.6, "mean_repeated_path": 0.25},
-        keys[2]: {"n": 9, "laps": 44, "mean_lap_time_s": 175.6, "mean_repeated_path": 0.125},
+        keys[0]: record(0, (40, 42), 170.0, 0.20),
+        keys[1]: record(4, (44, 46), 175.6, 0.25),
+        keys[2]: record(9, (44, 46), 175.6, 0.125),
     }
     space = SimpleNamespace(
         assignment=lambda c: {(1, 2, None): c.actions[0]},
         parameters=lambda c: {"gain": c.values[0]},
     )
-    search = SimpleNamespace(history=SimpleNamespace(records=records), lineage=lambda key: keys, space=space)
+    settings = (Faults(0.0, 0.0), Faults(0.02, 0.05))
+    search = SimpleNamespace(history=SimpleNamespace(records=records), lineage=lambda key: keys, space=space,
+                             evaluator=SimpleNamespace(settings=settings))
     best = SimpleNamespace(candidate=Candidate.from_key(keys[2]))
     found = _evidence(search, best, 100)  # type: ignore[arg-type]
-    assert found[(1, 2, None)] == "candidate 4: training laps 40 -> 44 of 100, mean lap time 170.0 s -> 175.6 s"
+    assert found[(1, 2, None)] == (
+        "candidate 4: worst-setting laps 40 -> 44 of 100; noise-free 40 -> 44, noise 2 cm + 5 % dropouts 42 -> 46; "
+        "mean lap time 170.0 s -> 175.6 s"
+    )
     assert found["gain"] == (
-        "candidate 9: training laps 44 -> 44 of 100, mean lap time 175.6 s -> 175.6 s, "
-        "mean repeated path 25.0 % -> 12.5 %"
+        "candidate 9: worst-setting laps 44 -> 44 of 100; noise-free 44 -> 44, noise 2 cm + 5 % dropouts 46 -> 46; "
+        "mean lap time 175.6 s -> 175.6 s, mean repeated path 25.0 % -> 12.5 %"
     )
