@@ -225,11 +225,11 @@ class RuleBaseNode:
             )
 
     def stop(self) -> int:
-        """Send a zero Twist; return how many subscribers were matched to receive it. With any,
+        """Send a zero Twist; return how many subscribers were matched when it was sent. With any,
         give the reliable writer a moment (:data:`STOP_FLUSH_S`) to deliver it before the node
         goes; with none, nobody is waiting for it."""
+        matched = int(self._cmd.get_subscription_count())  # before sending: a receiver may leave at once
         self.publish_command(0.0, 0.0)
-        matched = int(self._cmd.get_subscription_count())
         if matched:
             self._cmd.wait_for_all_acked(Duration(seconds=STOP_FLUSH_S))
         return matched
